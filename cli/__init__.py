@@ -1,0 +1,1 @@
+"""The ``robarch`` command line (click + rich). Only this package talks to the terminal."""

@@ -1,0 +1,207 @@
+"""Read a design file: JSON syntax (file:line:col), schema (JSON paths), then
+semantics — every problem collected before anything is raised."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from robarch.design.model import (
+    Beam,
+    Design,
+    Frame,
+    Joint,
+    Robot,
+    Tool,
+    ToolType,
+    derive_clamp_type,
+    joint_angle_deg,
+    norm,
+    unit,
+)
+from robarch.errors import InputError, Problem
+
+DEFAULT_PICKUP = Frame((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+
+
+@lru_cache(maxsize=1)
+def schema() -> dict[str, Any]:
+    """The design JSON Schema shipped with the package."""
+    return json.loads(resources.files("robarch.design").joinpath("schema.json").read_text())
+
+
+def json_path(parts: list[Any] | tuple[Any, ...]) -> str:
+    out = ""
+    for p in parts:
+        if isinstance(p, int):
+            out += f"[{p}]"
+        else:
+            out += ("." if out else "") + str(p)
+    return out or "$"
+
+
+def parse_json(text: str, source: str) -> Any:
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(
+            [Problem(f"{source}:{exc.lineno}:{exc.colno}", f"invalid JSON: {exc.msg}")], source
+        ) from None
+
+
+def _schema_problems(data: Any) -> list[Problem]:
+    import jsonschema
+
+    validator = jsonschema.Draft202012Validator(schema())
+    problems = []
+    for err in sorted(validator.iter_errors(data), key=lambda e: (list(map(str, e.absolute_path)), e.message)):
+        where = json_path(list(err.absolute_path))
+        if err.validator == "oneOf" and where.startswith("beams"):
+            msg = "expected either 'start' and 'end' (optional 'up') or 'frame' and 'length'"
+        elif err.validator == "additionalProperties":
+            msg = err.message.replace("Additional properties are not allowed", "unknown key")
+        else:
+            msg = err.message
+        problems.append(Problem(where, msg))
+    return problems
+
+
+def _vec(v: list[float]) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+def _frame(d: dict[str, Any], where: str, problems: list[Problem]) -> Frame:
+    x, y = _vec(d["xaxis"]), _vec(d["yaxis"])
+    if norm(x) < 1e-9 or norm(y) < 1e-9:
+        problems.append(Problem(where, "expected non-zero xaxis and yaxis"))
+        return DEFAULT_PICKUP
+    xu, yu = unit(x), unit(y)
+    if abs(sum(a * b for a, b in zip(xu, yu))) > 0.999:
+        problems.append(Problem(where, "expected xaxis and yaxis not parallel"))
+        return DEFAULT_PICKUP
+    return Frame.from_axes(_vec(d["origin"]), x, y)
+
+
+def _beam(d: dict[str, Any], where: str, problems: list[Problem]) -> Beam | None:
+    if "start" in d:
+        start, end = _vec(d["start"]), _vec(d["end"])
+        axis = (end[0] - start[0], end[1] - start[1], end[2] - start[2])
+        length = norm(axis)
+        if length < 1e-6:
+            problems.append(Problem(f"{where}.end", "expected an end point different from start"))
+            return None
+        up = _vec(d.get("up", (0.0, 0.0, 1.0)))
+        xu = unit(axis)
+        if norm(up) < 1e-9 or abs(sum(a * b for a, b in zip(xu, unit(up)))) > 0.999:
+            up = (0.0, 1.0, 0.0) if abs(xu[2]) > 0.9 else (0.0, 0.0, 1.0)
+            if "up" in d:
+                problems.append(Problem(f"{where}.up", "expected a vector not parallel to the centerline"))
+        # section height along 'up': the frame's y (width) is up × x
+        z = up
+        y = (z[1] * xu[2] - z[2] * xu[1], z[2] * xu[0] - z[0] * xu[2], z[0] * xu[1] - z[1] * xu[0])
+        frame = Frame.from_axes(start, xu, y)
+    else:
+        frame = _frame(d["frame"], f"{where}.frame", problems)
+        length = float(d["length"])
+    direction = None
+    if "assembly_direction" in d:
+        v = _vec(d["assembly_direction"])
+        if norm(v) < 1e-9:
+            problems.append(Problem(f"{where}.assembly_direction", "expected a non-zero vector"))
+        else:
+            direction = unit(v)
+    return Beam(
+        id=d["id"],
+        frame=frame,
+        length=float(length),
+        section=(float(d["section"][0]), float(d["section"][1])),
+        method=d["method"],
+        gripper_type=d["gripper_type"],
+        assembly_direction=direction,
+    )
+
+
+def build_design(data: dict[str, Any], source: str | None = None) -> Design:
+    """Validate a parsed design document and build the :class:`Design`.
+
+    Raises :class:`InputError` listing every error; warnings are kept on
+    ``Design.warnings``.
+    """
+    from robarch.design.validate import check_design
+
+    problems = _schema_problems(data)
+    if problems:
+        raise InputError(problems, source)
+
+    tool_types = tuple(
+        ToolType(
+            id=k,
+            kind=v["kind"],
+            angle_range_deg=tuple(float(a) for a in v["angle_range_deg"]) if "angle_range_deg" in v else None,
+        )
+        for k, v in data["tool_types"].items()
+    )
+    tools = tuple(
+        Tool(t["id"], t["type"], _frame(t["storage"], f"tools[{i}].storage", problems))
+        for i, t in enumerate(data["tools"])
+    )
+    beams = tuple(
+        b for b in (_beam(d, f"beams[{i}]", problems) for i, d in enumerate(data["beams"])) if b is not None
+    )
+    by_id = {b.id: b for b in beams}
+    joints = []
+    for j in data["joints"]:
+        a, b = by_id.get(j["earlier"]), by_id.get(j["later"])
+        angle = joint_angle_deg(a, b) if a is not None and b is not None else 0.0
+        if "clamp_type" in j:
+            ct, derived = j["clamp_type"], False
+        elif b is not None and b.method == "clamped":
+            ct, derived = derive_clamp_type(angle, tool_types), True
+        else:
+            ct, derived = None, False
+        joints.append(Joint(j["earlier"], j["later"], ct, derived, round(angle, 6)))
+    robot_d = data.get("robot", {"builtin": "gantry-irb4600"})
+    robot = Robot(builtin=robot_d.get("builtin"), urdf=robot_d.get("urdf"))
+    if robot.urdf and source:
+        robot = Robot(builtin=None, urdf=str((Path(source).parent / robot.urdf)))
+    pickup = _frame(data["pickup_station"], "pickup_station", problems) if "pickup_station" in data else DEFAULT_PICKUP
+    design = Design(
+        name=data["name"],
+        beams=beams,
+        joints=tuple(joints),
+        tool_types=tool_types,
+        tools=tools,
+        robot=robot,
+        pickup_station=pickup,
+        assembly_order=tuple(data["assembly_order"]) if "assembly_order" in data else None,
+        units=data.get("units", "mm"),
+        source=source,
+    )
+    problems.extend(check_design(design, data))
+    errors = [p for p in problems if p.severity == "error"]
+    if errors:
+        raise InputError(problems, source)
+    return _with_warnings(design, tuple(problems))
+
+
+def _with_warnings(design: Design, warnings: tuple[Problem, ...]) -> Design:
+    return dataclasses.replace(design, warnings=warnings)
+
+
+def load_design(path: str | Path) -> Design:
+    """Read, validate and build a design from a JSON file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError([Problem(str(path), "expected a design file, found no such file")]) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError([Problem(str(path), f"cannot read design file: {exc}")]) from None
+    data = parse_json(text, str(path))
+    if not isinstance(data, dict):
+        raise InputError([Problem("$", f"expected a JSON object, found {type(data).__name__}")], str(path))
+    return build_design(data, str(path))

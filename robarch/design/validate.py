@@ -1,0 +1,165 @@
+"""Semantic checks of a design, each reported with its JSON path."""
+
+from __future__ import annotations
+
+from collections import Counter
+from typing import Any
+
+from robarch.design.contacts import TOUCH_TOLERANCE, all_contacts
+from robarch.design.model import Design
+from robarch.errors import Problem
+
+
+def _dupes(ids: list[str]) -> set[str]:
+    return {i for i, n in Counter(ids).items() if n > 1}
+
+
+def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
+    """Every semantic problem of the design (errors and warnings)."""
+    p: list[Problem] = []
+    beams = {b.id: b for b in design.beams}
+    types = {t.id: t for t in design.tool_types}
+
+    # ids
+    for i in (i for i, b in enumerate(data["beams"]) if b["id"] in _dupes([b["id"] for b in data["beams"]])):
+        p.append(Problem(f"beams[{i}].id", f"duplicate beam id '{data['beams'][i]['id']}'"))
+    tool_ids = [t["id"] for t in data["tools"]]
+    for i, t in enumerate(data["tools"]):
+        if t["id"] in _dupes(tool_ids):
+            p.append(Problem(f"tools[{i}].id", f"duplicate tool id '{t['id']}'"))
+        if t["id"] in beams:
+            p.append(Problem(f"tools[{i}].id", f"tool id '{t['id']}' is also a beam id"))
+        if t["type"] not in types:
+            p.append(Problem(f"tools[{i}].type", f"'{t['type']}' is not a tool type in tool_types"))
+
+    # tool types
+    for tid, t in data["tool_types"].items():
+        rng = t.get("angle_range_deg")
+        if t["kind"] == "clamp" and rng is None:
+            p.append(Problem(f"tool_types.{tid}", "expected angle_range_deg for a clamp type"))
+        if rng is not None and rng[0] > rng[1]:
+            p.append(Problem(f"tool_types.{tid}.angle_range_deg", f"expected low <= high, found {rng}"))
+        if rng is not None and t["kind"] != "clamp":
+            p.append(Problem(f"tool_types.{tid}.angle_range_deg", "only clamp types have an angle range", "warning"))
+
+    tools_by_type = Counter(t.type for t in design.tools)
+
+    # beams
+    for i, b in enumerate(data["beams"]):
+        gt = b["gripper_type"]
+        if gt not in types or types[gt].kind != "gripper":
+            p.append(Problem(f"beams[{i}].gripper_type", f"'{gt}' is not a gripper type in tools"))
+        elif tools_by_type[gt] == 0:
+            p.append(Problem(f"beams[{i}].gripper_type", f"no tool of gripper type '{gt}' in tools"))
+
+    # joints
+    seen: dict[tuple[str, str], int] = {}
+    for i, j in enumerate(data["joints"]):
+        for end in ("earlier", "later"):
+            if j[end] not in beams:
+                p.append(Problem(f"joints[{i}].{end}", f"'{j[end]}' is not a beam id"))
+        if j["earlier"] == j["later"]:
+            p.append(Problem(f"joints[{i}]", f"a joint needs two different beams, found '{j['earlier']}' twice"))
+        pair = tuple(sorted((j["earlier"], j["later"])))
+        if pair in seen:
+            p.append(Problem(f"joints[{i}]", f"duplicate joint between '{pair[0]}' and '{pair[1]}' (see joints[{seen[pair]}])"))
+        seen.setdefault(pair, i)
+    if any(x.severity == "error" and x.where.startswith("joints") for x in p):
+        return p  # the checks below need well-formed joints
+
+    for i, j in enumerate(design.joints):
+        later = beams[j.later]
+        declared = "clamp_type" in data["joints"][i]
+        if j.clamp_type is not None:
+            ct = types.get(j.clamp_type)
+            if ct is None or ct.kind != "clamp":
+                p.append(Problem(f"joints[{i}].clamp_type", f"'{j.clamp_type}' is not a clamp type in tool_types"))
+                continue
+            if later.method != "clamped":
+                p.append(Problem(f"joints[{i}].clamp_type",
+                                 f"later beam '{later.id}' is {later.method}, the clamp type is ignored", "warning"))
+            elif declared and ct.angle_range_deg is not None:
+                lo, hi = ct.angle_range_deg
+                if not lo - 1e-6 <= j.angle_deg <= hi + 1e-6:
+                    p.append(Problem(f"joints[{i}].clamp_type",
+                                     f"'{j.clamp_type}' covers {lo:g}-{hi:g} deg, the joint angle is {j.angle_deg:.1f} deg",
+                                     "warning"))
+        elif later.method == "clamped":
+            why = "is null" if declared else f"cannot be derived: no clamp type covers the joint angle {j.angle_deg:.1f} deg"
+            p.append(Problem(f"joints[{i}].clamp_type",
+                             f"clamped beam '{later.id}' needs a clamp type at its joint with '{j.earlier}'; it {why}"))
+
+    # clamps needed at once by one beam
+    for i, b in enumerate(design.beams):
+        if b.method != "clamped":
+            continue
+        need = Counter(j.clamp_type for j in design.joints_into(b.id) if j.clamp_type)
+        if not need:
+            p.append(Problem(f"beams[{i}].method", f"clamped beam '{b.id}' has no joint to an earlier beam to clamp"))
+        for ct, n in sorted(need.items()):
+            if tools_by_type[ct] < n:
+                p.append(Problem(f"beams[{i}]",
+                                 f"beam '{b.id}' needs {n} {ct} clamps at once, tools have {tools_by_type[ct]}"))
+
+    # order: cycles, and the fixed order
+    p.extend(_cycle_problems(design))
+    if design.assembly_order is not None:
+        order = list(design.assembly_order)
+        for k, bid in enumerate(order):
+            if bid not in beams:
+                p.append(Problem(f"assembly_order[{k}]", f"'{bid}' is not a beam id"))
+        for bid in sorted(_dupes(order)):
+            p.append(Problem("assembly_order", f"beam '{bid}' appears more than once"))
+        missing = [b.id for b in design.beams if b.id not in order]
+        if missing:
+            p.append(Problem("assembly_order", f"expected every beam, missing {', '.join(missing)}"))
+        pos = {b: k for k, b in enumerate(order)}
+        for i, j in enumerate(design.joints):
+            if j.earlier in pos and j.later in pos and pos[j.earlier] > pos[j.later]:
+                p.append(Problem(f"assembly_order[{pos[j.later]}]",
+                                 f"'{j.later}' comes before '{j.earlier}', but joints[{i}] needs '{j.earlier}' first"))
+
+    # geometry: joints are contacts, nothing else touches
+    contacts = all_contacts(design.beams)
+    index = {b.id: k for k, b in enumerate(design.beams)}
+    for i, j in enumerate(design.joints):
+        key = tuple(sorted((j.earlier, j.later), key=index.__getitem__))
+        if key not in contacts:
+            p.append(Problem(f"joints[{i}]", f"beams '{j.earlier}' and '{j.later}' do not touch"))
+    joined = {tuple(sorted(j.key, key=index.__getitem__)) for j in design.joints}
+    for (a, b), c in sorted(contacts.items(), key=lambda kv: (index[kv[0][0]], index[kv[0][1]])):
+        if (a, b) in joined:
+            continue
+        if c.overlap:
+            p.append(Problem(f"beams[{index[b]}]", f"beam '{b}' intersects beam '{a}' without a joint"))
+        else:
+            p.append(Problem(f"beams[{index[b]}]",
+                             f"beam '{b}' touches beam '{a}' (within {TOUCH_TOLERANCE:g} mm) without a joint", "warning"))
+    return p
+
+
+def _cycle_problems(design: Design) -> list[Problem]:
+    succ: dict[str, list[str]] = {b.id: [] for b in design.beams}
+    for j in design.joints:
+        succ[j.earlier].append(j.later)
+    state: dict[str, int] = {}
+    stack_path: list[str] = []
+    found: list[list[str]] = []
+
+    def visit(n: str) -> None:
+        state[n] = 1
+        stack_path.append(n)
+        for m in succ[n]:
+            if state.get(m) == 1 and not found:
+                found.append(stack_path[stack_path.index(m):] + [m])
+            elif m not in state:
+                visit(m)
+        stack_path.pop()
+        state[n] = 2
+
+    for b in design.beams:
+        if b.id not in state:
+            visit(b.id)
+    if found:
+        return [Problem("joints", f"joint order has a cycle: {' -> '.join(found[0])}")]
+    return []

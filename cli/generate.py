@@ -1,0 +1,62 @@
+"""``robarch generate``: design JSON → PDDL files for E01–E06."""
+
+from __future__ import annotations
+
+import click
+
+from cli.terminal import Terminal, guarded
+
+EXPERIMENT_CHOICES = ("E01", "E02", "E03", "E04", "E05", "E06", "all")
+
+
+@click.command("generate")
+@click.argument("design", type=click.Path(dir_okay=False))
+@click.option("--experiment", "-e", type=click.Choice(EXPERIMENT_CHOICES, case_sensitive=False), default="all",
+              show_default=True, help="Experiment to generate, or all six (one sub-folder each).")
+@click.option("--out", "-o", required=True, help="Output folder, or '-' to print the files on stdout.")
+@click.option("--free-order", is_flag=True, help="E06 only: drop the design's fixed assembly order.")
+@click.option("--json", "as_json", is_flag=True, help="Print a JSON summary of what was written.")
+@guarded
+def command(term: Terminal, design: str, experiment: str, out: str, free_order: bool, as_json: bool) -> int:
+    """Write domain.pddl, problem.pddl (and stream.pddl for E04/E06) for DESIGN."""
+    from robarch.design import load_design
+    from robarch.generate import EXPERIMENTS, generate
+    from robarch.io import write_tree
+
+    d = load_design(design)
+    for w in d.warnings:
+        term.warning(str(w))
+    wanted = EXPERIMENTS if experiment.lower() == "all" else (experiment.upper(),)
+    if free_order and wanted != ("E06",):
+        from robarch.errors import InputError, Problem
+
+        raise InputError([Problem("--free-order", "expected --experiment E06 with --free-order")])
+    results = [generate(d, e, free_order=free_order) for e in wanted]
+    files: dict[str, str] = {}
+    for g in results:
+        prefix = f"{g.experiment}/" if len(results) > 1 else ""
+        for name, text in g.files().items():
+            files[prefix + name] = text
+    if out == "-":
+        for name, text in files.items():
+            click.echo(f";; ==> {name} <==")
+            click.echo(text, nl=False)
+        return 0
+    written = write_tree(out, files)
+    summary = {
+        "design": d.name,
+        "beams": len(d.beams),
+        "joints": len(d.joints),
+        "clamped_joints": len(d.clamped_joints()),
+        "experiments": [
+            {"experiment": g.experiment, "free_order": g.free_order,
+             "files": [str(p) for p in written if (len(results) == 1 or p.parent.name == g.experiment)]}
+            for g in results
+        ],
+    }
+    if as_json:
+        term.json(summary)
+    else:
+        for p in written:
+            term.out.print(str(p))
+    return 0

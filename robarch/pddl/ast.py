@@ -1,0 +1,207 @@
+"""The PDDL abstract syntax: frozen values produced by the reader.
+
+Terms are strings: variables start with ``?``, everything else names an
+object or constant. All names are lower case. Formulas and effects are small
+trees of the classes below; ``=`` is an ordinary :class:`Atom` whose
+predicate is ``"="``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from robarch.errors import Problem
+
+OBJECT = "object"
+
+
+@dataclass(frozen=True, slots=True)
+class TypedName:
+    """A parameter, object or constant with its type(s) (``either`` gives several)."""
+
+    name: str
+    types: tuple[str, ...] = (OBJECT,)
+
+
+@dataclass(frozen=True, slots=True)
+class TypeDef:
+    name: str
+    parents: tuple[str, ...] = (OBJECT,)
+
+
+@dataclass(frozen=True, slots=True)
+class PredicateDef:
+    name: str
+    params: tuple[TypedName, ...] = ()
+
+    @property
+    def arity(self) -> int:
+        return len(self.params)
+
+
+# ---------------------------------------------------------------- formulas
+
+
+@dataclass(frozen=True, slots=True)
+class Atom:
+    predicate: str
+    args: tuple[str, ...] = ()
+
+    def __str__(self) -> str:
+        return "(" + " ".join((self.predicate, *self.args)) + ")"
+
+
+@dataclass(frozen=True, slots=True)
+class Not:
+    part: "Formula"
+
+
+@dataclass(frozen=True, slots=True)
+class And:
+    parts: tuple["Formula", ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class Or:
+    parts: tuple["Formula", ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class Imply:
+    condition: "Formula"
+    consequence: "Formula"
+
+
+@dataclass(frozen=True, slots=True)
+class Exists:
+    variables: tuple[TypedName, ...]
+    part: "Formula"
+
+
+@dataclass(frozen=True, slots=True)
+class Forall:
+    variables: tuple[TypedName, ...]
+    part: "Formula"
+
+
+Formula = Atom | Not | And | Or | Imply | Exists | Forall
+TRUE = And(())
+FALSE = Or(())
+
+# ---------------------------------------------------------------- effects
+
+
+@dataclass(frozen=True, slots=True)
+class FunctionTerm:
+    name: str
+    args: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class Increase:
+    """``(increase (total-cost) VALUE)``: value is a number or a function term."""
+
+    function: FunctionTerm
+    value: float | FunctionTerm
+
+
+@dataclass(frozen=True, slots=True)
+class AddEffect:
+    atom: Atom
+
+
+@dataclass(frozen=True, slots=True)
+class DelEffect:
+    atom: Atom
+
+
+@dataclass(frozen=True, slots=True)
+class AndEffect:
+    parts: tuple["Effect", ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class ForallEffect:
+    variables: tuple[TypedName, ...]
+    part: "Effect"
+
+
+@dataclass(frozen=True, slots=True)
+class When:
+    condition: Formula
+    part: "Effect"
+
+
+Effect = AddEffect | DelEffect | AndEffect | ForallEffect | When | Increase
+
+# ---------------------------------------------------------------- files
+
+
+@dataclass(frozen=True, slots=True)
+class ActionDef:
+    name: str
+    parameters: tuple[TypedName, ...]
+    precondition: Formula
+    effect: Effect
+    where: str = field(default="", compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Domain:
+    name: str
+    requirements: tuple[str, ...]
+    types: tuple[TypeDef, ...]
+    constants: tuple[TypedName, ...]
+    predicates: tuple[PredicateDef, ...]
+    functions: tuple[PredicateDef, ...]
+    actions: tuple[ActionDef, ...]
+    source: str = field(default="domain.pddl", compare=False)
+    #: located warnings found while reading (undeclared features, ...)
+    warnings: tuple[Problem, ...] = field(default=(), compare=False)
+
+    def action(self, name: str) -> ActionDef:
+        for a in self.actions:
+            if a.name == name:
+                return a
+        raise KeyError(name)
+
+
+@dataclass(frozen=True, slots=True)
+class NumericFact:
+    function: FunctionTerm
+    value: float
+
+
+@dataclass(frozen=True, slots=True)
+class PddlProblem:
+    name: str
+    domain_name: str
+    requirements: tuple[str, ...]
+    objects: tuple[TypedName, ...]
+    init: tuple[Atom, ...]
+    numeric_init: tuple[NumericFact, ...]
+    goal: Formula
+    metric: tuple[str, FunctionTerm] | None = None
+    source: str = field(default="problem.pddl", compare=False)
+    warnings: tuple[Problem, ...] = field(default=(), compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class StreamDef:
+    """A PDDLStream declaration: inputs, the facts they must satisfy, outputs,
+    and the facts the stream certifies about inputs and outputs."""
+
+    name: str
+    inputs: tuple[TypedName, ...]
+    domain: Formula
+    outputs: tuple[TypedName, ...]
+    certified: Formula
+    where: str = field(default="", compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class StreamFile:
+    name: str
+    streams: tuple[StreamDef, ...]
+    source: str = field(default="stream.pddl", compare=False)
+    warnings: tuple[Problem, ...] = field(default=(), compare=False)

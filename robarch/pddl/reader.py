@@ -192,7 +192,7 @@ class _Reader:
 class _Scope:
     """What a formula may refer to: predicates (name → arity), variables, constants."""
 
-    def __init__(self, predicates: dict[str, int], variables: set[str], objects: set[str] | None):
+    def __init__(self, predicates: dict[str, int] | None, variables: set[str], objects: set[str] | None):
         self.predicates = predicates
         self.variables = variables
         self.objects = objects  # None: do not check object names
@@ -220,6 +220,8 @@ def _atom(r: _Reader, node: Node, scope: _Scope) -> Atom:
         if len(args) != 2:
             r.error(node, f"expected 2 arguments to '=', found {len(args)}")
         return Atom("=", args)
+    if scope.predicates is None:  # no domain given: accept every predicate
+        return Atom(pred, args)
     arity = scope.predicates.get(pred)
     if arity is None:
         r.error(items[0], f"expected a declared predicate, found '{pred}'")
@@ -279,7 +281,7 @@ def _function_term(r: _Reader, node: Node, functions: dict[str, int], scope: _Sc
     if not items:
         r.fail(node, "a function term '(name args)'")
     name = r.symbol(items[0], "a function name")
-    if name not in functions and name != "total-cost":
+    if functions is not None and name not in functions and name != "total-cost":
         r.error(items[0], f"expected a declared function, found '{name}'")
     return FunctionTerm(name, tuple(_term(r, n, scope) for n in items[1:]))
 
@@ -624,8 +626,8 @@ def parse_problem(text: str, source: str = "problem.pddl", *, domain: Domain | N
             for t in o.types:
                 if t not in type_names:
                     r.error(sec, f"expected a declared type, found '{t}' for object '{o.name}'")
-    scope = _Scope(preds if preds is not None else _AnyArity(), set(), object_names)
-    fns = {f.name: f.arity for f in domain.functions} if domain is not None else _AnyArity()
+    scope = _Scope(preds, set(), object_names)
+    fns = {f.name: f.arity for f in domain.functions} if domain is not None else None
     for node in init_nodes:
         items = r.lst(node, "an initial fact '(predicate args)'")
         if not items:
@@ -650,30 +652,6 @@ def parse_problem(text: str, source: str = "problem.pddl", *, domain: Domain | N
     return PddlProblem(name, domain_name, reqs, tuple(objects), tuple(init), tuple(numeric), goal, metric, source, tuple(r.warnings))
 
 
-class _AnyArity(dict):
-    """Predicate table used when no domain is given: accept every name."""
-
-    def get(self, key, default=None):
-        return None if key == "=" else -1
-
-    def __contains__(self, key):
-        return True
-
-
-# patch _atom's arity check for the any-arity table
-_orig_atom = _atom
-
-
-def _atom(r: _Reader, node: Node, scope: _Scope) -> Atom:  # noqa: F811
-    if isinstance(scope.predicates, _AnyArity):
-        pred = r.symbol(node.items[0], "a predicate name")
-        args = tuple(_term(r, n, scope) for n in node.items[1:])
-        if pred == "=":
-            r.use("=", node)
-        return Atom(pred, args)
-    return _orig_atom(r, node, scope)
-
-
 # ======================================================================= streams
 
 
@@ -686,7 +664,7 @@ def parse_stream_file(text: str, source: str = "stream.pddl", *, domain: Domain 
     """
     r = _Reader(source)
     root, name, sections = _define(r, text, "stream")
-    preds = {p.name: p.arity for p in domain.predicates} if domain is not None else _AnyArity()
+    preds = {p.name: p.arity for p in domain.predicates} if domain is not None else None
     streams = []
     for sec in sections:
         key = _section(r, sec, "stream")

@@ -1,0 +1,196 @@
+"""``robarch compare``: plans against the flowchart baseline, in action counts
+and robot minutes from measured durations (the paper's Tables 3 and 4)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from cli import exitcodes
+from cli.terminal import Terminal, guarded
+
+EXPERIMENTS = ("E01", "E02", "E03", "E04", "E05", "E06")
+GROUP_TITLES = (("assemble", "Assemble"), ("gripper", "Gripper"), ("clamp", "Clamp"))
+
+
+def _durations_for(designs, files, term: Terminal):
+    """One durations table per design: named match, else the single file given, else
+    ``<design folder>/../durations/<name>.json``."""
+    from robarch.baseline import load_durations
+    from robarch.errors import InputError, Problem
+
+    tables = [load_durations(f) for f in files]
+    out = []
+    for d in designs:
+        named = [t for t in tables if t.design == d.name]
+        if named:
+            out.append(named[0])
+        elif len(tables) == 1:
+            if tables[0].design is not None:
+                term.warning(f"{tables[0].source}: durations of '{tables[0].design}' used for design '{d.name}'")
+            out.append(tables[0])
+        else:
+            beside = Path(d.source or ".").parent.parent / "durations" / f"{d.name}.json"
+            if not tables and beside.is_file():
+                out.append(load_durations(beside))
+                continue
+            found = ", ".join(f"'{t.design}'" for t in tables if t.design) or "none"
+            raise InputError([Problem("--durations", f"expected a durations file for design '{d.name}' "
+                                                     f"(or {beside}), found {found}")])
+    return out
+
+
+def _rows(designs, plan_files: tuple[str, ...]):
+    from robarch.baseline import plan_label, read_plan_file
+    from robarch.errors import InputError, Problem
+
+    n = len(designs)
+    if len(plan_files) % n:
+        raise InputError([Problem("--plan", f"expected one plan per design ({n} designs: "
+                                            f"{', '.join(d.name for d in designs)}) for each plan row, "
+                                            f"found {len(plan_files)} plans")])
+    names = [d.name for d in designs]
+    rows = []
+    labels: set[str] = set()
+    for r in range(len(plan_files) // n):
+        chunk = plan_files[r * n:(r + 1) * n]
+        for f, d in zip(chunk, designs):
+            base = Path(f).name.lower()
+            others = [m for m in names if m != d.name and m.lower() in base and d.name.lower() not in base]
+            if others:
+                raise InputError([Problem(f, f"expected the plan for design '{d.name}' (list plans in design order), "
+                                             f"found a file named for '{others[0]}'")])
+        label = plan_label(chunk[0], designs[0].name, f"plan {r + 1}")
+        while label in labels or label == "Flowchart":
+            label += "'"
+        labels.add(label)
+        rows.append((label, [(read_plan_file(f), f) for f in chunk]))
+    return rows
+
+
+def _validate(rows, designs, experiment: str, domains: tuple[str, ...], problems: tuple[str, ...]) -> None:
+    from robarch.baseline.validation import replay, replay_on_design
+    from robarch.errors import InputError, Problem
+
+    n = len(designs)
+    if domains or problems:
+        if len(domains) not in (1, n) or len(problems) != n:
+            raise InputError([Problem("--domain/--problem", f"expected one --domain (or one per design) and one "
+                                                            f"--problem per design ({n}), found {len(domains)} "
+                                                            f"and {len(problems)}")])
+        texts = {p: Path(p).read_text(encoding="utf-8") for p in (*domains, *problems) if Path(p).is_file()}
+        for p in (*domains, *problems):
+            if p not in texts:
+                raise InputError([Problem(p, "expected a PDDL file, found no such file")])
+    for _, plans in rows:
+        for k, ((plan, source), d) in enumerate(zip(plans, designs)):
+            if domains:
+                dom = domains[k] if len(domains) == n else domains[0]
+                replay(plan, texts[dom], texts[problems[k]], domain_source=dom, problem_source=problems[k],
+                       plan_source=source)
+            else:
+                replay_on_design(plan, d, experiment, plan_source=source)
+
+
+def _cell(values: list[str]) -> str:
+    return " + ".join(values)
+
+
+def print_tables(term: Terminal, comparison) -> None:
+    """The two tables (counts, minutes) of a comparison; also used by the demo."""
+    from rich.table import Table
+
+    title = " + ".join(comparison.designs)
+    counts = Table(title=f"Planned actions (count): {title}")
+    times = Table(title=f"Execution time for actions (min): {title}")
+    counts.add_column("Plan")
+    times.add_column("Plan")
+    for _, t in GROUP_TITLES:
+        counts.add_column(f"{t} actions", justify="right")
+        times.add_column(f"{t} actions", justify="right")
+    times.add_column("Total", justify="right")
+    for row in comparison.all_rows:
+        counts.add_row(row.label, *(_cell([str(p.count(g)) for p in row.parts]) for g, _ in GROUP_TITLES))
+        total = f"{row.minutes():.1f}"
+        if len(row.parts) > 1:
+            total = _cell([f"{p.minutes():.1f}" for p in row.parts]) + " = " + total
+        if row is not comparison.baseline:
+            total += f" ({row.difference_percent(comparison.baseline):+.2f} %)"
+        times.add_row(row.label, *(_cell([f"{p.minutes(g):.1f}" for p in row.parts]) for g, _ in GROUP_TITLES), total)
+    term.out.print(counts)
+    term.out.print(times)
+
+
+@click.command("compare")
+@click.argument("designs", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--plan", "plans", multiple=True, metavar="FILE",
+              help="Plan to price (sas_plan text or robarch JSON); one per design, in design order; "
+                   "repeat for more plan rows.")
+@click.option("--durations", "durations", multiple=True, metavar="FILE",
+              help="Measured durations (robarch.durations/1), matched to designs by name; "
+                   "default: <design folder>/../durations/<name>.json.")
+@click.option("--experiment", "-e", type=click.Choice(EXPERIMENTS, case_sensitive=False), default="E05",
+              show_default=True, help="Domain the plans are replayed on (E04/E06: their symbolic skeleton).")
+@click.option("--action-map", "action_map", type=click.Path(dir_okay=False), metavar="FILE",
+              help="JSON: action name -> list of primitive kinds, for other tools' plans.")
+@click.option("--domain", "domains", multiple=True, metavar="D", help="Replay the plans on this domain instead.")
+@click.option("--problem", "problems", multiple=True, metavar="P", help="Problem for --domain, one per design.")
+@click.option("--no-validate", is_flag=True, help="Price the plans without replaying them (reported as not validated).")
+@click.option("--json", "as_json", is_flag=True, help="Print the comparison as JSON.")
+@click.option("--chart", type=click.Path(dir_okay=False), metavar="FILE.png|svg",
+              help="Write a stacked bar chart per plan and action group.")
+@guarded
+def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], durations: tuple[str, ...],
+            experiment: str, action_map: str | None, domains: tuple[str, ...], problems: tuple[str, ...],
+            no_validate: bool, as_json: bool, chart: str | None) -> int:
+    """Compare plans for DESIGN... with the flowchart baseline (Fig. 5a).
+
+    Several designs are added up like the paper's "20 + 20 + 20" columns.
+    Each plan is replayed before it is priced (see docs/compare.md).
+
+    Exit codes: 0 ok, 2 bad input, 12 a plan does not replay (the failing
+    step is named).
+    """
+    from robarch.baseline import compare, load_action_map
+    from robarch.baseline.chart import render_chart
+    from robarch.baseline.validation import InvalidPlanError
+    from robarch.design import load_design
+    from robarch.errors import InputError, Problem
+    from robarch.io import write_file
+
+    experiment = experiment.upper()
+    fmt = None
+    if chart is not None:
+        fmt = Path(chart).suffix.lower().lstrip(".")
+        if fmt not in ("png", "svg"):
+            raise InputError([Problem("--chart", f"expected a .png or .svg file name, found '{chart}'")])
+    loaded = [load_design(p) for p in designs]
+    for d in loaded:
+        for w in d.warnings:
+            term.warning(str(w))
+    tables = _durations_for(loaded, durations, term)
+    amap = load_action_map(action_map) if action_map else None
+    rows = _rows(loaded, plans)
+    if rows and not no_validate:
+        try:
+            _validate(rows, loaded, experiment, domains, problems)
+        except InvalidPlanError as exc:
+            term.error(f"invalid plan: {exc}")
+            return exitcodes.INVALID_PLAN
+    elif rows:
+        term.warning("plans priced without replaying them (--no-validate)")
+    result = compare(loaded, tables, rows, action_map=amap, experiment=experiment)
+    if chart is not None:
+        write_file(chart, render_chart(result, fmt))
+    if as_json:
+        term.json({**result.to_json(), "validated": bool(rows) and not no_validate})
+    else:
+        print_tables(term, result)
+        if rows:
+            how = "not replayed" if no_validate else (
+                f"replayed on {', '.join(domains)}" if domains else f"replayed on the designs' {experiment} domain")
+            term.out.print(f"plans {how}; minutes from measured average durations per action")
+        if chart is not None:
+            term.out.print(f"chart written to {chart}")
+    return 0

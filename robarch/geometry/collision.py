@@ -1,0 +1,347 @@
+"""Collision checking: robot links + attached tool + held beam against a scene, and self-collision.
+
+Two paths give the same answers:
+
+* :meth:`CollisionChecker.colliding` — the batched fast path for many
+  waypoints: batched FK, an axis-aligned bounding-box prefilter over every
+  (robot box, scene box) pair, then an exact oriented-box separating-axis test
+  in numpy on the survivors. Boxes are exact; other URDF primitives (cylinders,
+  spheres, convex meshes) enter through their oriented bounding box and are
+  decided by FCL.
+* :meth:`CollisionChecker.check` — one configuration, every colliding pair
+  named (:class:`Hit`: which robot link or attached object hits which scene
+  object), each confirmed with python-fcl.
+
+Contact within ``tolerance`` (mm of penetration, default 1) is not a
+collision, so touching faces (a beam resting on the platform, two joined
+beams) are free. Pairs in ``allowed`` (names: a link, an attached object id or
+a scene object id) are never reported: e.g. the held beam with the beams it
+joins, a clamp with its joint's two beams.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import fcl
+import numpy as np
+
+from robarch.design.model import Beam
+from robarch.geometry.robot import RobotModel
+from robarch.geometry.scene import Scene
+from robarch.geometry.tools import Box, Grasp, ToolModel
+
+CHUNK = 256
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Attached:
+    """An object carried by the robot: boxes in the robot's ``tool_interface`` frame."""
+
+    id: str
+    boxes: tuple[Box, ...]
+    kind: str = "tool"  # tool | beam
+
+
+def attach_tool(tool_id: str, model: ToolModel) -> Attached:
+    return Attached(tool_id, model.boxes, "tool")
+
+
+def attach_beam(beam: Beam, gripper: ToolModel, grasp: Grasp) -> Attached:
+    """The held beam, in the interface frame (the gripper's attachment frame sits there)."""
+    return Attached(beam.id, (Box("box", np.asarray(beam.extents, float), grasp.beam_in_tool),), "beam")
+
+
+@dataclass(frozen=True, slots=True)
+class Hit:
+    """One colliding pair: ``robot`` (a link or attached object) against ``obstacle``."""
+
+    robot: str
+    obstacle: str
+    robot_box: str = ""
+    obstacle_box: str = ""
+    self_collision: bool = False
+
+    def __str__(self) -> str:
+        what = "self-collision" if self.self_collision else "collision"
+        return f"{what}: {self.robot} ({self.robot_box}) with {self.obstacle} ({self.obstacle_box})"
+
+
+class CollisionChecker:
+    """Collision queries for one robot, one scene and a fixed set of attached objects.
+
+    Build once per (scene, attachments) — cheap: a few arrays — and query many
+    configurations.
+    """
+
+    __slots__ = (
+        "model", "scene", "attached", "tolerance", "self_collision", "_allowed",
+        "_m_link", "_m_local", "_m_half", "_m_part", "_m_name", "_m_exact", "_m_geom",
+        "_s_centre", "_s_rot", "_s_half", "_s_aabb", "_s_obj", "_s_name",
+        "_env_mask", "_self_a", "_self_b", "_groups",
+    )
+
+    def __init__(
+        self,
+        model: RobotModel,
+        scene: Scene,
+        *,
+        attached: Iterable[Attached] = (),
+        allowed: Iterable[tuple[str, str]] = (),
+        self_collision: bool = True,
+        tolerance: float = 1.0,
+    ) -> None:
+        self.model = model
+        self.scene = scene
+        self.attached = tuple(attached)
+        self.tolerance = float(tolerance)
+        self.self_collision = self_collision
+        self._allowed = frozenset(frozenset(p) for p in allowed)
+        ti = model.link_index(model.tool_interface)
+        link, local, half, part, name, exact, geom = [], [], [], [], [], [], []
+        for s in model.shapes:
+            link.append(s.link_index)
+            local.append(s.local)
+            half.append(s.extents / 2)
+            part.append(s.link)
+            name.append(s.link)
+            exact.append(s.kind == "box")
+            geom.append(_fcl_geometry(s.kind, s.extents, s.params, s.vertices, s.faces))
+        n_links = len(link)
+        for a in self.attached:
+            for b in a.boxes:
+                link.append(ti)
+                local.append(b.pose)
+                half.append(b.extents / 2)
+                part.append(a.id)
+                name.append(f"{a.id}/{b.name}")
+                exact.append(True)
+                geom.append(fcl.Box(*b.extents))
+        self._m_link = np.asarray(link, dtype=int)
+        self._m_local = np.asarray(local, dtype=float).reshape(-1, 4, 4)
+        self._m_half = np.asarray(half, dtype=float).reshape(-1, 3)
+        self._m_part = tuple(part)
+        self._m_name = tuple(name)
+        self._m_exact = np.asarray(exact, dtype=bool)
+        self._m_geom = tuple(geom)
+
+        wb = scene.world_boxes()
+        self._s_obj = tuple(o for o, _, _, _ in wb)
+        self._s_name = tuple(f"{o}/{n}" for o, n, _, _ in wb)
+        self._s_centre = np.asarray([T[:3, 3] for *_, T in wb], dtype=float).reshape(-1, 3)
+        self._s_rot = np.asarray([T[:3, :3] for *_, T in wb], dtype=float).reshape(-1, 3, 3)
+        self._s_half = np.asarray([e / 2 for _, _, e, _ in wb], dtype=float).reshape(-1, 3)
+        self._s_aabb = np.einsum("sij,sj->si", np.abs(self._s_rot), self._s_half)
+        M, S = len(part), len(wb)
+        mask = np.ones((M, S), dtype=bool)
+        for i in range(M):
+            for j in range(S):
+                if frozenset((part[i], self._s_obj[j])) in self._allowed:
+                    mask[i, j] = False
+        self._env_mask = mask
+        structural = np.array([_structural(model, li) for li in self._m_link], dtype=bool)
+        self._groups = tuple(np.flatnonzero(g) for g in (structural, ~structural) if g.any())
+
+        pa, pb = [], []
+        if self_collision:
+            for a, b in model.self_pairs:
+                if frozenset((part[a], part[b])) not in self._allowed:
+                    pa.append(a)
+                    pb.append(b)
+            # attached objects against robot links, except the link they are mounted on
+            mount = ti
+            while mount >= 0 and mount not in {s.link_index for s in model.shapes}:
+                mount = model.link_parent[mount]
+            for i in range(n_links, M):
+                for j in range(n_links):
+                    if self._m_link[j] == mount or frozenset((part[i], part[j])) in self._allowed:
+                        continue
+                    pa.append(i)
+                    pb.append(j)
+        self._self_a = np.asarray(pa, dtype=int)
+        self._self_b = np.asarray(pb, dtype=int)
+
+    # -- world boxes of the robot
+    def _robot_boxes(self, Q: np.ndarray) -> np.ndarray:
+        T = self.model.fk(Q)
+        return T[:, self._m_link] @ self._m_local[None]
+
+    # -- fast path
+    def colliding(self, Q: np.ndarray) -> np.ndarray:
+        """Bool (N,): configuration i collides with the scene or itself."""
+        Q = np.atleast_2d(np.asarray(Q, dtype=float))
+        out = np.zeros(Q.shape[0], dtype=bool)
+        for k in range(0, Q.shape[0], CHUNK):
+            out[k : k + CHUNK] = self._colliding_chunk(Q[k : k + CHUNK])
+        return out
+
+    def free(self, Q: np.ndarray) -> np.ndarray:
+        return ~self.colliding(Q)
+
+    def first_collision(self, Q: np.ndarray) -> int:
+        """Index of the first colliding configuration, -1 when all are free."""
+        c = self.colliding(Q)
+        idx = np.flatnonzero(c)
+        return int(idx[0]) if idx.size else -1
+
+    def _colliding_chunk(self, Q: np.ndarray) -> np.ndarray:
+        W = self._robot_boxes(Q)
+        n = Q.shape[0]
+        out = np.zeros(n, dtype=bool)
+        c = W[..., :3, 3]
+        R = W[..., :3, :3]
+        ha = np.einsum("nmij,mj->nmi", np.abs(R), self._m_half)
+        if self._s_centre.shape[0]:
+            lo, hi = c - ha, c + ha
+            # level 1: each group's union box (gantry structure / arm and attachments) against scene boxes
+            slo, shi = self._s_centre - self._s_aabb, self._s_centre + self._s_aabb
+            cand_ns = np.zeros((n, slo.shape[0]), dtype=bool)
+            for g in self._groups:
+                glo, ghi = lo[:, g].min(axis=1), hi[:, g].max(axis=1)
+                cand_ns |= np.all((glo[:, None] <= shi[None]) & (ghi[:, None] >= slo[None]), axis=-1)
+            ni, si = np.nonzero(cand_ns)
+            if ni.size:
+                # level 2: every robot box of those configurations against the candidate scene box
+                ov = np.all((lo[ni] <= shi[si][:, None]) & (hi[ni] >= slo[si][:, None]), axis=-1)
+                ov &= self._env_mask.T[si]
+                k, mi = np.nonzero(ov)
+                ni, si = ni[k], si[k]
+            else:
+                mi = ni
+            if ni.size:
+                hit = obb_overlap(c[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si], self.tolerance)
+                inexact = ~self._m_exact[mi]
+                if inexact.any():
+                    for k in np.flatnonzero(inexact & hit):
+                        hit[k] = self._fcl_pair_env(W[ni[k], mi[k]], mi[k], si[k])
+                out[ni[hit]] = True
+        if self._self_a.size:
+            a, b = self._self_a, self._self_b
+            live = ~out
+            if live.any():
+                idx = np.flatnonzero(live)
+                cl, hl = c[idx], ha[idx]
+                cand = np.all(np.abs(cl[:, a] - cl[:, b]) <= hl[:, a] + hl[:, b], axis=-1)
+                ni, pi = np.nonzero(cand)
+                if ni.size:
+                    n_, a_, b_ = idx[ni], a[pi], b[pi]
+                    hit = obb_overlap(c[n_, a_], R[n_, a_], self._m_half[a_], c[n_, b_], R[n_, b_], self._m_half[b_], self.tolerance)
+                    inexact = ~(self._m_exact[a[pi]] & self._m_exact[b[pi]])
+                    for k in np.flatnonzero(inexact & hit):
+                        w = W[idx[ni[k]]]
+                        hit[k] = self._fcl_pair_self(w, a[pi[k]], b[pi[k]])
+                    out[idx[ni[hit]]] = True
+        return out
+
+    # -- named path
+    def check(self, q: np.ndarray) -> tuple[Hit, ...]:
+        """Every colliding pair at one configuration, confirmed with FCL."""
+        q = np.asarray(q, dtype=float).reshape(1, -1)
+        W = self._robot_boxes(q)[0]
+        hits: list[Hit] = []
+        c, R = W[:, :3, 3], W[:, :3, :3]
+        M, S = len(self._m_part), self._s_centre.shape[0]
+        if S:
+            mi, si = np.nonzero(self._env_mask)
+            sat = obb_overlap(c[mi], R[mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si], self.tolerance)
+            for k in np.flatnonzero(sat):
+                if self._fcl_pair_env(W[mi[k]], mi[k], si[k]):
+                    hits.append(Hit(self._m_part[mi[k]], self._s_obj[si[k]], self._m_name[mi[k]], self._s_name[si[k]]))
+        if self._self_a.size:
+            a, b = self._self_a, self._self_b
+            sat = obb_overlap(c[a], R[a], self._m_half[a], c[b], R[b], self._m_half[b], self.tolerance)
+            for k in np.flatnonzero(sat):
+                if self._fcl_pair_self(W, a[k], b[k]):
+                    hits.append(Hit(self._m_part[a[k]], self._m_part[b[k]], self._m_name[a[k]], self._m_name[b[k]], True))
+        return tuple(hits)
+
+    def _fcl_pair_env(self, Wm: np.ndarray, m: int, s: int) -> bool:
+        oa = fcl.CollisionObject(self._m_geom[m], fcl.Transform(Wm[:3, :3], Wm[:3, 3]))
+        ob = fcl.CollisionObject(fcl.Box(*(2 * self._s_half[s])), fcl.Transform(self._s_rot[s], self._s_centre[s]))
+        return _fcl_penetrates(oa, ob, self.tolerance)
+
+    def _fcl_pair_self(self, W: np.ndarray, a: int, b: int) -> bool:
+        oa = fcl.CollisionObject(self._m_geom[a], fcl.Transform(W[a][:3, :3], W[a][:3, 3]))
+        ob = fcl.CollisionObject(self._m_geom[b], fcl.Transform(W[b][:3, :3], W[b][:3, 3]))
+        return _fcl_penetrates(oa, ob, self.tolerance)
+
+    # -- introspection for renderers and cross-checks
+    def robot_world_boxes(self, q: np.ndarray) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
+        """(part, box name, extents, world pose) of every robot and attached box at ``q``."""
+        W = self._robot_boxes(np.asarray(q, dtype=float).reshape(1, -1))[0]
+        return [(self._m_part[i], self._m_name[i], 2 * self._m_half[i], W[i]) for i in range(len(self._m_part))]
+
+    @property
+    def n_robot_boxes(self) -> int:
+        return len(self._m_part)
+
+    @property
+    def n_scene_boxes(self) -> int:
+        return int(self._s_centre.shape[0])
+
+
+def _structural(model: RobotModel, link: int) -> bool:
+    """A link moved by prismatic joints only (gantry structure)."""
+    while link >= 0:
+        if model.link_joint[link] >= 0 and not model.link_prismatic[link]:
+            return False
+        link = model.link_parent[link]
+    return True
+
+
+def _fcl_geometry(kind, extents, params, vertices, faces):
+    if kind == "cylinder":
+        return fcl.Cylinder(params[0], params[1])
+    if kind == "sphere":
+        return fcl.Sphere(params[0])
+    if kind == "mesh" and vertices is not None:
+        f = np.hstack([np.full((len(faces), 1), 3), faces]).astype(np.int32).ravel()
+        return fcl.Convex(np.asarray(vertices, dtype=float), len(faces), f)
+    return fcl.Box(*extents)
+
+
+def _fcl_penetrates(oa, ob, tol: float) -> bool:
+    req = fcl.CollisionRequest(num_max_contacts=4, enable_contact=True)
+    res = fcl.CollisionResult()
+    if fcl.collide(oa, ob, req, res) == 0:
+        return False
+    if tol <= 0:
+        return True
+    depth = max((c.penetration_depth for c in res.contacts), default=0.0)
+    return depth > tol
+
+
+def obb_overlap(ca, Ra, ha, cb, Rb, hb, tol: float = 0.0) -> np.ndarray:
+    """Exact oriented-box test over K pairs: True where they penetrate by more than ``tol``."""
+    return obb_penetration(ca, Ra, ha, cb, Rb, hb) > tol
+
+
+def obb_penetration(ca, Ra, ha, cb, Rb, hb) -> np.ndarray:
+    """Penetration depth (K,) of K box pairs by separating axes; negative: a separating gap.
+
+    ``c*`` (K, 3) centres, ``R*`` (K, 3, 3) rotations (columns = box axes),
+    ``h*`` (K, 3) half extents. The penetration is the smallest overlap over the
+    15 candidate axes (normalised), in length units. (For separated boxes the
+    value bounds the gap from below; only its sign is exact there.)
+    """
+    Rab = np.einsum("kji,kjl->kil", Ra, Rb)  # a_i · b_j
+    A = np.abs(Rab) + 1e-12
+    t = np.einsum("kji,kj->ki", Ra, cb - ca)  # centre offset in a's frame
+    ov = []
+    # a's face axes
+    ov.append(ha + np.einsum("kij,kj->ki", A, hb) - np.abs(t))
+    # b's face axes
+    ov.append(np.einsum("kij,ki->kj", A, ha) + hb - np.abs(np.einsum("ki,kij->kj", t, Rab)))
+    # edge-edge axes a_i × b_j
+    for i in range(3):
+        i1, i2 = (i + 1) % 3, (i + 2) % 3
+        for j in range(3):
+            j1, j2 = (j + 1) % 3, (j + 2) % 3
+            ra = ha[:, i1] * A[:, i2, j] + ha[:, i2] * A[:, i1, j]
+            rb = hb[:, j1] * A[:, i, j2] + hb[:, j2] * A[:, i, j1]
+            dist = np.abs(t[:, i2] * Rab[:, i1, j] - t[:, i1] * Rab[:, i2, j])
+            ln = np.sqrt(np.maximum(0.0, 1.0 - Rab[:, i, j] ** 2))
+            o = np.where(ln > 1e-4, (ra + rb - dist) / np.maximum(ln, 1e-4), np.inf)
+            ov.append(o[:, None])
+    return np.min(np.concatenate(ov, axis=1), axis=1)

@@ -1,0 +1,160 @@
+"""Robot-agnostic motion planners over closures: RRT-Connect and shortcut smoothing.
+
+The planners know nothing about robots: configurations are numpy vectors and
+the caller supplies
+
+* ``distance_fn(a, b) -> float``
+* ``sample_fn() -> q`` (draws from a seeded generator the caller owns)
+* ``extend_fn(a, b) -> sequence of q`` from ``a`` towards ``b`` in small steps,
+  excluding ``a`` and ending at ``b``
+* ``collision_fn(Q) -> bool array``: which of the configurations ``Q`` (K, d)
+  collide (batched so a robot checker tests a whole edge at once)
+
+so they are tested on 2-D toys as well as on the gantry robot.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+DistanceFn = Callable[[np.ndarray, np.ndarray], float]
+SampleFn = Callable[[], np.ndarray]
+ExtendFn = Callable[[np.ndarray, np.ndarray], Sequence[np.ndarray]]
+CollisionFn = Callable[[np.ndarray], np.ndarray]
+
+
+class PlanStatus(enum.Enum):
+    SOLVED = "solved"
+    START_IN_COLLISION = "start in collision"
+    GOAL_IN_COLLISION = "goal in collision"
+    LIMIT_REACHED = "iteration limit reached"
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class PlannerResult:
+    status: PlanStatus
+    path: tuple[np.ndarray, ...] = ()
+    iterations: int = 0
+    checks: int = 0
+
+    @property
+    def solved(self) -> bool:
+        return self.status is PlanStatus.SOLVED
+
+
+class _Tree:
+    __slots__ = ("nodes", "parents")
+
+    def __init__(self, root: np.ndarray) -> None:
+        self.nodes = [root]
+        self.parents = [-1]
+
+    def nearest(self, q: np.ndarray, distance_fn: DistanceFn) -> int:
+        return int(np.argmin([distance_fn(n, q) for n in self.nodes]))
+
+    def add(self, q: np.ndarray, parent: int) -> int:
+        self.nodes.append(q)
+        self.parents.append(parent)
+        return len(self.nodes) - 1
+
+    def path_to(self, i: int) -> list[np.ndarray]:
+        out = []
+        while i >= 0:
+            out.append(self.nodes[i])
+            i = self.parents[i]
+        return out[::-1]
+
+
+def _free_prefix(steps: Sequence[np.ndarray], collision_fn: CollisionFn) -> int:
+    """How many leading configurations of ``steps`` are free."""
+    if not len(steps):
+        return 0
+    hits = np.flatnonzero(collision_fn(np.asarray(steps)))
+    return int(hits[0]) if hits.size else len(steps)
+
+
+def rrt_connect(
+    start: np.ndarray,
+    goal: np.ndarray,
+    *,
+    distance_fn: DistanceFn,
+    sample_fn: SampleFn,
+    extend_fn: ExtendFn,
+    collision_fn: CollisionFn,
+    max_iterations: int = 2000,
+) -> PlannerResult:
+    """Bidirectional RRT: grow one tree towards a sample, connect the other greedily, swap."""
+    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    ends = collision_fn(np.stack([start, goal]))
+    if ends[0]:
+        return PlannerResult(PlanStatus.START_IN_COLLISION, checks=2)
+    if ends[1]:
+        return PlannerResult(PlanStatus.GOAL_IN_COLLISION, checks=2)
+    checks = 2
+    direct = list(extend_fn(start, goal))
+    checks += len(direct)
+    if _free_prefix(direct, collision_fn) == len(direct):
+        return PlannerResult(PlanStatus.SOLVED, (start, *direct), 0, checks)
+    ta, tb = _Tree(start), _Tree(goal)
+    for it in range(1, max_iterations + 1):
+        s = sample_fn()
+        # extend tree a one edge towards the sample (as far as free)
+        i = ta.nearest(s, distance_fn)
+        steps = list(extend_fn(ta.nodes[i], s))
+        k = _free_prefix(steps, collision_fn)
+        checks += min(k + 1, len(steps))
+        if k == 0:
+            ta, tb = tb, ta
+            continue
+        for q in steps[:k]:
+            i = ta.add(q, i)
+        qn = ta.nodes[i]
+        # connect tree b towards the new node
+        j = tb.nearest(qn, distance_fn)
+        steps = list(extend_fn(tb.nodes[j], qn))
+        k = _free_prefix(steps, collision_fn)
+        checks += min(k + 1, len(steps))
+        for q in steps[:k]:
+            j = tb.add(q, j)
+        if k == len(steps):
+            pa, pb = ta.path_to(i), tb.path_to(j)
+            path = pa + pb[::-1][1:]
+            if not np.array_equal(path[0], start):
+                path = path[::-1]
+            return PlannerResult(PlanStatus.SOLVED, tuple(path), it, checks)
+        ta, tb = tb, ta
+    return PlannerResult(PlanStatus.LIMIT_REACHED, (), max_iterations, checks)
+
+
+def shortcut(
+    path: Sequence[np.ndarray],
+    *,
+    extend_fn: ExtendFn,
+    collision_fn: CollisionFn,
+    rng: np.random.Generator,
+    iterations: int = 100,
+) -> tuple[np.ndarray, ...]:
+    """Random shortcutting: replace the stretch between two waypoints by a direct free edge.
+
+    The result is re-densified with ``extend_fn`` so consecutive waypoints stay
+    one step apart.
+    """
+    pts = [np.asarray(p, float) for p in path]
+    if len(pts) < 3:
+        return tuple(pts)
+    for _ in range(iterations):
+        if len(pts) < 3:
+            break
+        i, j = sorted(rng.choice(len(pts), size=2, replace=False))
+        if j - i < 2:
+            continue
+        steps = list(extend_fn(pts[i], pts[j]))
+        if len(steps) >= j - i:
+            continue  # not shorter in steps
+        if _free_prefix(steps, collision_fn) == len(steps):
+            pts = pts[: i + 1] + steps[:-1] + pts[j:]
+    return tuple(pts)

@@ -1,0 +1,422 @@
+"""Robot models from URDF (read with yourdfpy) and vectorised forward kinematics.
+
+Units inside robarch.geometry are millimetres and radians. URDF files are in
+metres; :func:`load_robot` scales every length by ``scale`` (1000 by default),
+so prismatic joint values, link poses and collision shapes are in millimetres.
+
+A configuration ``q`` is a vector over the model's actuated joints, in the
+order of :attr:`RobotModel.joint_names` (yourdfpy's actuated order, which is the
+file order). For the built-in cell that is ``gantry_x, gantry_y, gantry_z``
+(mm, world position of the arm mount) then ``joint_1 … joint_6`` (rad).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from robarch.errors import InputError, Problem
+
+BUILTIN_ROBOTS = {"gantry-irb4600": "gantry_irb4600.urdf"}
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class LinkShape:
+    """One collision primitive of a link.
+
+    ``local`` is the pose of the primitive's centre in the link frame and
+    ``extents`` the full sizes of its (oriented) bounding box in that pose; for a
+    box that box is the shape. ``kind`` is ``box``, ``cylinder`` (``params`` =
+    radius, length; axis z), ``sphere`` (radius) or ``mesh`` (``vertices``: the
+    convex hull's vertices in the primitive frame).
+    """
+
+    link: str
+    link_index: int
+    kind: str
+    extents: np.ndarray
+    local: np.ndarray
+    params: tuple[float, ...] = ()
+    vertices: np.ndarray | None = None
+    faces: np.ndarray | None = None
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class RobotModel:
+    """A kinematic tree with collision primitives, ready for batched FK.
+
+    Links are stored in topological order (every parent before its children);
+    ``link_joint[i]`` is the index into ``joint_names`` of the joint that moves
+    link ``i`` (-1 for fixed joints and the root).
+    """
+
+    name: str
+    source: str
+    link_names: tuple[str, ...]
+    link_parent: np.ndarray  # (L,) int, -1 for the root
+    link_origin: np.ndarray  # (L, 4, 4) joint origin in the parent frame (mm)
+    link_joint: np.ndarray  # (L,) int
+    link_axis: np.ndarray  # (L, 3) unit joint axis in the joint frame
+    link_prismatic: np.ndarray  # (L,) bool
+    joint_names: tuple[str, ...]
+    joint_prismatic: np.ndarray  # (J,) bool
+    lower: np.ndarray  # (J,) mm or rad
+    upper: np.ndarray
+    shapes: tuple[LinkShape, ...]
+    self_pairs: tuple[tuple[int, int], ...]  # shape index pairs checked for self-collision
+    flange: str
+    tool_interface: str
+
+    def __repr__(self) -> str:
+        return f"RobotModel({self.name!r}, {self.dof} joints, {len(self.link_names)} links, {len(self.shapes)} shapes)"
+
+    # -- look-ups
+    @property
+    def dof(self) -> int:
+        return len(self.joint_names)
+
+    def link_index(self, name: str) -> int:
+        try:
+            return self.link_names.index(name)
+        except ValueError:
+            raise KeyError(f"robot {self.name!r} has no link {name!r}") from None
+
+    def joint_index(self, name: str) -> int:
+        return self.joint_names.index(name)
+
+    def within_limits(self, q: np.ndarray, *, tol: float = 1e-9) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        return np.all((q >= self.lower - tol) & (q <= self.upper + tol), axis=-1)
+
+    # -- kinematics
+    def fk(self, q: np.ndarray) -> np.ndarray:
+        """Poses of every link: ``q`` (N, J) or (J,) → (N, L, 4, 4) or (L, 4, 4), mm."""
+        q = np.asarray(q, dtype=float)
+        single = q.ndim == 1
+        Q = q[None] if single else q
+        n = Q.shape[0]
+        L = len(self.link_names)
+        T = np.empty((n, L, 4, 4))
+        for i in range(L):
+            p = self.link_parent[i]
+            base = self.link_origin[i] if p < 0 else T[:, p] @ self.link_origin[i]
+            j = self.link_joint[i]
+            if j < 0:
+                T[:, i] = base
+                continue
+            M = np.zeros((n, 4, 4))
+            M[:, 3, 3] = 1.0
+            if self.link_prismatic[i]:
+                M[:, 0, 0] = M[:, 1, 1] = M[:, 2, 2] = 1.0
+                M[:, :3, 3] = Q[:, j, None] * self.link_axis[i][None]
+            else:
+                M[:, :3, :3] = _axis_rotations(self.link_axis[i], Q[:, j])
+            T[:, i] = base @ M
+        return T[0] if single else T
+
+    def link_pose(self, name: str, q: np.ndarray) -> np.ndarray:
+        return self.fk(q)[..., self.link_index(name), :, :]
+
+
+def _axis_rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    n = angle.shape[0]
+    R = np.zeros((n, 3, 3))
+    ax = tuple(np.round(axis, 12))
+    if ax == (1.0, 0.0, 0.0):
+        R[:, 0, 0] = 1.0
+        R[:, 1, 1] = c
+        R[:, 1, 2] = -s
+        R[:, 2, 1] = s
+        R[:, 2, 2] = c
+    elif ax == (0.0, 1.0, 0.0):
+        R[:, 1, 1] = 1.0
+        R[:, 0, 0] = c
+        R[:, 0, 2] = s
+        R[:, 2, 0] = -s
+        R[:, 2, 2] = c
+    elif ax == (0.0, 0.0, 1.0):
+        R[:, 2, 2] = 1.0
+        R[:, 0, 0] = c
+        R[:, 0, 1] = -s
+        R[:, 1, 0] = s
+        R[:, 1, 1] = c
+    else:
+        k = axis
+        K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        R[:] = np.eye(3)[None] + s[:, None, None] * K[None] + (1.0 - c)[:, None, None] * (K @ K)[None]
+    return R
+
+
+# ---------------------------------------------------------------------------------------------
+# loading
+
+
+def builtin_urdf_path(name: str) -> Path:
+    if name not in BUILTIN_ROBOTS:
+        raise InputError([Problem("robot.builtin", f"expected one of {sorted(BUILTIN_ROBOTS)}, found {name!r}")])
+    return Path(str(resources.files("robarch").joinpath("data", "robots", BUILTIN_ROBOTS[name])))
+
+
+def builtin_robot(name: str = "gantry-irb4600") -> RobotModel:
+    """The project's own model of a built-in cell (cached: the model is immutable)."""
+    return _builtin(name)
+
+
+@lru_cache(maxsize=4)
+def _builtin(name: str) -> RobotModel:
+    return load_robot(builtin_urdf_path(name), name=name)
+
+
+def robot_for_design(design) -> RobotModel:
+    """The robot a :class:`~robarch.design.Design` names (built-in or a URDF path)."""
+    if design.robot.urdf:
+        path = Path(design.robot.urdf)
+        if not path.is_absolute() and design.source:
+            path = Path(design.source).parent / path
+        return load_robot(path)
+    return builtin_robot(design.robot.builtin or "gantry-irb4600")
+
+
+def resolve_package_path(
+    uri: str, *, urdf_dir: Path, package_dirs: Mapping[str, Path] | Sequence[Path] = ()
+) -> Path:
+    """Resolve ``package://pkg/rel``, ``file://…`` or a relative path against the URDF's folder.
+
+    ``package_dirs`` is either a mapping package name → folder or a list of
+    folders that contain package folders; the URDF's folder and its ancestors are
+    searched last (a package folder named ``pkg`` beside or above the URDF).
+    """
+    if uri.startswith("file://"):
+        return Path(uri[len("file://") :])
+    if not uri.startswith("package://"):
+        p = Path(uri)
+        return p if p.is_absolute() else urdf_dir / p
+    pkg, _, rel = uri[len("package://") :].partition("/")
+    candidates: list[Path] = []
+    if isinstance(package_dirs, Mapping):
+        if pkg in package_dirs:
+            candidates.append(Path(package_dirs[pkg]))
+    else:
+        candidates.extend(Path(d) / pkg for d in package_dirs)
+    for anc in (urdf_dir, *urdf_dir.parents):
+        if anc.name == pkg:
+            candidates.append(anc)
+        candidates.append(anc / pkg)
+    for c in candidates:
+        if (c / rel).exists():
+            return c / rel
+    raise InputError([Problem(uri, f"expected a file inside package {pkg!r}, found none in {[str(c) for c in candidates[:4]]}")])
+
+
+def load_robot(
+    path: str | Path,
+    *,
+    name: str | None = None,
+    scale: float = 1000.0,
+    package_dirs: Mapping[str, Path] | Sequence[Path] = (),
+    flange: str = "tool0",
+    tool_interface: str = "tool_interface",
+) -> RobotModel:
+    """Load any URDF with yourdfpy into a :class:`RobotModel` (lengths × ``scale``).
+
+    ``flange`` and ``tool_interface`` name the flange frame and the frame where a
+    tool's attachment frame sits; when the URDF lacks them the deepest link is
+    used for both. Mesh collision geometry is loaded with trimesh (convex hull).
+    """
+    import yourdfpy
+
+    path = Path(path)
+    if not path.exists():
+        raise InputError([Problem(str(path), "expected a URDF file, found nothing")])
+    urdf_dir = path.parent.resolve()
+
+    def handler(fname: str) -> str:
+        return str(resolve_package_path(fname, urdf_dir=urdf_dir, package_dirs=package_dirs))
+
+    try:
+        urdf = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False, filename_handler=handler)
+    except InputError:
+        raise
+    except Exception as exc:  # yourdfpy raises assorted errors on malformed files
+        raise InputError([Problem(str(path), f"expected a readable URDF, found: {exc}")]) from None
+    robot = urdf.robot
+    problems: list[Problem] = []
+    joints_by_child = {j.child: j for j in robot.joints}
+    children: dict[str, list] = {}
+    for j in robot.joints:
+        children.setdefault(j.parent, []).append(j)
+    link_names_all = [lk.name for lk in robot.links]
+    roots = [n for n in link_names_all if n not in joints_by_child]
+    if len(roots) != 1:
+        raise InputError([Problem(str(path), f"expected one root link, found {roots}")])
+    order: list[str] = []
+    stack = [roots[0]]
+    while stack:
+        n = stack.pop(0)
+        order.append(n)
+        stack.extend(j.child for j in children.get(n, []))
+    actuated = list(urdf.actuated_joint_names)
+    L = len(order)
+    parent = np.full(L, -1, dtype=int)
+    origin = np.tile(np.eye(4), (L, 1, 1))
+    ljoint = np.full(L, -1, dtype=int)
+    axis = np.zeros((L, 3))
+    prism = np.zeros(L, dtype=bool)
+    jpris = np.zeros(len(actuated), dtype=bool)
+    lower = np.zeros(len(actuated))
+    upper = np.zeros(len(actuated))
+    for i, n in enumerate(order):
+        j = joints_by_child.get(n)
+        if j is None:
+            continue
+        parent[i] = order.index(j.parent)
+        o = np.array(j.origin if j.origin is not None else np.eye(4), dtype=float)
+        o[:3, 3] *= scale
+        origin[i] = o
+        if j.type == "fixed":
+            continue
+        if j.type not in ("revolute", "continuous", "prismatic"):
+            problems.append(Problem(f"{path.name}: joint {j.name}", f"expected a fixed, revolute, continuous or prismatic joint, found {j.type}"))
+            continue
+        if getattr(j, "mimic", None) is not None:
+            problems.append(Problem(f"{path.name}: joint {j.name}", "expected no mimic joints, found one"))
+            continue
+        k = actuated.index(j.name)
+        ljoint[i] = k
+        a = np.array(j.axis if j.axis is not None else (1.0, 0.0, 0.0), dtype=float)
+        axis[i] = a / np.linalg.norm(a)
+        prism[i] = j.type == "prismatic"
+        jpris[k] = prism[i]
+        lim = j.limit
+        if j.type == "continuous" or lim is None or lim.lower is None or lim.upper is None:
+            lower[k], upper[k] = (-np.inf, np.inf) if j.type != "prismatic" else (0.0, 0.0)
+        else:
+            f = scale if prism[i] else 1.0
+            lower[k], upper[k] = lim.lower * f, lim.upper * f
+    if problems:
+        raise InputError(problems, str(path))
+
+    links_by_name = {lk.name: lk for lk in robot.links}
+    shapes: list[LinkShape] = []
+    for i, n in enumerate(order):
+        for c in links_by_name[n].collisions:
+            s = _shape(n, i, c, scale, urdf_dir, package_dirs, problems, path)
+            if s is not None:
+                shapes.append(s)
+    if problems:
+        raise InputError(problems, str(path))
+
+    deepest = max(range(L), key=lambda i: _depth(parent, i))
+    fl = flange if flange in order else order[deepest]
+    ti = tool_interface if tool_interface in order else fl
+    model = RobotModel(
+        name=name or robot.name,
+        source=str(path),
+        link_names=tuple(order),
+        link_parent=_ro(parent),
+        link_origin=_ro(origin),
+        link_joint=_ro(ljoint),
+        link_axis=_ro(axis),
+        link_prismatic=_ro(prism),
+        joint_names=tuple(actuated),
+        joint_prismatic=_ro(jpris),
+        lower=_ro(lower),
+        upper=_ro(upper),
+        shapes=tuple(shapes),
+        self_pairs=_self_pairs(order, parent, ljoint, prism, shapes),
+        flange=fl,
+        tool_interface=ti,
+    )
+    return model
+
+
+def _ro(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.setflags(write=False)
+    return a
+
+
+def _depth(parent: np.ndarray, i: int) -> int:
+    d = 0
+    while parent[i] >= 0:
+        i = parent[i]
+        d += 1
+    return d
+
+
+def _shape(link, index, collision, scale, urdf_dir, package_dirs, problems, path) -> LinkShape | None:
+    g = collision.geometry
+    local = np.array(collision.origin if collision.origin is not None else np.eye(4), dtype=float)
+    local[:3, 3] *= scale
+    if g.box is not None:
+        ext = np.asarray(g.box.size, dtype=float) * scale
+        return LinkShape(link, index, "box", _ro(ext), _ro(local))
+    if g.cylinder is not None:
+        r, h = g.cylinder.radius * scale, g.cylinder.length * scale
+        return LinkShape(link, index, "cylinder", _ro(np.array([2 * r, 2 * r, h])), _ro(local), (r, h))
+    if g.sphere is not None:
+        r = g.sphere.radius * scale
+        return LinkShape(link, index, "sphere", _ro(np.array([2 * r] * 3)), _ro(local), (r,))
+    if g.mesh is not None:
+        import trimesh
+
+        try:
+            fname = resolve_package_path(g.mesh.filename, urdf_dir=urdf_dir, package_dirs=package_dirs)
+            mesh = trimesh.load(str(fname), force="mesh")
+        except InputError as exc:
+            problems.extend(exc.problems)
+            return None
+        except Exception as exc:
+            problems.append(Problem(f"{path.name}: link {link}", f"expected a readable mesh {g.mesh.filename}, found: {exc}"))
+            return None
+        s = np.asarray(g.mesh.scale if g.mesh.scale is not None else (1.0, 1.0, 1.0), dtype=float) * scale
+        v = np.asarray(mesh.convex_hull.vertices) * s
+        lo, hi = v.min(axis=0), v.max(axis=0)
+        c = (lo + hi) / 2
+        box_local = local @ np.array([[1, 0, 0, c[0]], [0, 1, 0, c[1]], [0, 0, 1, c[2]], [0, 0, 0, 1.0]])
+        hull = trimesh.Trimesh(v - c, process=True).convex_hull
+        return LinkShape(
+            link, index, "mesh", _ro(hi - lo), _ro(box_local), (), _ro(np.asarray(hull.vertices)), _ro(np.asarray(hull.faces))
+        )
+    return None
+
+
+def _self_pairs(order, parent, ljoint, prism, shapes) -> tuple[tuple[int, int], ...]:
+    """Shape pairs to test for self-collision.
+
+    Excluded: shapes of the same link; a link and its nearest ancestor that has
+    collision shapes (adjacent links, skipping shapeless frames); and pairs of
+    links that are both moved by prismatic joints only (the gantry structure,
+    designed to slide through itself).
+    """
+    has_shape = {s.link_index for s in shapes}
+
+    def collision_parent(i: int) -> int:
+        p = parent[i]
+        while p >= 0 and p not in has_shape:
+            p = parent[p]
+        return p
+
+    def structural(i: int) -> bool:
+        while i >= 0:
+            if ljoint[i] >= 0 and not prism[i]:
+                return False
+            i = parent[i]
+        return True
+
+    pairs = []
+    for a in range(len(shapes)):
+        for b in range(a + 1, len(shapes)):
+            la, lb = shapes[a].link_index, shapes[b].link_index
+            if la == lb or collision_parent(la) == lb or collision_parent(lb) == la:
+                continue
+            if structural(la) and structural(lb):
+                continue
+            pairs.append((a, b))
+    return tuple(pairs)

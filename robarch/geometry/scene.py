@@ -1,0 +1,288 @@
+"""The world model: which objects are where, as boxes, built from a :class:`Design`.
+
+A :class:`Scene` is an immutable collection of :class:`SceneObject` s — beams
+(assembled at their final pose, or waiting at the pickup station), tools
+(stored at their rack frame or placed on a joint) and the static environment
+(ground platform, rack posts, pickup table). Objects carried by the robot are
+not in the scene; they are :class:`~robarch.geometry.collision.Attached` to it.
+
+:class:`Workcell` bundles a design with its robot model, kinematics and tool
+models, and answers the geometric questions every planner asks: a beam's final
+pose, a joint's frame, a clamp's placement on a joint, grasps, assembly
+directions, and scenes for a given construction state.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from robarch.design.model import Beam, Design, Joint
+from robarch.geometry.kinematics import Kinematics
+from robarch.geometry.robot import RobotModel, robot_for_design
+from robarch.geometry.tools import Box, Grasp, ToolModel, box, default_tool_models, grasp_poses, tool_model_for
+from robarch.geometry.transforms import frame_matrix, inverse, pose
+
+STATES = ("assembled", "pickup", "stored", "at_joint", "static")
+
+#: ground platform, rack and pickup table sizes (mm)
+GROUND_EXTENT = (-3000.0, 13000.0, -4000.0, 9000.0)  # x0, x1, y0, y1
+GROUND_THICKNESS = 200.0
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SceneObject:
+    id: str
+    kind: str  # beam | tool | env
+    state: str  # one of STATES
+    pose: np.ndarray  # world pose of the object frame (beam: box centre; tool: attachment frame)
+    boxes: tuple[Box, ...]  # in the object frame
+    type: str | None = None
+    joint: tuple[str, str] | None = None  # clamps at a joint
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Scene:
+    objects: tuple[SceneObject, ...]
+
+    @property
+    def ids(self) -> tuple[str, ...]:
+        return tuple(o.id for o in self.objects)
+
+    def get(self, object_id: str) -> SceneObject:
+        for o in self.objects:
+            if o.id == object_id:
+                return o
+        raise KeyError(object_id)
+
+    def __contains__(self, object_id: str) -> bool:
+        return any(o.id == object_id for o in self.objects)
+
+    def with_object(self, obj: SceneObject) -> "Scene":
+        """A scene with ``obj`` added, replacing any object of the same id."""
+        return Scene(tuple(o for o in self.objects if o.id != obj.id) + (obj,))
+
+    def without(self, *object_ids: str) -> "Scene":
+        drop = set(object_ids)
+        return Scene(tuple(o for o in self.objects if o.id not in drop))
+
+    def world_boxes(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
+        """(object id, box name, extents, world pose) of every box."""
+        return [(o.id, b.name, b.extents, o.pose @ b.pose) for o in self.objects for b in o.boxes]
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class ClampPlacement:
+    """A clamp's place on a joint: the jaw frame (world) and the side its body sits on."""
+
+    joint: tuple[str, str]
+    side: int  # +1 / -1: body on the joint frame's +y / -y side
+    jaw: np.ndarray  # (4, 4) world pose of the clamp's jaw frame
+
+
+# ---------------------------------------------------------------------------------------------
+# beam geometry
+
+
+def beam_pose(beam: Beam) -> np.ndarray:
+    """World pose of the beam's box centre (axes of the beam frame)."""
+    return frame_matrix(beam.box_frame)
+
+
+def beam_box(beam: Beam) -> Box:
+    return Box("box", np.asarray(beam.extents, dtype=float), np.eye(4))
+
+
+def _closest_points(p0, u, p1, v):
+    """Closest points on segments p0 + s·u, p1 + t·v (s, t in [0, 1])."""
+    w = p0 - p1
+    a, b, c, d, e = u @ u, u @ v, v @ v, u @ w, v @ w
+    den = a * c - b * b
+    s = 0.0 if den < 1e-9 else float(np.clip((b * e - c * d) / den, 0, 1))
+    t = float(np.clip((b * s + e) / c, 0, 1))
+    s = float(np.clip((b * t - d) / a, 0, 1))
+    return p0 + s * u, p1 + t * v
+
+
+def joint_frame(earlier: Beam, later: Beam) -> np.ndarray:
+    """The joint frame: origin on the contact plane, x along ``earlier``, z the contact normal (earlier → later)."""
+    pe, ae = np.asarray(earlier.start, float), np.asarray(earlier.end, float) - np.asarray(earlier.start, float)
+    pl, al = np.asarray(later.start, float), np.asarray(later.end, float) - np.asarray(later.start, float)
+    ce, cl = _closest_points(pe, ae, pl, al)
+    xe = ae / np.linalg.norm(ae)
+    n = np.cross(xe, al / np.linalg.norm(al))
+    if np.linalg.norm(n) < 1e-6:  # parallel beams: normal from one centreline to the other
+        d = cl - ce
+        n = d - (d @ xe) * xe
+    if np.linalg.norm(n) < 1e-9:
+        n = np.asarray(earlier.frame.zaxis, float)
+    n = n / np.linalg.norm(n)
+    if n @ (cl - ce) < 0:
+        n = -n
+    ey, ez = np.asarray(earlier.frame.yaxis, float), np.asarray(earlier.frame.zaxis, float)
+    support = abs(n @ ey) * earlier.section[0] / 2 + abs(n @ ez) * earlier.section[1] / 2
+    origin = ce + support * n
+    x = xe - (xe @ n) * n
+    x = x / np.linalg.norm(x)
+    return pose(np.column_stack([x, np.cross(n, x), n]), origin)
+
+
+# ---------------------------------------------------------------------------------------------
+# the work cell
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Workcell:
+    """A design with its robot, kinematics and tool models. Build with :meth:`from_design`."""
+
+    design: Design
+    model: RobotModel
+    kin: Kinematics
+    tool_models: Mapping[str, ToolModel] = field(default_factory=default_tool_models)
+
+    @staticmethod
+    def from_design(
+        design: Design, *, model: RobotModel | None = None, tool_models: Mapping[str, ToolModel] | None = None
+    ) -> "Workcell":
+        m = model if model is not None else robot_for_design(design)
+        return Workcell(design, m, Kinematics.from_model(m), dict(tool_models or default_tool_models()))
+
+    # -- look-ups
+    @property
+    def order(self) -> tuple[str, ...]:
+        return self.design.assembly_order or tuple(b.id for b in self.design.beams)
+
+    def earlier_in_order(self, beam_id: str) -> tuple[str, ...]:
+        o = self.order
+        return o[: o.index(beam_id)]
+
+    def tool(self, tool_id: str):
+        for t in self.design.tools:
+            if t.id == tool_id:
+                return t
+        raise KeyError(tool_id)
+
+    def tool_model(self, tool_id: str) -> ToolModel:
+        t = self.tool(tool_id)
+        return tool_model_for(t.type, self.design.tool_type(t.type).kind, self.tool_models)
+
+    def tools_of_type(self, type_id: str) -> tuple[str, ...]:
+        return tuple(t.id for t in self.design.tools if t.type == type_id)
+
+    def beam_pose(self, beam_id: str) -> np.ndarray:
+        return beam_pose(self.design.beam(beam_id))
+
+    def pickup_pose(self, beam_id: str) -> np.ndarray:
+        """The beam's box-centre pose at the pickup station (centre on the station frame)."""
+        return frame_matrix(self.design.pickup_station)
+
+    def joint_frame(self, joint: Joint | tuple[str, str]) -> np.ndarray:
+        e, l = joint.key if isinstance(joint, Joint) else joint
+        return joint_frame(self.design.beam(e), self.design.beam(l))
+
+    def joint(self, key: tuple[str, str]) -> Joint:
+        for j in self.design.joints:
+            if j.key == tuple(key):
+                return j
+        raise KeyError(key)
+
+    def clamp_placements(self, joint: Joint | tuple[str, str]) -> tuple[ClampPlacement, ...]:
+        """Both clamp placements on a joint, the side where the later beam overhangs less first."""
+        key = joint.key if isinstance(joint, Joint) else tuple(joint)
+        J = self.joint_frame(key)
+        later = self.design.beam(key[1])
+        ys = [(inverse(J) @ np.array([*p, 1.0]))[1] for p in (later.start, later.end)]
+        reach = {s: max(s * y for y in ys) for s in (1, -1)}
+        out = []
+        flip = pose(np.diag([-1.0, -1.0, 1.0]))
+        for s in sorted((1, -1), key=lambda s: reach[s]):
+            out.append(ClampPlacement(key, s, J if s == 1 else J @ flip))
+        return tuple(out)
+
+    def assembly_direction(self, beam_id: str) -> np.ndarray:
+        """The beam's assembly direction (unit, world): declared, else minus the mean contact normal
+        of its joints to earlier beams, else straight down."""
+        b = self.design.beam(beam_id)
+        if b.assembly_direction is not None:
+            return np.asarray(b.assembly_direction, dtype=float)
+        ns = [self.joint_frame(j)[:3, 2] for j in self.design.joints_into(beam_id)]
+        if ns:
+            d = -np.sum(ns, axis=0)
+            if np.linalg.norm(d) > 1e-6:
+                return d / np.linalg.norm(d)
+        return np.array([0.0, 0.0, -1.0])
+
+    def grasps(self, beam_id: str, gripper_type: str | None = None, *, offsets: tuple[float, ...] = (0.0,)) -> tuple[Grasp, ...]:
+        """Grasps of a beam, the gripper on the most upward-facing face first (hanging robot)."""
+        b = self.design.beam(beam_id)
+        gt = gripper_type or b.gripper_type
+        kind = self.design.tool_type(gt).kind if any(t.id == gt for t in self.design.tool_types) else "gripper"
+        gm = tool_model_for(gt, kind, self.tool_models)
+        R = self.beam_pose(beam_id)[:3, :3]
+        faces = {"+z": R[:, 2], "-z": -R[:, 2], "+y": R[:, 1], "-y": -R[:, 1]}
+        gs = grasp_poses(b.section, gm, offsets=offsets)
+        return tuple(sorted(gs, key=lambda g: (-round(float(faces[g.face][2]), 6), g.flip, abs(g.offset))))
+
+    # -- scenes
+    def scene(
+        self,
+        *,
+        assembled: Iterable[str] = (),
+        clamps: Mapping[str, ClampPlacement] | None = None,
+        on_robot: Iterable[str] = (),
+        at_pickup: str | None = None,
+        environment: bool = True,
+    ) -> Scene:
+        """The scene of a construction state.
+
+        ``assembled``: beam ids at their final pose; ``clamps``: clamp id →
+        placement on a joint; ``on_robot``: tool ids carried by the robot (left
+        out of the scene); every other tool is stored at its rack frame;
+        ``at_pickup``: a beam waiting at the pickup station.
+        """
+        clamps = dict(clamps or {})
+        carried = set(on_robot)
+        objs: list[SceneObject] = []
+        for bid in assembled:
+            b = self.design.beam(bid)
+            objs.append(SceneObject(bid, "beam", "assembled", beam_pose(b), (beam_box(b),)))
+        if at_pickup is not None:
+            b = self.design.beam(at_pickup)
+            objs.append(SceneObject(b.id, "beam", "pickup", self.pickup_pose(b.id), (beam_box(b),)))
+        for t in self.design.tools:
+            if t.id in carried:
+                continue
+            tm = self.tool_model(t.id)
+            if t.id in clamps:
+                pl = clamps[t.id]
+                objs.append(SceneObject(t.id, "tool", "at_joint", pl.jaw @ tm.attach_in_jaw, tm.boxes, t.type, pl.joint))
+            else:
+                objs.append(SceneObject(t.id, "tool", "stored", frame_matrix(t.storage), tm.boxes, t.type))
+        if environment:
+            objs.extend(self.environment())
+        return Scene(tuple(objs))
+
+    def environment(self) -> tuple[SceneObject, ...]:
+        """Ground platform (top at z = 0), one rack post per stored tool, the pickup table."""
+        x0, x1, y0, y1 = GROUND_EXTENT
+        ground = box("platform", ((x0 + x1) / 2, (y0 + y1) / 2, -GROUND_THICKNESS / 2), (x1 - x0, y1 - y0, GROUND_THICKNESS))
+        posts = []
+        for t in self.design.tools:
+            o = np.asarray(t.storage.origin, dtype=float)
+            h = max(o[2] - 450.0, 50.0)  # a post beside the hanging tool, clear of it
+            posts.append(box(f"post_{t.id}", (o[0], o[1] - 350.0, h / 2), (120.0, 120.0, h)))
+        p = frame_matrix(self.design.pickup_station)
+        sec = max((max(b.section) for b in self.design.beams), default=100.0)
+        top = p[2, 3] - sec / 2 - 1.0
+        table = []
+        if top > 10:
+            Tt = p.copy()
+            Tt[2, 3] = top / 2
+            table.append(SceneObject("pickup_table", "env", "static", Tt, (box("table", (0, 0, 0), (1200.0, 600.0, top)),)))
+        return (
+            SceneObject("platform", "env", "static", np.eye(4), (ground,)),
+            *(SceneObject(b.name, "env", "static", np.eye(4), (b,)) for b in posts),
+            *table,
+        )

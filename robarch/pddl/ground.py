@@ -1,0 +1,679 @@
+"""Grounding: from a lifted domain and problem to an integer-indexed :class:`Task`.
+
+Instantiation is driven by relaxed reachability, the way a Datalog engine
+evaluates rules: every action's top-level positive atoms form a join; each
+newly reachable atom triggers the joins it can take part in, so only
+parameter tuples whose atoms can become true are ever built. Static
+predicates (never changed by an action) are matched against the initial
+state during the join, which keeps actions with many parameters small.
+Quantifiers are expanded over the objects of their types with static atoms
+folded away on the way; what remains is brought into disjunctive normal
+form and each disjunct becomes one ground operator with positive and
+negative preconditions. Conditional effects whose conditions stay fluent
+are compiled away by splitting the operator.
+
+:class:`Grounder` keeps the normalised schemas, so grounding the same
+domain and problem again with extra initial facts (what the TAMP loop does
+between iterations) skips the lifted work.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections import deque
+from dataclasses import dataclass, field, replace
+from typing import Iterable, Mapping
+
+from robarch.errors import InputError, Problem, RobarchError
+from robarch.pddl.ast import (
+    OBJECT,
+    AddEffect,
+    And,
+    AndEffect,
+    Atom,
+    DelEffect,
+    Domain,
+    Exists,
+    Forall,
+    ForallEffect,
+    FunctionTerm,
+    Increase,
+    Not,
+    Or,
+    PddlProblem,
+    TypedName,
+    When,
+)
+from robarch.pddl.normalize import conjuncts, lift_exists, nnf
+
+#: names of artificial operators (goal disjunctions); never shown in plans
+GOAL_OPERATOR = "__reach_goal"
+MAX_DISJUNCTS = 4096
+MAX_CONDITIONAL_SPLIT = 256
+
+
+class GroundingError(RobarchError):
+    """The task is too large or uses a construct the grounder cannot compile."""
+
+
+@dataclass(frozen=True, slots=True)
+class Operator:
+    """A ground action: fact ids it needs true (``pre``) and false (``pre_neg``),
+    adds and deletes; ``args`` are the action's own parameters only."""
+
+    name: str
+    args: tuple[str, ...]
+    pre: tuple[int, ...]
+    pre_neg: tuple[int, ...]
+    add: tuple[int, ...]
+    delete: tuple[int, ...]
+    cost: float = 1.0
+    artificial: bool = False
+
+    def __str__(self) -> str:
+        return "(" + " ".join((self.name, *self.args)) + ")"
+
+
+@dataclass(frozen=True, slots=True)
+class Task:
+    """A ground planning task with integer facts.
+
+    ``facts[i]`` is the text of fact ``i`` (``"(beam_assembled b3)"``);
+    ``init`` holds the ids true initially; the goal needs ``goal`` true and
+    ``goal_neg`` false. ``unsolvable`` is set when grounding already shows
+    the goal cannot be reached (e.g. it needs an unreachable fact).
+    """
+
+    name: str
+    facts: tuple[str, ...]
+    operators: tuple[Operator, ...]
+    init: frozenset[int]
+    goal: tuple[int, ...]
+    goal_neg: tuple[int, ...] = ()
+    unit_cost: bool = True
+    unsolvable: bool = False
+    warnings: tuple[Problem, ...] = ()
+    #: ground atom (predicate, args) of each fact, parallel to ``facts``
+    atoms: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    #: static atoms true in every state (folded away from the operators)
+    static: frozenset = field(default=frozenset(), compare=False, hash=False)
+
+    def fact_id(self, text: str) -> int:
+        return self.facts.index(text)
+
+    def with_costs(self, costs: Mapping[str, float], *, default: float | None = None) -> "Task":
+        """The same task with every operator named in ``costs`` priced at that value
+        (others keep their cost, or take ``default`` when given)."""
+        ops = []
+        for op in self.operators:
+            if op.artificial:
+                ops.append(op)
+            elif op.name in costs:
+                ops.append(replace(op, cost=float(costs[op.name])))
+            elif default is not None:
+                ops.append(replace(op, cost=float(default)))
+            else:
+                ops.append(op)
+        return replace(self, operators=tuple(ops), unit_cost=False)
+
+
+# ====================================================================== schemas
+
+_Key = tuple  # (predicate, args)
+
+
+@dataclass(slots=True)
+class _EffectEntry:
+    variables: tuple[TypedName, ...]
+    condition: object  # NNF formula or None
+    atom: Atom
+    add: bool
+
+
+@dataclass(slots=True)
+class _Schema:
+    name: str
+    params: tuple[TypedName, ...]
+    n_own: int  # the action's own parameters (the rest are lifted exists)
+    join: list  # positive atoms (non-equality)
+    filters: list  # equality literals and negated static atoms, checked per binding
+    residual: list  # other conjuncts
+    residual_preds: set
+    effects: list
+    cost: object  # float | FunctionTerm | None
+    free: list  # params not occurring in any join atom
+
+
+def _flatten_effect(e, variables=(), condition=None, out=None, costs=None):
+    if isinstance(e, AddEffect):
+        out.append(_EffectEntry(variables, condition, e.atom, True))
+    elif isinstance(e, DelEffect):
+        out.append(_EffectEntry(variables, condition, e.atom, False))
+    elif isinstance(e, AndEffect):
+        for p in e.parts:
+            _flatten_effect(p, variables, condition, out, costs)
+    elif isinstance(e, ForallEffect):
+        _flatten_effect(e.part, variables + e.variables, condition, out, costs)
+    elif isinstance(e, When):
+        cond = nnf(e.condition)
+        cond = cond if condition is None else And((condition, cond))
+        _flatten_effect(e.part, variables, cond, out, costs)
+    elif isinstance(e, Increase):
+        if variables or condition is not None:
+            raise GroundingError("cost increases inside forall/when effects are not supported")
+        costs.append(e.value)
+    return out
+
+
+def _preds_of(f, out: set) -> set:
+    if isinstance(f, Atom):
+        out.add(f.predicate)
+    elif isinstance(f, Not):
+        _preds_of(f.part, out)
+    elif isinstance(f, (And, Or)):
+        for p in f.parts:
+            _preds_of(p, out)
+    elif isinstance(f, (Exists, Forall)):
+        _preds_of(f.part, out)
+    return out
+
+
+# ====================================================================== grounder
+
+
+class Grounder:
+    """Normalised schemas of one domain+problem; :meth:`ground` builds the Task."""
+
+    def __init__(self, domain: Domain, problem: PddlProblem):
+        self.domain = domain
+        self.problem = problem
+        self.warnings: list[Problem] = list(domain.warnings) + list(problem.warnings)
+        if problem.domain_name and problem.domain_name != domain.name and not any("names domain" in w.message for w in problem.warnings):
+            self.warnings.append(
+                Problem(problem.source, f"problem names domain '{problem.domain_name}' but the domain file defines '{domain.name}'; using it anyway", "warning")
+            )
+        # types
+        parents: dict[str, tuple[str, ...]] = {t.name: t.parents for t in domain.types}
+        ancestors: dict[str, set[str]] = {}
+
+        def anc(t: str, seen=()) -> set[str]:
+            if t in ancestors:
+                return ancestors[t]
+            out = {t, OBJECT}
+            for p in parents.get(t, ()):
+                if p not in seen and p != t:
+                    out |= anc(p, seen + (t,))
+            ancestors[t] = out
+            return out
+
+        self.type_objects: dict[str, list[str]] = {}
+        self.objects: list[str] = []
+        seen_objects: set[str] = set()
+        for o in tuple(domain.constants) + tuple(problem.objects):
+            if o.name in seen_objects:
+                continue
+            seen_objects.add(o.name)
+            self.objects.append(o.name)
+            tys = set()
+            for t in o.types:
+                tys |= anc(t)
+            for t in sorted(tys):
+                self.type_objects.setdefault(t, []).append(o.name)
+        self.type_objects.setdefault(OBJECT, list(self.objects))
+        self.type_sets = {t: frozenset(v) for t, v in self.type_objects.items()}
+
+        self.predicates = {p.name: p.arity for p in domain.predicates}
+        problems = []
+        for a in problem.init:
+            if a.predicate not in self.predicates:
+                problems.append(Problem(problem.source, f"expected a predicate declared in the domain, found '{a.predicate}' in :init"))
+            elif self.predicates[a.predicate] != len(a.args):
+                problems.append(Problem(problem.source, f"expected {self.predicates[a.predicate]} argument(s) to '{a.predicate}', found {len(a.args)} in {a}"))
+            for arg in a.args:
+                if arg not in seen_objects:
+                    problems.append(Problem(problem.source, f"expected a declared object, found '{arg}' in {a}"))
+        if problems:
+            raise InputError(problems, problem.source)
+
+        self.fluent: set[str] = set()
+        self.schemas: list[_Schema] = []
+        for action in domain.actions:
+            effects: list[_EffectEntry] = []
+            costs: list = []
+            _flatten_effect(action.effect, (), None, effects, costs)
+            for e in effects:
+                self.fluent.add(e.atom.predicate)
+            params, conj = lift_exists(action.parameters, nnf(action.precondition))
+            self.schemas.append(_Schema(action.name, params, len(action.parameters), [], [], [], set(), effects, costs[0] if costs else None, []))
+            self.schemas[-1].residual = conj  # split below, once statics are known
+        for s in self.schemas:
+            conj = s.residual
+            s.residual = []
+            for c in conj:
+                if isinstance(c, Atom) and c.predicate != "=":
+                    s.join.append(c)
+                elif isinstance(c, Atom) or (isinstance(c, Not) and (c.part.predicate == "=" or c.part.predicate not in self.fluent)):
+                    s.filters.append(c)
+                elif isinstance(c, And) and not c.parts:
+                    continue
+                else:
+                    s.residual.append(c)
+            for c in s.residual:
+                _preds_of(c, s.residual_preds)
+            s.residual_preds &= self.fluent
+            bound = {a for j in s.join for a in j.args}
+            s.free = [p for p in s.params if p.name not in bound]
+        self.metric = problem.metric is not None
+        self.numeric = {(n.function.name, n.function.args): n.value for n in problem.numeric_init}
+        self.goal = nnf(problem.goal)
+
+    # ------------------------------------------------------------------ helpers
+    def _objects_of(self, types: tuple[str, ...]) -> list[str]:
+        if len(types) == 1:
+            return self.type_objects.get(types[0], [])
+        seen, out = set(), []
+        for t in types:
+            for o in self.type_objects.get(t, []):
+                if o not in seen:
+                    seen.add(o)
+                    out.append(o)
+        return out
+
+    def _has_type(self, obj: str, types: tuple[str, ...]) -> bool:
+        return any(obj in self.type_sets.get(t, ()) for t in types)
+
+    # ------------------------------------------------------------------ ground
+    def ground(self, extra_init: Iterable = ()) -> Task:
+        """Ground with the problem's initial state plus ``extra_init`` (atoms or
+        ``(predicate, args)`` pairs, e.g. facts certified by streams)."""
+        init_keys: list[_Key] = []
+        for a in self.problem.init:
+            init_keys.append((a.predicate, a.args))
+        for a in extra_init:
+            if isinstance(a, Atom):
+                init_keys.append((a.predicate, tuple(a.args)))
+            else:
+                pred, args = a
+                init_keys.append((pred, tuple(args)))
+        static = frozenset(k for k in init_keys if k[0] not in self.fluent)
+        reach: set[_Key] = set()
+        index: dict[tuple, list] = {}
+        by_pred: dict[str, list] = {}
+        queue: deque = deque()
+
+        def add_atom(k: _Key) -> None:
+            if k in reach:
+                return
+            reach.add(k)
+            pred, args = k
+            by_pred.setdefault(pred, []).append(args)
+            for i, v in enumerate(args):
+                index.setdefault((pred, i, v), []).append(args)
+            queue.append(k)
+
+        for k in init_keys:
+            add_atom(k)
+
+        triggers: dict[str, list] = {}
+        residual_triggers: dict[str, list] = {}
+        for si, s in enumerate(self.schemas):
+            for li, lit in enumerate(s.join):
+                triggers.setdefault(lit.predicate, []).append((si, li))
+            for p in s.residual_preds:
+                residual_triggers.setdefault(p, []).append(si)
+        decided = [set() for _ in self.schemas]
+        pending: list[dict] = [dict() for _ in self.schemas]
+        reached: list[list[dict]] = [[] for _ in self.schemas]
+
+        # -------- relaxed evaluation (negative fluent literals assumed true)
+        def holds(f, b, optimistic: bool) -> bool:
+            if isinstance(f, Atom):
+                args = tuple(b.get(a, a) for a in f.args)
+                if f.predicate == "=":
+                    return args[0] == args[1]
+                if f.predicate in self.fluent:
+                    return optimistic or (f.predicate, args) in reach
+                return (f.predicate, args) in static
+            if isinstance(f, Not):
+                a = f.part
+                if a.predicate == "=":
+                    return b.get(a.args[0], a.args[0]) != b.get(a.args[1], a.args[1])
+                if a.predicate in self.fluent:
+                    return True
+                return (a.predicate, tuple(b.get(x, x) for x in a.args)) not in static
+            if isinstance(f, And):
+                return all(holds(p, b, optimistic) for p in f.parts)
+            if isinstance(f, Or):
+                return any(holds(p, b, optimistic) for p in f.parts)
+            if isinstance(f, (Forall, Exists)):
+                quant = all if isinstance(f, Forall) else any
+                return quant(holds(f.part, nb, optimistic) for nb in self._bindings(f.variables, b))
+            raise TypeError(f)
+
+        def process(si: int, b: dict) -> None:
+            s = self.schemas[si]
+            key = tuple(b[p.name] for p in s.params)
+            dec = decided[si]
+            if key in dec or key in pending[si]:
+                return
+            for p in s.params:
+                if not self._has_type(b[p.name], p.types):
+                    dec.add(key)
+                    return
+            for f in s.filters:
+                if not holds(f, b, False):
+                    dec.add(key)
+                    return
+            if not all(holds(f, b, False) for f in s.residual):
+                if all(holds(f, b, True) for f in s.residual):
+                    pending[si][key] = b
+                else:
+                    dec.add(key)
+                return
+            dec.add(key)
+            fire(si, b)
+
+        def fire(si: int, b: dict) -> None:
+            s = self.schemas[si]
+            reached[si].append(b)
+            for e in s.effects:
+                if not e.add:
+                    continue
+                for nb in self._bindings(e.variables, b):
+                    if e.condition is not None and not holds(e.condition, nb, True):
+                        continue
+                    add_atom((e.atom.predicate, tuple(nb.get(a, a) for a in e.atom.args)))
+
+        def joins(s: _Schema, b: dict, remaining: list):
+            if not remaining:
+                if s.free:
+                    yield from self._bindings(tuple(s.free), b)
+                else:
+                    yield b
+                return
+            # the literal with the fewest candidates next
+            best, best_cands = None, None
+            for lit in remaining:
+                cands = self._candidates(lit, b, by_pred, index)
+                if best_cands is None or len(cands) < len(best_cands):
+                    best, best_cands = lit, cands
+                    if not cands:
+                        return
+            rest = [l for l in remaining if l is not best]
+            for args in best_cands:
+                nb = _unify(best, args, b)
+                if nb is not None:
+                    yield from joins(s, nb, rest)
+
+        for si, s in enumerate(self.schemas):
+            if not s.join:
+                for b in self._bindings(s.params, {}):
+                    process(si, b)
+        while queue:
+            k = queue.popleft()
+            pred, args = k
+            for si, li in triggers.get(pred, ()):
+                s = self.schemas[si]
+                b0 = _unify(s.join[li], args, {})
+                if b0 is None:
+                    continue
+                rest = s.join[:li] + s.join[li + 1 :]
+                for b in list(joins(s, b0, rest)):
+                    process(si, b)
+            for si in residual_triggers.get(pred, ()):
+                if pending[si]:
+                    for key, b in list(pending[si].items()):
+                        if all(holds(f, b, False) for f in self.schemas[si].residual):
+                            del pending[si][key]
+                            decided[si].add(key)
+                            fire(si, b)
+
+        return self._instantiate(reached, reach, static, init_keys)
+
+    def _candidates(self, lit: Atom, b: dict, by_pred, index) -> list:
+        best = None
+        for i, a in enumerate(lit.args):
+            v = b.get(a) if a.startswith("?") else a
+            if v is not None:
+                c = index.get((lit.predicate, i, v), ())
+                if best is None or len(c) < len(best):
+                    best = c
+                    if not c:
+                        return ()
+        return by_pred.get(lit.predicate, ()) if best is None else best
+
+    def _bindings(self, variables: tuple[TypedName, ...], b: dict):
+        if not variables:
+            yield b
+            return
+        pools = [self._objects_of(v.types) for v in variables]
+        names = [v.name for v in variables]
+        for combo in itertools.product(*pools):
+            nb = dict(b)
+            nb.update(zip(names, combo))
+            yield nb
+
+    # ------------------------------------------------------------------ exact pass
+    def _instantiate(self, reached, reach: set, static: frozenset, init_keys: list) -> Task:
+        fluent_atoms = sorted(k for k in reach if k[0] in self.fluent)
+        fid = {k: i for i, k in enumerate(fluent_atoms)}
+
+        def ground_f(f, b):
+            """Ground formula: True, False, ('l', fid, positive), ('and'|'or', [..])."""
+            if isinstance(f, Atom):
+                args = tuple(b.get(a, a) for a in f.args)
+                if f.predicate == "=":
+                    return args[0] == args[1]
+                k = (f.predicate, args)
+                if f.predicate in self.fluent:
+                    i = fid.get(k)
+                    return False if i is None else ("l", i, True)
+                return k in static
+            if isinstance(f, Not):
+                g = ground_f(f.part, b)
+                if g is True or g is False:
+                    return not g
+                return ("l", g[1], False)
+            if isinstance(f, (And, Forall)):
+                parts = f.parts if isinstance(f, And) else None
+                items = [ground_f(p, b) for p in parts] if parts is not None else (ground_f(f.part, nb) for nb in self._bindings(f.variables, b))
+                out = []
+                for g in items:
+                    if g is False:
+                        return False
+                    if g is not True:
+                        out.append(g)
+                return True if not out else (out[0] if len(out) == 1 else ("and", out))
+            if isinstance(f, (Or, Exists)):
+                parts = f.parts if isinstance(f, Or) else None
+                items = [ground_f(p, b) for p in parts] if parts is not None else (ground_f(f.part, nb) for nb in self._bindings(f.variables, b))
+                out = []
+                for g in items:
+                    if g is True:
+                        return True
+                    if g is not False:
+                        out.append(g)
+                return False if not out else (out[0] if len(out) == 1 else ("or", out))
+            raise TypeError(f)
+
+        ops: dict[tuple, Operator] = {}
+        for si, s in enumerate(self.schemas):
+            for b in reached[si]:
+                parts = [ground_f(c, b) for c in s.join] + [ground_f(c, b) for c in s.residual]
+                if any(p is False for p in parts):
+                    continue
+                pre_f = ("and", [p for p in parts if p is not True])
+                disjuncts = _dnf(pre_f)
+                if not disjuncts:
+                    continue
+                adds: set[int] = set()
+                dels: set[int] = set()
+                conditional: list = []
+                for e in s.effects:
+                    for nb in self._bindings(e.variables, b):
+                        k = (e.atom.predicate, tuple(nb.get(a, a) for a in e.atom.args))
+                        i = fid.get(k)
+                        if i is None:
+                            if e.add:  # cannot happen: reachable adds are in reach
+                                raise GroundingError(f"internal: unreachable add effect {k}")
+                            continue
+                        cond = True if e.condition is None else ground_f(e.condition, nb)
+                        if cond is False:
+                            continue
+                        if cond is True:
+                            (adds if e.add else dels).add(i)
+                        else:
+                            conditional.append((cond, i, e.add))
+                cost = self._cost(s, b)
+                own = tuple(b[p.name] for p in s.params[: s.n_own])
+                for pos, neg in disjuncts:
+                    for pos2, neg2, a2, d2 in _split_conditional(pos, neg, conditional):
+                        add = adds | a2
+                        dele = (dels | d2) - add
+                        op = Operator(s.name, own, tuple(sorted(pos2)), tuple(sorted(neg2)), tuple(sorted(add)), tuple(sorted(dele)), cost)
+                        ops.setdefault((op.name, op.args, op.pre, op.pre_neg, op.add, op.delete), op)
+
+        goal_g = ground_f(self.goal, {})
+        unsolvable = False
+        goal_pos: tuple[int, ...] = ()
+        goal_neg: tuple[int, ...] = ()
+        facts = [f"({p}{''.join(' ' + a for a in args)})" for p, args in fluent_atoms]
+        atoms = list(fluent_atoms)
+        goal_disj = _dnf(goal_g) if goal_g is not True and goal_g is not False else ([(frozenset(), frozenset())] if goal_g else [])
+        if not goal_disj:
+            unsolvable = True
+        elif len(goal_disj) == 1:
+            goal_pos, goal_neg = tuple(sorted(goal_disj[0][0])), tuple(sorted(goal_disj[0][1]))
+        else:
+            g = len(facts)
+            facts.append("(__goal_reached)")
+            atoms.append(("__goal_reached", ()))
+            for n, (pos, neg) in enumerate(goal_disj):
+                op = Operator(GOAL_OPERATOR, (str(n),), tuple(sorted(pos)), tuple(sorted(neg)), (g,), (), 0.0, True)
+                ops[(op.name, op.args, op.pre, op.pre_neg, op.add, op.delete)] = op
+            goal_pos = (g,)
+        init = frozenset(fid[k] for k in init_keys if k in fid)
+        operators = tuple(sorted(ops.values(), key=lambda o: (o.name, o.args, o.pre, o.pre_neg, o.add, o.delete)))
+        return Task(
+            self.problem.name,
+            tuple(facts),
+            operators,
+            init,
+            goal_pos,
+            goal_neg,
+            unit_cost=not self.metric,
+            unsolvable=unsolvable,
+            warnings=tuple(self.warnings),
+            atoms=tuple(atoms),
+            static=static,
+        )
+
+    def _cost(self, s: _Schema, b: dict) -> float:
+        if not self.metric:
+            return 1.0
+        if s.cost is None:
+            return 0.0
+        if isinstance(s.cost, FunctionTerm):
+            k = (s.cost.name, tuple(b.get(a, a) for a in s.cost.args))
+            if k not in self.numeric:
+                raise InputError([Problem(self.problem.source, f"expected a value for ({k[0]}{''.join(' ' + a for a in k[1])}) in :init, found none (needed by action '{s.name}')")], self.problem.source)
+            return float(self.numeric[k])
+        return float(s.cost)
+
+
+def _unify(lit: Atom, args: tuple, b: dict) -> dict | None:
+    nb = None
+    for a, v in zip(lit.args, args):
+        if a.startswith("?"):
+            cur = b.get(a) if nb is None else nb.get(a)
+            if cur is None:
+                if nb is None:
+                    nb = dict(b)
+                nb[a] = v
+            elif cur != v:
+                return None
+        elif a != v:
+            return None
+    return b if nb is None else nb
+
+
+def _dnf(g) -> list[tuple[frozenset, frozenset]]:
+    """Disjunctive normal form of a ground formula as (positive, negative) id sets."""
+    if g is True:
+        return [(frozenset(), frozenset())]
+    if g is False:
+        return []
+    kind = g[0]
+    if kind == "l":
+        return [(frozenset((g[1],)), frozenset())] if g[2] else [(frozenset(), frozenset((g[1],)))]
+    if kind == "or":
+        out = []
+        for p in g[1]:
+            out.extend(_dnf(p))
+        return _minimise(out)
+    # and
+    acc = [(frozenset(), frozenset())]
+    lits_pos, lits_neg, complex_parts = set(), set(), []
+    for p in g[1]:
+        if p[0] == "l":
+            (lits_pos if p[2] else lits_neg).add(p[1])
+        else:
+            complex_parts.append(p)
+    if lits_pos & lits_neg:
+        return []
+    acc = [(frozenset(lits_pos), frozenset(lits_neg))]
+    for p in complex_parts:
+        nxt = []
+        for pos2, neg2 in _dnf(p):
+            for pos, neg in acc:
+                np_, nn = pos | pos2, neg | neg2
+                if not (np_ & nn):
+                    nxt.append((np_, nn))
+        acc = _minimise(nxt)
+        if len(acc) > MAX_DISJUNCTS:
+            raise GroundingError(f"a precondition expands to more than {MAX_DISJUNCTS} disjuncts")
+        if not acc:
+            return []
+    return acc
+
+
+def _minimise(ds):
+    ds = sorted(set(ds), key=lambda d: (len(d[0]) + len(d[1]), sorted(d[0]), sorted(d[1])))
+    out = []
+    for d in ds:
+        if not any(o[0] <= d[0] and o[1] <= d[1] for o in out):
+            out.append(d)
+    return out
+
+
+def _negate(g):
+    if g[0] == "l":
+        return ("l", g[1], not g[2])
+    return ("or" if g[0] == "and" else "and", [_negate(p) for p in g[1]])
+
+
+def _split_conditional(pos, neg, conditional):
+    """Compile fluent conditional effects away: one operator per combination of
+    which conditions hold (each combination's condition added to the precondition)."""
+    variants = [(frozenset(pos), frozenset(neg), frozenset(), frozenset())]
+    # group effects sharing a condition
+    groups: dict = {}
+    for cond, i, is_add in conditional:
+        groups.setdefault(repr(cond), [cond, set(), set()])
+        groups[repr(cond)][1 if is_add else 2].add(i)
+    for cond, gadd, gdel in groups.values():
+        nxt = []
+        for p, n, a, d in variants:
+            for cp, cn in _dnf(("and", [cond] + [("l", x, True) for x in p] + [("l", x, False) for x in n])):
+                nxt.append((cp, cn, a | gadd, d | gdel))
+            for cp, cn in _dnf(("and", [_negate(cond)] + [("l", x, True) for x in p] + [("l", x, False) for x in n])):
+                nxt.append((cp, cn, a, d))
+        variants = nxt
+        if len(variants) > MAX_CONDITIONAL_SPLIT:
+            raise GroundingError(f"conditional effects split one action into more than {MAX_CONDITIONAL_SPLIT} operators")
+    return variants
+
+
+def ground(domain: Domain, problem: PddlProblem, *, extra_init: Iterable = ()) -> Task:
+    """Ground ``problem`` of ``domain`` (plus ``extra_init`` facts) to a :class:`Task`."""
+    return Grounder(domain, problem).ground(extra_init)

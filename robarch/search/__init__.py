@@ -1,0 +1,179 @@
+"""Heuristic search on grounded tasks: ``solve`` and ``validate_plan``.
+
+Configurations (``search`` × ``heuristic``):
+
+* ``lazy-gbfs`` — lazy greedy best-first with preferred operators (default,
+  with ``ff``): fast first plans, then greedy action elimination;
+* ``gbfs`` — eager greedy best-first;
+* ``wastar`` / ``lazy-wastar`` — weighted A* (``weight``, default 2);
+* ``astar`` — A*; optimal with an admissible heuristic (``max``, ``lmcut``,
+  ``blind``); ``optimal=True`` selects ``astar`` with ``lmcut``.
+
+``anytime=True`` keeps improving the first plan until ``timeout`` with
+restarting weighted A* (weights 5, 3, 2, 1.5, 1) bounded by the incumbent's cost.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+import time
+from typing import Callable, Mapping
+
+from robarch.errors import RobarchError
+from robarch.pddl.ground import Task
+from robarch.plans import Action, Plan
+from robarch.search.compiled import Compiled
+from robarch.search.engine import Budget, Counters, Limit, eager, eliminate_actions, lazy_greedy, plan_cost
+from robarch.search.heuristics import HEURISTICS
+from robarch.search.result import SearchResult, Statistics, Status
+from robarch.search.validate import ValidationResult, validate_plan
+
+SEARCHES = ("lazy-gbfs", "gbfs", "wastar", "lazy-wastar", "astar")
+DEFAULT_SEARCH = "lazy-gbfs"
+DEFAULT_HEURISTIC = "ff"
+ANYTIME_WEIGHTS = (5.0, 3.0, 2.0, 1.5, 1.0)
+
+__all__ = [
+    "solve",
+    "validate_plan",
+    "ValidationResult",
+    "SearchResult",
+    "Statistics",
+    "Status",
+    "SEARCHES",
+    "HEURISTICS",
+    "InvalidPlanError",
+]
+
+
+class InvalidPlanError(RobarchError):
+    """A plan the planner produced failed validation: a bug, never bad input."""
+
+    exit_code = 1
+
+
+def _to_plan(task: Task, c: Compiled, ops: list[int], unit: bool) -> Plan:
+    actions = tuple(Action(task.operators[o].name, task.operators[o].args) for o in ops if not task.operators[o].artificial)
+    return Plan(actions, None if unit else plan_cost(c, ops))
+
+
+def solve(
+    task: Task,
+    *,
+    search: str = DEFAULT_SEARCH,
+    heuristic: str | None = None,
+    weight: float | None = None,
+    optimal: bool = False,
+    anytime: bool = False,
+    timeout: float | None = None,
+    seed: int = 0,
+    costs: Mapping[str, float] | None = None,
+    preferred: bool = True,
+    max_states: int | None = 5_000_000,
+    progress: Callable[[str], None] | None = None,
+) -> SearchResult:
+    """Search ``task`` for a plan; the result always carries a :class:`Status`.
+
+    ``costs`` maps action names to costs (e.g. measured durations in
+    seconds), overriding the task's own. ``seed`` 0 keeps the operator
+    order; other seeds shuffle successors reproducibly.
+    """
+    start = time.perf_counter()
+    deadline = start + timeout if timeout is not None else None
+    if costs is not None:
+        task = task.with_costs(costs)
+    if optimal:
+        search = "astar"
+        if heuristic is None or not HEURISTICS.get(heuristic, (None, False))[1]:
+            heuristic = "lmcut"
+        weight = 1.0
+    heuristic = heuristic or DEFAULT_HEURISTIC
+    if search not in SEARCHES:
+        raise ValueError(f"unknown search {search!r}; expected one of {', '.join(SEARCHES)}")
+    if heuristic not in HEURISTICS:
+        raise ValueError(f"unknown heuristic {heuristic!r}; expected one of {', '.join(HEURISTICS)}")
+    if weight is None:
+        weight = 2.0 if search in ("wastar", "lazy-wastar") else 1.0
+    unit = task.unit_cost and costs is None
+    c = Compiled(task)
+    make, admissible = HEURISTICS[heuristic]
+    # greedy searches guide by plan length (as LAMA's first iteration does);
+    # searches that add g use the real costs
+    greedy_h = make(c, unit=True)
+    h = make(c) if (search in ("astar", "wastar", "lazy-wastar") or unit) else greedy_h
+    rng = random.Random(seed) if seed else None
+    counters = Counters()
+    budget = Budget(deadline, max_states)
+    config = f"{search}({heuristic}{', w=%g' % weight if search in ('wastar', 'lazy-wastar') else ''}{', preferred' if search == 'lazy-gbfs' and preferred else ''})"
+    proven_optimal = search == "astar" and admissible and weight == 1.0
+    improvements: list[tuple[float, float, int]] = []
+    times: list[tuple[str, float]] = []
+    best: list[int] | None = None
+    status: Status
+    lower_bound = None
+
+    def note(msg: str) -> None:
+        if progress is not None:
+            progress(msg)
+
+    def record(ops: list[int]) -> None:
+        nonlocal best
+        ops = eliminate_actions(c, ops)
+        if best is None or plan_cost(c, ops) < plan_cost(c, best) - 1e-9:
+            best = ops
+            improvements.append((time.perf_counter() - start, plan_cost(c, ops), len(ops)))
+            note(f"plan found: cost {plan_cost(c, ops):g}, {len(ops)} steps, {time.perf_counter() - start:.2f} s")
+
+    if task.unsolvable:
+        status = Status.UNSOLVABLE
+    else:
+        try:
+            if search == "lazy-gbfs":
+                out = lazy_greedy(c, h, budget=budget, counters=counters, rng=rng, preferred=preferred)
+            elif search == "lazy-wastar":
+                out = lazy_greedy(c, h, budget=budget, counters=counters, rng=rng, preferred=preferred, weight=weight)
+            elif search == "gbfs":
+                out = eager(c, h, greedy=True, budget=budget, counters=counters, rng=rng)
+            else:
+                out = eager(c, h, weight=weight, budget=budget, counters=counters, rng=rng)
+            if out.ops is None:
+                status = Status.UNSOLVABLE
+            else:
+                if proven_optimal:
+                    best = out.ops
+                    lower_bound = plan_cost(c, best)
+                    improvements.append((time.perf_counter() - start, lower_bound, len(best)))
+                    status = Status.SOLVED_OPTIMALLY
+                else:
+                    record(out.ops)
+                    status = Status.SOLVED
+        except Limit as exc:
+            status = Status.TIME_LIMIT if exc.kind == "time" else Status.MEMORY_LIMIT
+            lower_bound = exc.lower_bound
+        if anytime and status is Status.SOLVED:
+            anytime_h = make(c) if not unit else h
+            try:
+                for w in ANYTIME_WEIGHTS:
+                    note(f"anytime: weighted A* w={w:g} below cost {plan_cost(c, best):g}")
+                    out = eager(c, anytime_h, weight=w, bound=plan_cost(c, best), budget=budget, counters=counters, rng=rng)
+                    if out.ops is not None:
+                        record(out.ops)
+                    if deadline is None and w == ANYTIME_WEIGHTS[-1]:
+                        break
+            except Limit:
+                pass
+    search_time = time.perf_counter() - start
+    times.append(("search", search_time))
+    plan = None
+    if best is not None:
+        t0 = time.perf_counter()
+        plan = _to_plan(task, c, best, unit)
+        check = validate_plan(task, plan)
+        if not check.valid:
+            raise InvalidPlanError(f"internal error: the planner produced an invalid plan: {check}")
+        times.append(("validate", time.perf_counter() - t0))
+    stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound)
+    if anytime:
+        config = f"anytime[{config} then wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)})]"
+    return SearchResult(status, plan, stats, config)

@@ -1,0 +1,300 @@
+"""Search loops over a :class:`Compiled` task.
+
+One eager best-first loop serves A* (``g + h``), weighted A* (``g + w·h``)
+and greedy best-first (``h``), by the key it gives each open-list entry.
+A lazy greedy loop evaluates states when they are expanded, not when they
+are generated, and keeps a second open list of successors reached by
+preferred operators (boosted whenever the heuristic improves), as LAMA does.
+Loops return the operator sequence or the reason they stopped; they never
+return ``None`` for "gave up".
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import random
+import time
+from dataclasses import dataclass
+
+from robarch.search.compiled import Compiled
+
+INF = math.inf
+
+
+class Limit(Exception):
+    """Raised inside a loop when its deadline or state budget is reached."""
+
+    def __init__(self, kind: str):
+        super().__init__(kind)
+        self.kind = kind  # "time" or "memory"
+        self.lower_bound = None
+
+
+@dataclass(slots=True)
+class Counters:
+    expanded: int = 0
+    generated: int = 0
+    evaluated: int = 0
+
+
+@dataclass(slots=True)
+class Outcome:
+    ops: list[int] | None  # None: the open list ran empty (no plan within the bound)
+    exhausted: bool  # True when the whole (bounded) space was searched
+    lower_bound: float | None = None
+
+
+class Budget:
+    def __init__(self, deadline: float | None, max_states: int | None):
+        self.deadline = deadline
+        self.max_states = max_states
+
+    def check(self, n_states: int) -> None:
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            raise Limit("time")
+        if self.max_states is not None and n_states > self.max_states:
+            raise Limit("memory")
+
+
+def _successors(c: Compiled, s: int, rng: random.Random | None) -> list[int]:
+    ops = c.applicable(s)
+    if rng is not None:
+        rng.shuffle(ops)
+    return ops
+
+
+def _trace(parent: list[int], via: list[int], sid: int) -> list[int]:
+    out = []
+    while parent[sid] >= 0:
+        out.append(via[sid])
+        sid = parent[sid]
+    out.reverse()
+    return out
+
+
+def eager(
+    c: Compiled,
+    h,
+    *,
+    weight: float = 1.0,
+    greedy: bool = False,
+    bound: float = INF,
+    budget: Budget,
+    counters: Counters,
+    rng: random.Random | None = None,
+) -> Outcome:
+    """Best-first search with duplicate detection (reopening unless greedy).
+
+    Key: ``h`` (greedy), else ``g + weight·h``; ties prefer lower ``h``, then
+    the earlier generated. Paths with ``g >= bound`` are pruned, and with an
+    admissible ``h`` (A*, weight 1) also those with ``g + h >= bound``.
+    With weight 1 and an admissible ``h`` the first goal popped is optimal
+    and ``lower_bound`` is the largest ``f`` expanded.
+    """
+    cost = c.cost
+    keep, addm = c.keep_mask, c.add_mask
+    astar = not greedy and weight == 1.0
+    s0 = c.init
+    ids = {s0: 0}
+    states = [s0]
+    g = [0]
+    parent = [-1]
+    via = [-1]
+    h0, _ = h(s0)
+    counters.evaluated += 1
+    hval = [h0]
+    closed = [False]
+    if h0 == INF:
+        return Outcome(None, True)
+    open_ = [((h0 if greedy else weight * h0), h0, 0, 0, 0)]
+    tick = 1
+    best_f = 0.0
+    push, pop = heapq.heappush, heapq.heappop
+    while open_:
+        key, hh, _, gpush, sid = pop(open_)
+        if closed[sid] or gpush > g[sid]:
+            continue
+        s = states[sid]
+        gs = g[sid]
+        if astar and key > best_f:
+            best_f = key
+        if c.is_goal(s):
+            return Outcome(_trace(parent, via, sid), False, lower_bound=gs if astar else None)
+        closed[sid] = True
+        counters.expanded += 1
+        if counters.expanded & 255 == 0:
+            try:
+                budget.check(len(states))
+            except Limit as exc:
+                exc.lower_bound = best_f if astar else None
+                raise
+        for o in _successors(c, s, rng):
+            t = (s & keep[o]) | addm[o]
+            counters.generated += 1
+            g2 = gs + cost[o]
+            if g2 >= bound:
+                continue
+            tid = ids.get(t)
+            if tid is None:
+                tid = len(states)
+                ids[t] = tid
+                states.append(t)
+                g.append(g2)
+                parent.append(sid)
+                via.append(o)
+                ht, _ = h(t)
+                counters.evaluated += 1
+                hval.append(ht)
+                closed.append(ht == INF)
+                if ht == INF or (astar and g2 + ht >= bound):
+                    continue
+            elif g2 < g[tid]:
+                ht = hval[tid]
+                if ht == INF or (greedy and closed[tid]):
+                    continue
+                g[tid] = g2
+                parent[tid] = sid
+                via[tid] = o
+                closed[tid] = False
+            else:
+                continue
+            push(open_, ((ht if greedy else g2 + weight * ht), ht, tick, g2, tid))
+            tick += 1
+    return Outcome(None, True, lower_bound=None)
+
+
+def lazy_greedy(
+    c: Compiled,
+    h,
+    *,
+    budget: Budget,
+    counters: Counters,
+    rng: random.Random | None = None,
+    preferred: bool = True,
+    boost: int = 1000,
+    weight: float | None = None,
+    bound: float = INF,
+) -> Outcome:
+    """Lazy greedy best-first search (or lazy weighted A* with ``weight``).
+
+    Successors enter the open lists with their parent's heuristic value and
+    are evaluated only when popped; those reached by a preferred operator
+    also enter a second list that is preferred ``boost`` times after every
+    heuristic improvement.
+    """
+    cost = c.cost
+    s0 = c.init
+    seen: dict[int, int] = {}  # state -> g of its expansion
+    states = [s0]
+    g = [0]
+    parent = [-1]
+    via = [-1]
+    open_all: list = [(0, 0, 0)]  # (key, tick, sid) — sid already registered
+    open_pref: list = []
+    tick = 1
+    best_h = INF
+    prio = 0
+    turn = 0
+    push, pop = heapq.heappush, heapq.heappop
+    keep, addm = c.keep_mask, c.add_mask
+    while open_all or open_pref:
+        if open_pref and (prio > 0 or turn % 2 == 1 or not open_all):
+            _, _, sid = pop(open_pref)
+            if prio > 0:
+                prio -= 1
+        else:
+            _, _, sid = pop(open_all)
+        turn += 1
+        s = states[sid]
+        gs = g[sid]
+        old = seen.get(s)
+        if old is not None and (weight is None or old <= gs):
+            continue
+        seen[s] = gs
+        if c.is_goal(s):
+            return Outcome(_trace(parent, via, sid), False)
+        hs, pref = h(s)
+        counters.evaluated += 1
+        if hs == INF:
+            continue
+        counters.expanded += 1
+        if counters.expanded & 127 == 0:
+            budget.check(len(states))
+        if hs < best_h:
+            best_h = hs
+            prio += boost
+        key = hs if weight is None else gs + weight * hs
+        pref_set = set(pref) if preferred else ()
+        succ = _successors(c, s, rng)
+        if preferred and pref:
+            succ = [o for o in succ if o in pref_set] + [o for o in succ if o not in pref_set]
+        for o in succ:
+            t = (s & keep[o]) | addm[o]
+            g2 = gs + cost[o]
+            if g2 >= bound:
+                continue
+            if t in seen and (weight is None or seen[t] <= g2):
+                continue
+            counters.generated += 1
+            tid = len(states)
+            states.append(t)
+            g.append(g2)
+            parent.append(sid)
+            via.append(o)
+            k2 = key if weight is None else g2 + weight * hs
+            push(open_all, (k2, tick, tid))
+            if o in pref_set:
+                push(open_pref, (k2, tick, tid))
+            tick += 1
+    return Outcome(None, True)
+
+
+# ---------------------------------------------------------------- plan improvement
+
+
+def replay(c: Compiled, ops: list[int]) -> tuple[bool, int]:
+    """Whether ``ops`` is applicable from init and reaches the goal; and the state."""
+    s = c.init
+    pm, nm = c.pre_mask, c.neg_mask
+    for o in ops:
+        p = pm[o]
+        if s & p != p or s & nm[o]:
+            return False, s
+        s = (s & c.keep_mask[o]) | c.add_mask[o]
+    return c.is_goal(s), s
+
+
+def eliminate_actions(c: Compiled, ops: list[int]) -> list[int]:
+    """Greedy action elimination: drop an action and every later one that
+    becomes inapplicable whenever the rest still reaches the goal more cheaply."""
+    ops = list(ops)
+    pm, nm, keep, addm, cost = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask, c.cost
+    changed = True
+    while changed:
+        changed = False
+        i = 0
+        # states before each step
+        while i < len(ops):
+            s = c.init
+            for o in ops[:i]:
+                s = (s & keep[o]) | addm[o]
+            kept = []
+            removed_cost = cost[ops[i]]
+            for o in ops[i + 1 :]:
+                p = pm[o]
+                if s & p == p and not s & nm[o]:
+                    kept.append(o)
+                    s = (s & keep[o]) | addm[o]
+                else:
+                    removed_cost += cost[o]
+            if c.is_goal(s) and (removed_cost > 0 or len(kept) < len(ops) - i - 1):
+                ops = ops[:i] + kept
+                changed = True
+            else:
+                i += 1
+    return ops
+
+
+def plan_cost(c: Compiled, ops: list[int]) -> float:
+    return sum(c.cost[o] for o in ops)

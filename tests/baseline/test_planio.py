@@ -1,0 +1,48 @@
+import json
+
+import pytest
+
+from robarch.baseline import read_plan_file, read_plan_text
+from robarch.errors import InputError
+from robarch.plans import Action
+
+
+def test_sas_plan_text_any_case_with_comments():
+    plan = read_plan_text("; hello\n(PICK_Gripper_From_Storage G1)\n\n(assemble_beam b0 g1 pg1500) ; ok\n; cost = 2\n")
+    assert plan.actions == (Action("pick_gripper_from_storage", ("g1",)), Action("assemble_beam", ("b0", "g1", "pg1500")))
+    assert plan.cost == 2
+
+
+def test_json_objects_and_strings():
+    text = json.dumps({"format": "robarch.plan/1", "cost": 3,
+                       "actions": [{"name": "Pick_Gripper_From_Storage", "args": ["G1"]}, "(place_gripper_to_storage g1)"]})
+    plan = read_plan_text(text)
+    assert plan.actions == (Action("pick_gripper_from_storage", ("g1",)), Action("place_gripper_to_storage", ("g1",)))
+    assert plan.cost == 3.0
+    assert read_plan_text('["(a x)"]').actions == (Action("a", ("x",)),)
+
+
+def test_json_problems_are_located():
+    with pytest.raises(InputError) as exc:
+        read_plan_text(json.dumps({"actions": [{"name": "a", "args": [1]}, 7, "(a b) (c d)"]}), "p.json")
+    got = [str(p) for p in exc.value.problems]
+    assert got[0] == "p.json: actions[0].args: expected a list of object names, found [1]"
+    assert got[1].startswith("p.json: actions[1]: expected '(name arg ...)' or")
+    assert got[2].startswith("p.json: actions[2]")
+
+
+def test_json_syntax_error_located():
+    with pytest.raises(InputError, match=r"p.json:1:2: invalid JSON"):
+        read_plan_text("{x", "p.json")
+
+
+def test_text_syntax_error_located(tmp_path):
+    path = tmp_path / "x.plan"
+    path.write_text("(a b)\n  a b\n")
+    with pytest.raises(InputError, match=r"x.plan:2:3: expected '\(action arg \.\.\.\)', found 'a b'"):
+        read_plan_file(path)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(InputError, match="expected a plan file, found no such file"):
+        read_plan_file(tmp_path / "none.plan")

@@ -93,8 +93,8 @@ def _validate(rows, designs, experiment: str, domains: tuple[str, ...], problems
                 replay_on_design(plan, d, experiment, plan_source=source)
 
 
-def _cell(values: list[str]) -> str:
-    return " + ".join(values)
+def _cell(values: list[str], sep: str = " + ") -> str:
+    return sep.join(values)
 
 
 def print_tables(term: Terminal, comparison) -> None:
@@ -110,14 +110,15 @@ def print_tables(term: Terminal, comparison) -> None:
         counts.add_column(f"{t} actions", justify="right")
         times.add_column(f"{t} actions", justify="right")
     times.add_column("Total", justify="right")
+    times.add_column("vs flowchart", justify="right")
     for row in comparison.all_rows:
         counts.add_row(row.label, *(_cell([str(p.count(g)) for p in row.parts]) for g, _ in GROUP_TITLES))
         total = f"{row.minutes():.1f}"
         if len(row.parts) > 1:
-            total = _cell([f"{p.minutes():.1f}" for p in row.parts]) + " = " + total
-        if row is not comparison.baseline:
-            total += f" ({row.difference_percent(comparison.baseline):+.2f} %)"
-        times.add_row(row.label, *(_cell([f"{p.minutes(g):.1f}" for p in row.parts]) for g, _ in GROUP_TITLES), total)
+            total = _cell([f"{p.minutes():.1f}" for p in row.parts], "+") + " = " + total
+        diff = "-" if row is comparison.baseline else f"{row.difference_percent(comparison.baseline):+.2f} %"
+        times.add_row(row.label, *(_cell([f"{p.minutes(g):.1f}" for p in row.parts], "+") for g, _ in GROUP_TITLES),
+                      total, diff)
     term.out.print(counts)
     term.out.print(times)
 

@@ -20,6 +20,7 @@ import argparse
 import itertools
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -140,6 +141,22 @@ LAYOUT = {
                       key=("b19", ("b1", 0.2), ("b18", 0.8), None)),
         },
     ),
+    "CantiBoxMid": dict(
+        posts={"FL": "b2", "FR": "b5", "BL": "b3", "BR": "b6"},
+        sills={"B": "b0", "D": "b1"},
+        feet={"FL": (0.0, 0.0), "FR": (4100.0, 0.0), "BL": (0.0, 3300.0), "BR": (4100.0, 3000.0)},
+        lean={"FL": (-0.10, -0.12), "FR": (0.10, -0.12), "BL": (-0.10, 0.12), "BR": (0.10, 0.12)},
+        faces={
+            "A": dict(members=[("b18", 300, 1190, 0.1), ("b4", 1450, 1450), ("b10", 1950, 1950)],
+                      key=("b19", ("b18", 0.5), ("b10", 0.7), 150)),
+            "C": dict(members=[("b7", 500, 500), ("b11", 1150, 1150), ("b12", 2270, 2270)],
+                      key=("b13", ("b7", 0.35), ("b12", 0.65), 150)),
+            "B": dict(members=[("b8", 260, 1800), ("b14", 600, 2750)],
+                      key=("b15", ("b0", 0.35), ("b14", 0.65), None)),
+            "D": dict(members=[("b9", 260, 1800), ("b16", 600, 2750)],
+                      key=("b17", ("b1", 0.35), ("b16", 0.65), None)),
+        },
+    ),
     "CantiBoxRight": dict(
         posts={"FL": "b2", "FR": "b6", "BL": "b3", "BR": "b8"},
         sills={"B": "b0", "D": "b1"},
@@ -147,7 +164,7 @@ LAYOUT = {
         lean={"FL": (-0.10, 0.0), "FR": (0.20, -0.10), "BL": (-0.10, 0.0), "BR": (0.47, 0.12)},
         faces={
             "A": dict(members=[("b4", 1300, 1000), ("b5", 2993, 1600), ("b10", 3593, 2200)],
-                      key=("b11", ("b4", 0.15), ("b10", 0.85), 150)),
+                      key=("b11", ("b4", 0.85), ("b10", 0.15), 150)),
             "C": dict(members=[("b12", 500, 1000), ("b13", 1100, 1700), ("b14", 2700, 2620)],
                       key=("b15", ("b12", 0.15), ("b14", 0.8), 150)),
             "B": dict(members=[("b7", 500, 1700), ("b16", 1800, 3150)],
@@ -250,7 +267,7 @@ def build_geometry(name):
         lx, ly = lay["lean"][corner]
         axis = unit((lx, ly, 1.0))
         up = sill_normal[sill_of[corner]]  # section faces the sill's face
-        z0 = half_height(axis, up) + 1.0  # lowest corner 1 mm above the platform
+        z0 = half_height(axis, up) + 0.5  # lowest corner 0.5 mm above the platform
         start = (feet[corner][0], feet[corner][1], z0)
         lines[bid] = Line(start, add(start, mul(axis, length[bid])), up, sill_normal[sill_of[corner]])
         post_dir[corner] = axis
@@ -305,7 +322,7 @@ def build_geometry(name):
         u = unit(sub(K3, K1))
         span = math.dist(K1, K3)
         if foot is None:  # stands on the platform
-            foot = (K1[2] - half_height(u, n) - 1.0) / u[2]
+            foot = (K1[2] - half_height(u, n) - 0.5) / u[2]
         ln = Line(sub(K1, mul(u, foot)), add(K3, mul(u, length[kid] - span - foot)), n, mul(n, -1.0))
         ln.overhang = (foot, length[kid] - span - foot)
         lines[kid] = ln
@@ -411,7 +428,10 @@ def design_dict(name):
 
 
 def dumps(d):
-    return json.dumps(d, indent=2) + "\n"
+    """JSON with two-space indents and number lists kept on one line."""
+    text = json.dumps(d, indent=2)
+    text = re.sub(r"\[\s+([-0-9.eE,\s]+?)\s+\]", lambda m: "[" + " ".join(m.group(1).split()) + "]", text)
+    return text + "\n"
 
 
 def report(name, path):

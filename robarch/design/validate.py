@@ -93,9 +93,10 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
     for i, b in enumerate(design.beams):
         if b.method != "clamped":
             continue
-        need = Counter(j.clamp_type for j in design.joints_into(b.id) if j.clamp_type)
-        if not need:
+        into = design.joints_into(b.id)
+        if not into:
             p.append(Problem(f"beams[{i}].method", f"clamped beam '{b.id}' has no joint to an earlier beam to clamp"))
+        need = Counter(j.clamp_type for j in into if j.clamp_type)
         for ct, n in sorted(need.items()):
             if tools_by_type[ct] < n:
                 p.append(Problem(f"beams[{i}]",
@@ -113,7 +114,9 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
         missing = [b.id for b in design.beams if b.id not in order]
         if missing:
             p.append(Problem("assembly_order", f"expected every beam, missing {', '.join(missing)}"))
-        pos = {b: k for k, b in enumerate(order)}
+        pos: dict[str, int] = {}
+        for k, b in enumerate(order):
+            pos.setdefault(b, k)  # a repeated beam counts where it first appears
         for i, j in enumerate(design.joints):
             if j.earlier in pos and j.later in pos and pos[j.earlier] > pos[j.later]:
                 p.append(Problem(f"assembly_order[{pos[j.later]}]",

@@ -32,7 +32,7 @@ from robarch.geometry.robot import RobotModel
 from robarch.geometry.scene import Scene
 from robarch.geometry.tools import Box, Grasp, ToolModel
 
-CHUNK = 256
+CHUNK = 512
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -199,11 +199,11 @@ class CollisionChecker:
             cand_ns = np.zeros((n, slo.shape[0]), dtype=bool)
             for g in self._groups:
                 glo, ghi = lo[:, g].min(axis=1), hi[:, g].max(axis=1)
-                cand_ns |= np.all((glo[:, None] <= shi[None]) & (ghi[:, None] >= slo[None]), axis=-1)
+                cand_ns |= _all3((glo[:, None] <= shi[None]) & (ghi[:, None] >= slo[None]))
             ni, si = np.nonzero(cand_ns)
             if ni.size:
                 # level 2: every robot box of those configurations against the candidate scene box
-                ov = np.all((lo[ni] <= shi[si][:, None]) & (hi[ni] >= slo[si][:, None]), axis=-1)
+                ov = _all3((lo[ni] <= shi[si][:, None]) & (hi[ni] >= slo[si][:, None]))
                 ov &= self._env_mask.T[si]
                 k, mi = np.nonzero(ov)
                 ni, si = ni[k], si[k]
@@ -222,7 +222,7 @@ class CollisionChecker:
             if live.any():
                 idx = np.flatnonzero(live)
                 cl, hl = c[idx], ha[idx]
-                cand = np.all(np.abs(cl[:, a] - cl[:, b]) <= hl[:, a] + hl[:, b], axis=-1)
+                cand = _all3(np.abs(cl[:, a] - cl[:, b]) <= hl[:, a] + hl[:, b])
                 ni, pi = np.nonzero(cand)
                 if ni.size:
                     n_, a_, b_ = idx[ni], a[pi], b[pi]
@@ -312,9 +312,41 @@ def _fcl_penetrates(oa, ob, tol: float) -> bool:
     return depth > tol
 
 
+def _all3(x: np.ndarray) -> np.ndarray:
+    return x[..., 0] & x[..., 1] & x[..., 2]
+
+
 def obb_overlap(ca, Ra, ha, cb, Rb, hb, tol: float = 0.0) -> np.ndarray:
-    """Exact oriented-box test over K pairs: True where they penetrate by more than ``tol``."""
-    return obb_penetration(ca, Ra, ha, cb, Rb, hb) > tol
+    """Exact oriented-box test over K pairs: True where they penetrate by more than ``tol``.
+
+    Staged: the six face axes first, the nine edge axes only for pairs that no
+    face axis separates (most separated pairs end at the first stage).
+    """
+    Rab = np.einsum("kji,kjl->kil", Ra, Rb)
+    A = np.abs(Rab) + 1e-12
+    t = np.einsum("kji,kj->ki", Ra, cb - ca)
+    fa = ha + np.einsum("kij,kj->ki", A, hb) - np.abs(t)
+    fb = np.einsum("kij,ki->kj", A, ha) + hb - np.abs(np.einsum("ki,kij->kj", t, Rab))
+    out = _all3(fa > tol) & _all3(fb > tol)
+    k = np.flatnonzero(out)
+    if k.size:
+        out[k] = _edge_overlap(ha[k], hb[k], Rab[k], A[k], t[k]) > tol
+    return out
+
+
+def _edge_overlap(ha, hb, Rab, A, t) -> np.ndarray:
+    best = np.full(ha.shape[0], np.inf)
+    for i in range(3):
+        i1, i2 = (i + 1) % 3, (i + 2) % 3
+        for j in range(3):
+            j1, j2 = (j + 1) % 3, (j + 2) % 3
+            ra = ha[:, i1] * A[:, i2, j] + ha[:, i2] * A[:, i1, j]
+            rb = hb[:, j1] * A[:, i, j2] + hb[:, j2] * A[:, i, j1]
+            dist = np.abs(t[:, i2] * Rab[:, i1, j] - t[:, i1] * Rab[:, i2, j])
+            ln = np.sqrt(np.maximum(0.0, 1.0 - Rab[:, i, j] ** 2))
+            o = np.where(ln > 1e-4, (ra + rb - dist) / np.maximum(ln, 1e-4), np.inf)
+            best = np.minimum(best, o)
+    return best
 
 
 def obb_penetration(ca, Ra, ha, cb, Rb, hb) -> np.ndarray:
@@ -333,15 +365,5 @@ def obb_penetration(ca, Ra, ha, cb, Rb, hb) -> np.ndarray:
     ov.append(ha + np.einsum("kij,kj->ki", A, hb) - np.abs(t))
     # b's face axes
     ov.append(np.einsum("kij,ki->kj", A, ha) + hb - np.abs(np.einsum("ki,kij->kj", t, Rab)))
-    # edge-edge axes a_i × b_j
-    for i in range(3):
-        i1, i2 = (i + 1) % 3, (i + 2) % 3
-        for j in range(3):
-            j1, j2 = (j + 1) % 3, (j + 2) % 3
-            ra = ha[:, i1] * A[:, i2, j] + ha[:, i2] * A[:, i1, j]
-            rb = hb[:, j1] * A[:, i, j2] + hb[:, j2] * A[:, i, j1]
-            dist = np.abs(t[:, i2] * Rab[:, i1, j] - t[:, i1] * Rab[:, i2, j])
-            ln = np.sqrt(np.maximum(0.0, 1.0 - Rab[:, i, j] ** 2))
-            o = np.where(ln > 1e-4, (ra + rb - dist) / np.maximum(ln, 1e-4), np.inf)
-            ov.append(o[:, None])
+    ov.append(_edge_overlap(ha, hb, Rab, A, t)[:, None])
     return np.min(np.concatenate(ov, axis=1), axis=1)

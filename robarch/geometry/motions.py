@@ -270,8 +270,9 @@ def assembly_approach(
     scene = _with(cell.scene(assembled=[b for b in assembled if b != beam_id], clamps=clamps, on_robot=[gid]), obstacles)
     neighbours = {j.earlier for j in design.joints_into(beam_id)} | {j.later for j in design.joints if j.earlier == beam_id}
     allowed = [(beam_id, n) for n in neighbours] + [(beam_id, c) for c in clamps]
-    if beam.method == "ground_connection":
-        allowed.append((beam_id, "platform"))
+    corners = _box_corners(cell.beam_pose(beam_id), np.asarray(beam.extents, float))
+    if beam.method == "ground_connection" or corners[:, 2].min() <= 1.0:
+        allowed.append((beam_id, "platform"))  # rests on (or is let into) the platform by design
     gm = cell.tool_model(gid)
     d = cell.assembly_direction(beam_id)
     TB = cell.beam_pose(beam_id)
@@ -287,6 +288,11 @@ def assembly_approach(
         worst = _worse(worst, r)
     assert worst is not None
     return MotionFailure(worst.reason, f"every grasp failed; most informative: {worst.message}", label, worst.robot_part, worst.obstacle, worst.attempts)
+
+
+def _box_corners(T: np.ndarray, extents: np.ndarray) -> np.ndarray:
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    return (signs * extents / 2) @ T[:3, :3].T + T[:3, 3]
 
 
 def _with(scene: Scene, obstacles: Iterable[SceneObject]) -> Scene:

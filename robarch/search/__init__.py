@@ -10,7 +10,11 @@ Configurations (``search`` × ``heuristic``):
   ``blind``); ``optimal=True`` selects ``astar`` with ``lmcut``.
 
 ``anytime=True`` keeps improving the first plan until ``timeout`` with
-restarting weighted A* (weights 5, 3, 2, 1.5, 1) bounded by the incumbent's cost.
+plan neighbourhood graph search (breadth-first around the plan's states, then
+the cheapest path inside that neighbourhood), alternated with greedy action
+elimination, doubling the neighbourhood whenever a round finds nothing
+better. Satisficing searches run the same improvement with a small fixed
+budget (``improve=True``, deterministic).
 """
 
 from __future__ import annotations
@@ -24,7 +28,16 @@ from robarch.errors import RobarchError
 from robarch.pddl.ground import Task
 from robarch.plans import Action, Plan
 from robarch.search.compiled import Compiled
-from robarch.search.engine import Budget, Counters, Limit, eager, eliminate_actions, lazy_greedy, plan_cost
+from robarch.search.engine import (
+    Budget,
+    Counters,
+    Limit,
+    eager,
+    eliminate_actions,
+    lazy_greedy,
+    neighbourhood_search,
+    plan_cost,
+)
 from robarch.search.heuristics import HEURISTICS
 from robarch.search.result import SearchResult, Statistics, Status
 from robarch.search.validate import ValidationResult, validate_plan
@@ -32,7 +45,11 @@ from robarch.search.validate import ValidationResult, validate_plan
 SEARCHES = ("lazy-gbfs", "gbfs", "wastar", "lazy-wastar", "astar")
 DEFAULT_SEARCH = "lazy-gbfs"
 DEFAULT_HEURISTIC = "ff"
-ANYTIME_WEIGHTS = (5.0, 3.0, 2.0, 1.5, 1.0)
+#: plan neighbourhood graph search: first neighbourhood size, and the largest
+#: one tried without --anytime (deterministic); anytime doubles up to the cap
+PNGS_START = 1000
+PNGS_DEFAULT_MAX = 4000
+PNGS_ANYTIME_MAX = 1_048_576
 
 __all__ = [
     "solve",
@@ -70,6 +87,7 @@ def solve(
     seed: int = 0,
     costs: Mapping[str, float] | None = None,
     preferred: bool = True,
+    improve: bool = True,
     max_states: int | None = 5_000_000,
     progress: Callable[[str], None] | None = None,
 ) -> SearchResult:
@@ -151,16 +169,18 @@ def solve(
         except Limit as exc:
             status = Status.TIME_LIMIT if exc.kind == "time" else Status.MEMORY_LIMIT
             lower_bound = exc.lower_bound
-        if anytime and status is Status.SOLVED:
-            anytime_h = make(c) if not unit else h
+        if status is Status.SOLVED and (improve or anytime):
+            size = PNGS_START
+            cap = PNGS_ANYTIME_MAX if anytime else PNGS_DEFAULT_MAX
             try:
-                for w in ANYTIME_WEIGHTS:
-                    note(f"anytime: weighted A* w={w:g} below cost {plan_cost(c, best):g}")
-                    out = eager(c, anytime_h, weight=w, bound=plan_cost(c, best), budget=budget, counters=counters, rng=rng)
-                    if out.ops is not None:
-                        record(out.ops)
-                    if deadline is None and w == ANYTIME_WEIGHTS[-1]:
-                        break
+                while size <= cap:
+                    if anytime:
+                        note(f"anytime: neighbourhood of {size} states around a plan of cost {plan_cost(c, best):g}")
+                    new = neighbourhood_search(c, best, max_states=size, budget=budget)
+                    before = plan_cost(c, best)
+                    record(new)
+                    if plan_cost(c, best) >= before - 1e-9:
+                        size *= 2
             except Limit:
                 pass
     search_time = time.perf_counter() - start
@@ -175,5 +195,7 @@ def solve(
         times.append(("validate", time.perf_counter() - t0))
     stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound)
     if anytime:
-        config = f"anytime[{config} then wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)})]"
+        config = f"anytime[{config}, then pngs+ae]"
+    elif improve and search != "astar":
+        config = f"{config}+pngs({PNGS_DEFAULT_MAX})"
     return SearchResult(status, plan, stats, config)

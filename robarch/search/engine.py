@@ -298,3 +298,70 @@ def eliminate_actions(c: Compiled, ops: list[int]) -> list[int]:
 
 def plan_cost(c: Compiled, ops: list[int]) -> float:
     return sum(c.cost[o] for o in ops)
+
+
+def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget: Budget) -> list[int]:
+    """Plan neighbourhood graph search (Nakhost & Müller 2010).
+
+    Explores breadth-first around every state the plan visits, up to
+    ``max_states`` expansions, then returns the cheapest path from the initial
+    state to a goal inside that neighbourhood (never worse than ``ops``).
+    """
+    pm, nm, keep, addm, cost = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask, c.cost
+    s = c.init
+    frontier = [s]
+    for o in ops:
+        s = (s & keep[o]) | addm[o]
+        frontier.append(s)
+    visited = set(frontier)
+    frontier = list(dict.fromkeys(frontier))
+    expanded = 0
+    applicable = c.applicable
+    while frontier and expanded < max_states:
+        nxt = []
+        for s in frontier:
+            if expanded >= max_states:
+                break
+            expanded += 1
+            if expanded & 1023 == 0:
+                budget.check(0)
+            for o in applicable(s):
+                t = (s & keep[o]) | addm[o]
+                if t not in visited:
+                    visited.add(t)
+                    nxt.append(t)
+        frontier = nxt
+    # uniform-cost search restricted to the neighbourhood
+    dist = {c.init: 0.0}
+    back: dict[int, tuple[int, int]] = {}
+    heap = [(0.0, 0, c.init)]
+    tick = 1
+    goal = None
+    while heap:
+        d, _, s = heapq.heappop(heap)
+        if d > dist[s]:
+            continue
+        if c.is_goal(s):
+            goal = s
+            break
+        for o in applicable(s):
+            t = (s & keep[o]) | addm[o]
+            if t not in visited:
+                continue
+            d2 = d + cost[o]
+            if d2 < dist.get(t, INF):
+                dist[t] = d2
+                back[t] = (s, o)
+                heapq.heappush(heap, (d2, tick, t))
+                tick += 1
+    if goal is None:
+        return ops
+    out = []
+    s = goal
+    while s != c.init or (s in back and not out and False):
+        if s not in back:
+            break
+        s, o = back[s]
+        out.append(o)
+    out.reverse()
+    return out if plan_cost(c, out) < plan_cost(c, ops) else ops

@@ -59,7 +59,7 @@ def test_flowchart_only_table(runner, tmp_path):
     assert "Planned actions (count): Tiny" in result.output
     assert "Execution time for actions (min): Tiny" in result.output
     line = next(x for x in result.output.splitlines() if "Flowchart" in x and "26.0" in x)
-    assert [c.strip() for c in line.strip("│┃| ").split("│")] == ["Flowchart", "10.0", "10.0", "6.0", "26.0"]
+    assert [c.strip() for c in line.strip("│┃| ").split("│")] == ["Flowchart", "10.0", "10.0", "6.0", "26.0", "-"]
 
 
 def test_durations_found_beside_the_design_folder(runner, tmp_path):
@@ -99,7 +99,7 @@ def test_valid_plan_row_with_difference(runner, tmp_path):
     plan = _plan_file(tmp_path)
     result = runner.invoke(main, ["compare", str(design), "--durations", str(durations), "--plan", str(plan)])
     assert result.exit_code == 0, result.output
-    assert "24.0 (-7.69 %)" in result.output
+    assert "│ 24.0 │ -7.69 % │" in result.output
     assert "replayed on the designs' E05 domain" in result.output
 
 
@@ -151,7 +151,7 @@ def test_several_designs_are_summed(runner, tmp_path):
     result = runner.invoke(main, args)
     assert result.exit_code == 0, result.output
     assert "5 + 5" in result.output and "8 + 8" in result.output and "12 + 12" in result.output
-    assert "24.0 + 24.0 = 48.0 (-7.69 %)" in result.output and "26.0 + 26.0 = 52.0" in result.output
+    assert "│ 24.0+24.0 = 48.0 │ -7.69 % │" in result.output and "26.0+26.0 = 52.0" in result.output
     swapped = runner.invoke(main, [*args[:7], "--plan", str(pb), "--plan", str(pa), "--no-validate"])
     assert swapped.exit_code == 2
     assert "expected the plan for design 'TinyA'" in swapped.output
@@ -197,9 +197,10 @@ def test_cantibox_tables_3_and_4(runner):
     out = result.output
     assert "20 + 20 + 20" in out and "34 + 38 + 32" in out and "56 + 56 + 56" in out
     assert "40 + 40 + 40" in out and "96 + 96 + 96" in out
-    assert "1441.1 (-16.65 %)" in out and "1729.0" in out
-    assert "465.4 + 494.8 + 480.9 = 1441.1 (-16.65 %)" in out
-    assert "563.4 + 557.7 + 607.9 = 1729.0" in out
+    e06 = next(x for x in out.splitlines() if x.startswith("│ E06") and "min" not in x and "=" in x)
+    assert e06.split("│")[-3:-1] == [" 465.4+494.8+480.9 = 1441.1 ", " -16.65 % "]
+    flow = next(x for x in out.splitlines() if x.startswith("│ Flowchart") and "=" in x)
+    assert flow.split("│")[-3].strip() == "563.4+557.7+607.9 = 1729.0"
 
 
 def test_cantibox_json(runner):

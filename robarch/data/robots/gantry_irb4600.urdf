@@ -17,6 +17,7 @@
   J3 -180..+75, J4 +-400, J5 -125..+120, J6 +-400 degrees.
 
   Collision geometry: one or more boxes per link (approximate envelopes).
+  Inertials are placeholders (robarch does no dynamics; they keep simulators quiet).
 -->
 <robot name="gantry_irb4600">
   <link name="world"/>
@@ -29,6 +30,7 @@
     <limit lower="-1.0" upper="10.0" effort="10000" velocity="1.0"/>
   </joint>
   <link name="gantry_x_link">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <!-- the bridge: spans the cell along y, high above the work area -->
     <collision>
       <origin xyz="0 2.25 9.0" rpy="0 0 0"/>
@@ -44,6 +46,7 @@
     <limit lower="-2.5" upper="7.0" effort="10000" velocity="1.0"/>
   </joint>
   <link name="gantry_y_link">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <!-- the carriage riding on the bridge -->
     <collision>
       <origin xyz="0 0 8.4" rpy="0 0 0"/>
@@ -59,6 +62,7 @@
     <limit lower="1.8" upper="7.0" effort="10000" velocity="0.5"/>
   </joint>
   <link name="gantry_z_link">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <!-- the Z ram: 7.5 m long, its frame at the arm mount (bottom end) -->
     <collision>
       <origin xyz="0 0 3.75" rpy="0 0 0"/>
@@ -73,6 +77,7 @@
     <origin xyz="0 0 0" rpy="3.141592653589793 0 0"/>
   </joint>
   <link name="base_link">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <collision>
       <origin xyz="-0.05 0 0.1" rpy="0 0 0"/>
       <geometry><box size="0.7 0.6 0.2"/></geometry>
@@ -87,6 +92,7 @@
     <limit lower="-3.141592653589793" upper="3.141592653589793" effort="1000" velocity="3.054"/>
   </joint>
   <link name="link_1">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <collision>
       <origin xyz="0.02 0 0.36" rpy="0 0 0"/>
       <geometry><box size="0.55 0.5 0.32"/></geometry>
@@ -101,6 +107,7 @@
     <limit lower="-1.5707963267948966" upper="2.6179938779914944" effort="1000" velocity="3.054"/>
   </joint>
   <link name="link_2">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <collision>
       <origin xyz="0 0 0.5475" rpy="0 0 0"/>
       <geometry><box size="0.22 0.3 1.1"/></geometry>
@@ -115,6 +122,7 @@
     <limit lower="-3.141592653589793" upper="1.3089969389957472" effort="1000" velocity="3.054"/>
   </joint>
   <link name="link_3">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <collision>
       <origin xyz="0.0 0 0.1" rpy="0 0 0"/>
       <geometry><box size="0.3 0.32 0.3"/></geometry>
@@ -129,6 +137,7 @@
     <limit lower="-6.981317007977318" upper="6.981317007977318" effort="1000" velocity="4.363"/>
   </joint>
   <link name="link_4">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <collision>
       <origin xyz="0.66 0 0" rpy="0 0 0"/>
       <geometry><box size="0.96 0.2 0.2"/></geometry>
@@ -143,6 +152,7 @@
     <limit lower="-2.1816615649929116" upper="2.0943951023931953" effort="1000" velocity="4.363"/>
   </joint>
   <link name="link_5">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <collision>
       <origin xyz="0.0 0 0" rpy="0 0 0"/>
       <geometry><box size="0.18 0.22 0.18"/></geometry>
@@ -157,6 +167,7 @@
     <limit lower="-6.981317007977318" upper="6.981317007977318" effort="1000" velocity="6.283"/>
   </joint>
   <link name="link_6">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <collision>
       <origin xyz="-0.02 0 0" rpy="0 0 0"/>
       <geometry><box size="0.04 0.16 0.16"/></geometry>
@@ -169,7 +180,7 @@
     <!-- tool0: z axis out of the flange -->
     <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
   </joint>
-  <link name="tool0"/>
+  <link name="tool0"><inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
 
   <joint name="tool_changer_mount" type="fixed">
     <parent link="tool0"/>
@@ -177,6 +188,7 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="tool_changer">
+    <inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <collision>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
       <geometry><box size="0.2 0.2 0.1"/></geometry>
@@ -189,5 +201,5 @@
     <!-- where a tool's attachment frame sits when the tool is locked on -->
     <origin xyz="0 0 0.1" rpy="0 0 0"/>
   </joint>
-  <link name="tool_interface"/>
+  <link name="tool_interface"><inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
 </robot>

@@ -1,0 +1,190 @@
+"""Certification: replay a plan geometrically and re-check every motion densely.
+
+For each action with a trajectory the scene is rebuilt as it stands at that
+step — beams assembled so far, clamps sitting on joints, tools in storage,
+the static cell — and every waypoint of the trajectory, subdivided
+``density`` times, is checked against it (self-collision included). The
+result is either a :class:`Certificate` (every checked pair with its
+clearance, the minimum clearance, the number of waypoints) or the first
+collision found, which the loop turns into a blocked fact and searches again.
+
+Clearances are lower bounds from the separating-axis test (the largest
+separation along any of the 15 box axes, which never exceeds the true
+distance), taken over every robot box that may not touch the object.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robarch.geometry import Attached, CollisionChecker, Scene
+from robarch.geometry.collision import obb_penetration
+from robarch.pddl.ast import Domain
+from robarch.plans import Plan
+from robarch.tamp.streams import GeometryStreams, Motion
+
+
+@dataclass(frozen=True, slots=True)
+class CheckedPair:
+    step: int  # 0-based index in the plan
+    action: str
+    trajectory: str
+    object: str
+    kind: str  # beam | clamp | tool | env
+    clearance_mm: float
+    contact_allowed: bool
+
+    def to_dict(self) -> dict:
+        return {
+            "step": self.step,
+            "action": self.action,
+            "trajectory": self.trajectory,
+            "object": self.object,
+            "kind": self.kind,
+            "free": True,
+            "contact_allowed": self.contact_allowed,
+            "clearance_mm": round(self.clearance_mm, 1),
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class Certificate:
+    pairs: tuple[CheckedPair, ...]
+    min_clearance_mm: float | None
+    waypoints_checked: int
+    density: int
+
+    def to_dict(self) -> dict:
+        return {
+            "pairs": [p.to_dict() for p in self.pairs],
+            "min_clearance_mm": None if self.min_clearance_mm is None else round(self.min_clearance_mm, 1),
+            "waypoints_checked": self.waypoints_checked,
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class Collision:
+    """A dense check that failed: the motion hits ``key`` (a movable object) or the static cell (``key`` None)."""
+
+    step: int
+    trajectory: str
+    obstacle: str
+    robot_part: str
+    key: tuple[str, ...] | None
+
+
+def densify(q: np.ndarray, density: int) -> np.ndarray:
+    """``density`` - 1 evenly spaced configurations between consecutive waypoints."""
+    if density <= 1 or len(q) < 2:
+        return q
+    t = np.linspace(0.0, 1.0, density, endpoint=False)[None, :, None]
+    seg = q[:-1, None, :] + t * (q[1:] - q[:-1])[:, None, :]
+    return np.concatenate([seg.reshape(-1, q.shape[1]), q[-1:]], axis=0)
+
+
+def _bind(domain: Domain, name: str, args: tuple[str, ...]) -> dict[str, str]:
+    a = domain.action(name)
+    return {p.name: v for p, v in zip(a.parameters, args)}
+
+
+def _rename(m: Motion, mapping: dict[str, str]) -> tuple[tuple[Attached, ...], tuple[tuple[str, str], ...]]:
+    att = tuple(Attached(mapping.get(a.id, a.id), a.boxes, a.kind) for a in m.attached)
+    allowed = tuple((mapping.get(x, x), mapping.get(y, y)) for x, y in m.allowed)
+    return att, allowed
+
+
+def _clearance(checker: CollisionChecker, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
+    """Lower bound of the clearance to each scene object over the configurations ``Q``."""
+    allowed_set = {frozenset(p) for p in allowed}
+    boxes = [checker.robot_world_boxes(q) for q in Q]
+    parts = [b[0] for b in boxes[0]]
+    half = np.asarray([b[2] / 2 for b in boxes[0]])
+    W = np.asarray([[b[3] for b in bs] for bs in boxes])  # (N, M, 4, 4)
+    out: dict[str, float] = {}
+    for o in scene.objects:
+        keep = [i for i, p in enumerate(parts) if frozenset((p, o.id)) not in allowed_set]
+        if not keep:
+            continue
+        best = np.inf
+        for b in o.boxes:
+            T = o.pose @ b.pose
+            Wk = W[:, keep].reshape(-1, 4, 4)
+            hk = np.tile(half[keep], (len(Q), 1))
+            K = Wk.shape[0]
+            pen = obb_penetration(Wk[:, :3, 3], Wk[:, :3, :3], hk, np.repeat(T[None, :3, 3], K, 0),
+                                  np.repeat(T[None, :3, :3], K, 0), np.repeat((b.extents / 2)[None], K, 0))
+            best = min(best, float(-pen.max()))
+        out[o.id] = max(best, 0.0)
+    return out
+
+
+def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5) -> Certificate | Collision:
+    """Replay ``plan`` on the geometry; a :class:`Certificate`, or the first :class:`Collision`."""
+    cell = geo.cell
+    assembled: list[str] = []
+    clamp_on: dict[tuple[str, str], str] = {}  # joint -> clamp id
+    on_robot: str | None = None
+    pairs: list[CheckedPair] = []
+    waypoints = 0
+    min_clear: float | None = None
+    for i, a in enumerate(plan.actions):
+        b = {k: geo.did(v) for k, v in _bind(domain, a.name, a.args).items()}
+        traj = a.args[list(_bind(domain, a.name, a.args)).index("?traj")] if "?traj" in b else None
+        if a.name.startswith("detach_clamp"):
+            clamp_on.pop((b["?beam1"], b["?beam2"]), None)
+        if traj is not None and traj in geo.motions:
+            m = geo.motions[traj]
+            mapping = {}
+            for att in m.attached:
+                if att.kind == "tool":
+                    actual = b.get("?clamp") or b.get("?gripper")
+                    if actual:
+                        mapping[att.id] = actual
+            att, allowed = _rename(m, mapping)
+            carried = [*(clamp_on.values()), *([on_robot] if on_robot else []), *mapping.values()]
+            scene = cell.scene(assembled=list(assembled), clamps={}, on_robot=carried)
+            for joint in clamp_on:
+                scene = scene.with_object(geo.obstacle(joint))
+            checker = CollisionChecker(cell.model, scene, attached=att, allowed=allowed)
+            Q = densify(m.trajectory.q, density)
+            waypoints += len(Q)
+            c = checker.colliding(Q)
+            geo.counters.waypoint_checks += len(Q)
+            if c.any():
+                k = int(np.flatnonzero(c)[0])
+                hits = checker.check(Q[k])
+                h = hits[0] if hits else None
+                obstacle = h.obstacle if h else "?"
+                part = h.robot if h else "?"
+                key: tuple[str, ...] | None = None
+                if h is not None and not h.self_collision:
+                    if obstacle in assembled:
+                        key = (obstacle,)
+                    else:
+                        for joint in clamp_on:
+                            if geo.clamp_obstacle_id(joint) == obstacle:
+                                key = joint
+                return Collision(i, traj, obstacle, part, key)
+            clear = _clearance(checker, Q, scene, allowed)
+            allowed_objs = {y for x, y in allowed} | {x for x, y in allowed}
+            for o in scene.objects:
+                if o.id not in clear:
+                    continue
+                kind = "beam" if o.kind == "beam" else ("clamp" if o.state == "at_joint" else ("tool" if o.kind == "tool" else "env"))
+                pairs.append(CheckedPair(i, str(a), traj, o.id, kind, clear[o.id], o.id in allowed_objs))
+                min_clear = clear[o.id] if min_clear is None else min(min_clear, clear[o.id])
+        # effects on the geometric state
+        if a.name.startswith("assemble_beam"):
+            assembled.append(b["?beam"])
+        elif a.name.startswith("attach_clamp"):
+            clamp_on[(b["?beam1"], b["?beam2"])] = b["?clamp"]
+            on_robot = None
+        elif a.name.startswith("detach_clamp"):
+            on_robot = b["?clamp"]
+        elif a.name.startswith("pick_"):
+            on_robot = b.get("?gripper") or b.get("?clamp")
+        elif a.name.startswith("place_"):
+            on_robot = None
+    return Certificate(tuple(pairs), min_clear, waypoints, density)

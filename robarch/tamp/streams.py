@@ -1,0 +1,452 @@
+"""Streams: the stream file's declarations bound to geometry callables.
+
+A stream file (PDDLStream syntax, written by :mod:`robarch.generate`) declares
+each stream's inputs, the facts they must satisfy (``:domain``), its outputs
+and the facts it certifies. :func:`instances` enumerates the input tuples a
+stream can be called on from the facts known so far; :func:`build_registry`
+binds every declared stream name to a callable of a :class:`GeometryStreams`
+object, in an explicit dict built per run.
+
+Two kinds of callables:
+
+* **samplers** (streams with outputs) return a generator; each ``next()``
+  yields a new :class:`Motion` — another grasp, gantry position or IK branch —
+  or stops when the sampler has no more solutions. Samplers check the robot
+  against itself, the tool it carries, the static cell (platform, rack,
+  pickup table) and the tools in storage only; movable objects are the
+  business of the tests, as in the paper (section 4.3).
+* **tests** (streams without outputs) answer whether a motion collides with
+  one movable object: an assembled beam or a clamp sitting on a joint.
+
+Every random choice draws from a generator spawned from the run's
+``numpy.random.Generator`` in a fixed order, so a seed gives the same motions.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from robarch.design.model import Design
+from robarch.errors import InputError, Problem
+from robarch.geometry import Attached, CollisionChecker, Scene, SceneObject, Workcell, attach_beam, attach_tool
+from robarch.geometry.motions import FailureReason, MotionFailure, Trajectory, flange_for_interface, linear_motion
+from robarch.geometry.scene import ClampPlacement, beam_box, beam_pose
+from robarch.geometry.transforms import inverse, translation
+from robarch.pddl.ast import And, Atom, StreamDef, StreamFile
+
+SAMPLER, TEST = "sampler", "test"
+
+
+# ---------------------------------------------------------------------------------------------
+# values
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Motion:
+    """One sampled motion: a trajectory object of the PDDL task and what it needs to be re-checked.
+
+    ``attached`` and ``allowed`` rebuild the collision checker the sampler
+    used (tool on the robot, held beam, contacts it may make); ``beam`` is
+    the beam it assembles, ``joint`` the joint whose clamp it moves.
+    """
+
+    name: str  # the PDDL object, e.g. "t12"
+    stream: str
+    inputs: tuple[str, ...]  # PDDL names
+    kind: str  # assemble | attach | detach
+    trajectory: Trajectory
+    attached: tuple[Attached, ...]
+    allowed: tuple[tuple[str, str], ...]
+    beam: str | None = None  # design id
+    joint: tuple[str, str] | None = None  # design ids
+
+    @property
+    def label(self) -> str:
+        return self.trajectory.label
+
+
+@dataclass(frozen=True, slots=True)
+class Failure:
+    """Why one sampler call found nothing (kept for the diagnosis)."""
+
+    stream: str
+    inputs: tuple[str, ...]
+    label: str
+    reason: str
+    message: str
+    robot_part: str | None = None
+    obstacle: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Binding:
+    """A stream name bound to a callable of its kind."""
+
+    name: str
+    kind: str  # sampler | test
+    fn: Callable
+
+
+# ---------------------------------------------------------------------------------------------
+# instantiating stream declarations from facts
+
+
+def _conj(f) -> list[Atom]:
+    if isinstance(f, Atom):
+        return [f]
+    if isinstance(f, And):
+        out: list[Atom] = []
+        for p in f.parts:
+            out.extend(_conj(p))
+        return out
+    raise InputError([Problem("stream", f"expected a conjunction of atoms in a stream's :domain, found {type(f).__name__}")])
+
+
+def instances(stream: StreamDef, facts: Mapping[str, set[tuple[str, ...]]]) -> list[tuple[str, ...]]:
+    """Input tuples (in the order of ``stream.inputs``) whose ``:domain`` atoms all hold in ``facts``.
+
+    ``facts`` maps a predicate to its true argument tuples. Sorted, so the
+    enumeration is deterministic.
+    """
+    atoms = _conj(stream.domain)
+    names = [v.name for v in stream.inputs]
+    out: set[tuple[str, ...]] = set()
+
+    def join(i: int, b: dict[str, str]) -> None:
+        if i == len(atoms):
+            if all(n in b for n in names):
+                out.add(tuple(b[n] for n in names))
+            return
+        a = atoms[i]
+        for args in facts.get(a.predicate, ()):
+            if len(args) != len(a.args):
+                continue
+            nb = dict(b)
+            ok = True
+            for t, v in zip(a.args, args):
+                if t.startswith("?"):
+                    if nb.setdefault(t, v) != v:
+                        ok = False
+                        break
+                elif t != v:
+                    ok = False
+                    break
+            if ok:
+                join(i + 1, nb)
+
+    join(0, {})
+    return sorted(out)
+
+
+def certified_facts(stream: StreamDef, inputs: tuple[str, ...], outputs: tuple[str, ...]) -> list[tuple[str, tuple[str, ...]]]:
+    """The ``:certified`` atoms of one stream call with its inputs and outputs substituted."""
+    b = {v.name: x for v, x in zip(stream.inputs, inputs)}
+    b.update({v.name: x for v, x in zip(stream.outputs, outputs)})
+    return [(a.predicate, tuple(b.get(t, t) for t in a.args)) for a in _conj(stream.certified)]
+
+
+def stream_kind(stream: StreamDef) -> str:
+    return SAMPLER if stream.outputs else TEST
+
+
+# ---------------------------------------------------------------------------------------------
+# geometry
+
+
+@dataclass(slots=True)
+class Counters:
+    sampler_calls: int = 0
+    samples: int = 0
+    sampler_failures: int = 0
+    collision_tests: int = 0
+    collisions_found: int = 0
+    waypoint_checks: int = 0
+
+
+@dataclass(slots=True)
+class _SamplerPrep:
+    label: str
+    kind: str
+    attached: tuple[Attached, ...]
+    allowed: tuple[tuple[str, str], ...]
+    checkers: list
+    starts: list  # (start flange, direction) per variant
+    targets: list  # pose that gantry positions are sampled around, per variant
+    distance: float
+    beam: str | None
+    joint: tuple[str, str] | None
+    extra: list  # details per variant
+
+
+class GeometryStreams:
+    """The robarch streams for one design: samplers and collision tests with their caches.
+
+    ``rng`` is the run's generator; each sampler instance draws from its own
+    child generator, spawned in the order instances are first called.
+    Tunables are keyword-only: approach ``distance`` of a beam, ``clamp_distance``
+    of a clamp, Cartesian ``step``, gantry positions per try, and how many
+    consecutive failed tries exhaust a sampler.
+    """
+
+    def __init__(
+        self,
+        cell: Workcell,
+        rng: np.random.Generator,
+        *,
+        names: Mapping[str, str] | None = None,
+        distance: float = 300.0,
+        clamp_distance: float = 200.0,
+        step: float = 25.0,
+        n_gantry: int = 6,
+        max_grasps: int = 8,
+        patience: int = 3,
+    ) -> None:
+        self.cell = cell
+        self.rng = rng
+        self.distance = distance
+        self.clamp_distance = clamp_distance
+        self.step = step
+        self.n_gantry = n_gantry
+        self.max_grasps = max_grasps
+        self.patience = patience
+        design: Design = cell.design
+        ids = [b.id for b in design.beams] + [t.id for t in design.tools] + [t.id for t in design.tool_types]
+        #: PDDL name -> design id (PDDL names are lower case)
+        self.ids = dict(names) if names is not None else {i.lower(): i for i in ids}
+        self.motions: dict[str, Motion] = {}
+        self.failures: list[Failure] = []
+        self.counters = Counters()
+        self._placements: dict[tuple[str, str], ClampPlacement] = {}
+        self._tests: dict[tuple[str, tuple[str, ...]], bool] = {}
+        self._hits: dict[tuple[str, tuple[str, ...]], str | None] = {}
+        self._obstacles: dict[tuple[str, ...], SceneObject] = {}
+        self._next = itertools.count(1)
+
+    # -- names
+    def did(self, name: str) -> str:
+        return self.ids.get(name, name)
+
+    def pddl(self, design_id: str) -> str:
+        return design_id.lower()
+
+    # -- movable obstacles
+    def clamp_obstacle_id(self, joint: tuple[str, str]) -> str:
+        return f"clamp@{joint[0]}-{joint[1]}"
+
+    def placement(self, joint: tuple[str, str]) -> ClampPlacement:
+        """The one placement a clamp takes on ``joint`` (attach, detach and tests agree on it):
+        the first of the geometry's placements with an attach motion in the empty cell."""
+        if joint in self._placements:
+            return self._placements[joint]
+        cell = self.cell
+        j = cell.joint(joint)
+        pls = cell.clamp_placements(j)
+        chosen = pls[0]
+        cid = cell.tools_of_type(j.clamp_type)[0] if cell.tools_of_type(j.clamp_type) else None
+        if cid is not None and len(pls) > 1:
+            probe = np.random.default_rng(0)
+            for pl in pls:
+                prep = self._clamp_prep(j, cid, pl, detach=False)
+                r = self._try(prep, 0, probe)
+                if r.ok:
+                    chosen = pl
+                    break
+        self._placements[joint] = chosen
+        return chosen
+
+    def obstacle(self, key: tuple[str, ...]) -> SceneObject:
+        """A movable object as a scene object: ``(beam,)`` assembled, or ``(earlier, later)`` a clamp on that joint."""
+        if key in self._obstacles:
+            return self._obstacles[key]
+        cell = self.cell
+        if len(key) == 1:
+            b = cell.design.beam(key[0])
+            o = SceneObject(b.id, "beam", "assembled", beam_pose(b), (beam_box(b),))
+        else:
+            j = cell.joint(tuple(key))
+            pl = self.placement(j.key)
+            cid = cell.tools_of_type(j.clamp_type)[0]
+            tm = cell.tool_model(cid)
+            o = SceneObject(self.clamp_obstacle_id(j.key), "tool", "at_joint", pl.jaw @ tm.attach_in_jaw, tm.boxes, j.clamp_type, j.key)
+        self._obstacles[key] = o
+        return o
+
+    # -- sampler preparation
+    def _static_scene(self, on_robot: list[str]) -> Scene:
+        return self.cell.scene(assembled=[], clamps={}, on_robot=on_robot)
+
+    def _assembly_prep(self, beam_id: str, gtype: str) -> _SamplerPrep | Failure:
+        cell, design = self.cell, self.cell.design
+        beam = design.beam(beam_id)
+        label = f"assemble {beam_id}"
+        gids = cell.tools_of_type(gtype)
+        if not gids:
+            return Failure("", (), label, FailureReason.INVALID.value, f"no tool of gripper type {gtype} in the design")
+        gid = gids[0]
+        gm = cell.tool_model(gid)
+        neighbours = sorted({j.earlier for j in design.joints_into(beam_id)} | {j.later for j in design.joints if j.earlier == beam_id})
+        allowed = [(beam_id, n) for n in neighbours]
+        allowed += [(beam_id, self.clamp_obstacle_id(j.key)) for j in design.clamped_joints() if j.later == beam_id]
+        if beam.method == "ground_connection":
+            allowed.append((beam_id, "platform"))
+        scene = self._static_scene([gid])
+        d = cell.assembly_direction(beam_id)
+        TB = cell.beam_pose(beam_id)
+        checkers, starts, targets, extra = [], [], [], []
+        attached_first = None
+        for g in cell.grasps(beam_id, gtype)[: self.max_grasps]:
+            att = (attach_tool(gid, gm), attach_beam(beam, gm, g))
+            attached_first = attached_first or att
+            checkers.append((CollisionChecker(cell.model, scene, attached=att, allowed=allowed), att))
+            end = flange_for_interface(cell.kin, TB @ inverse(g.beam_in_tool))
+            starts.append((translation(-self.distance * d) @ end, d))
+            targets.append(end)
+            extra.append({"grasp": g.name, "gripper": gid, "beam": beam_id})
+        if not checkers:
+            return Failure("", (), label, FailureReason.INVALID.value, f"no grasp of {beam_id} for gripper type {gtype}")
+        return _SamplerPrep(label, "assemble", attached_first, tuple(allowed), checkers, starts, targets, self.distance, beam_id, None, extra)
+
+    def _clamp_prep(self, joint, cid: str, pl: ClampPlacement, *, detach: bool) -> _SamplerPrep:
+        cell = self.cell
+        verb = "detach" if detach else "attach"
+        label = f"{verb} clamp {joint.earlier}-{joint.later}"
+        tm = cell.tool_model(cid)
+        att = (attach_tool(cid, tm),)
+        allowed = ((cid, joint.earlier), (cid, joint.later))
+        checker = CollisionChecker(cell.model, self._static_scene([cid]), attached=att, allowed=allowed)
+        A = pl.jaw @ tm.attach_in_jaw
+        z = A[:3, 2]
+        on = flange_for_interface(cell.kin, A)
+        start = (on, -z) if detach else (translation(-self.clamp_distance * z) @ on, z)
+        return _SamplerPrep(label, verb, att, allowed, [(checker, att)], [start], [on], self.clamp_distance, None, joint.key,
+                            [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}])
+
+    def _try(self, prep: _SamplerPrep, k: int, rng: np.random.Generator) -> Trajectory | MotionFailure:
+        v = k % len(prep.checkers)
+        checker, _ = prep.checkers[v]
+        start, d = prep.starts[v]
+        G = self.cell.kin.sample_gantry(prep.targets[v], rng, self.n_gantry)
+        self.counters.sampler_calls += 1
+        r = linear_motion(self.cell.kin, checker, start, d, prep.distance, gantry=G, step=self.step, label=prep.label)
+        self.counters.waypoint_checks += getattr(r, "checks", 0) or 0
+        return r
+
+    def _generate(self, stream: str, inputs: tuple[str, ...], prep: _SamplerPrep | Failure, rng: np.random.Generator) -> Iterator[Motion]:
+        if isinstance(prep, Failure):
+            self.failures.append(Failure(stream, inputs, prep.label, prep.reason, prep.message))
+            self.counters.sampler_failures += 1
+            return
+        k = 0
+        misses = 0
+        limit = self.patience * len(prep.checkers)
+        while misses < limit:
+            r = self._try(prep, k, rng)
+            v = k % len(prep.checkers)
+            k += 1
+            if not r.ok:
+                misses += 1
+                self.counters.sampler_failures += 1
+                self.failures.append(Failure(stream, inputs, prep.label, r.reason.value, r.message, r.robot_part, r.obstacle))
+                continue
+            misses = 0
+            name = f"t{next(self._next)}"
+            traj = Trajectory(r.kind, prep.label, r.joint_names, r.q, r.branch, r.attached, {**r.details, **prep.extra[v]}, r.checks)
+            m = Motion(name, stream, inputs, prep.kind, traj, prep.checkers[v][1], prep.allowed, prep.beam, prep.joint)
+            self.motions[name] = m
+            self.counters.samples += 1
+            yield m
+
+    # -- the samplers (stream callables)
+    def sample_assembly(self, beam: str, grippertype: str) -> Iterator[Motion]:
+        rng = np.random.default_rng(self.rng.integers(0, 2**63))
+        prep = self._assembly_prep(self.did(beam), self.did(grippertype))
+        return self._generate("sample_assembly_motion", (beam, grippertype), prep, rng)
+
+    def _sample_clamp(self, stream: str, clamptype: str, beam1: str, beam2: str, detach: bool) -> Iterator[Motion]:
+        rng = np.random.default_rng(self.rng.integers(0, 2**63))
+        joint = self.cell.joint((self.did(beam1), self.did(beam2)))
+        ctype = self.did(clamptype)
+        cids = self.cell.tools_of_type(ctype)
+        if not cids:
+            prep: _SamplerPrep | Failure = Failure("", (), f"clamp {joint.earlier}-{joint.later}", FailureReason.INVALID.value, f"no clamp of type {ctype} in the design")
+        else:
+            prep = self._clamp_prep(joint, cids[0], self.placement(joint.key), detach=detach)
+        return self._generate(stream, (clamptype, beam1, beam2), prep, rng)
+
+    def sample_attach(self, clamptype: str, beam1: str, beam2: str) -> Iterator[Motion]:
+        return self._sample_clamp("sample_attach_motion", clamptype, beam1, beam2, False)
+
+    def sample_detach(self, clamptype: str, beam1: str, beam2: str) -> Iterator[Motion]:
+        return self._sample_clamp("sample_detach_motion", clamptype, beam1, beam2, True)
+
+    # -- the tests
+    def _collides(self, traj_name: str, key: tuple[str, ...]) -> bool:
+        cache_key = (traj_name, key)
+        if cache_key in self._tests:
+            return self._tests[cache_key]
+        m = self.motions[traj_name]
+        if (len(key) == 1 and key[0] == m.beam) or (len(key) == 2 and tuple(key) == m.joint):
+            hit = False  # its own beam / the clamp it carries: not an obstacle
+        else:
+            obj = self.obstacle(key)
+            checker = CollisionChecker(self.cell.model, Scene((obj,)), attached=m.attached, allowed=m.allowed, self_collision=False)
+            self.counters.collision_tests += 1
+            self.counters.waypoint_checks += len(m.trajectory)
+            c = checker.colliding(m.trajectory.q)
+            hit = bool(c.any())
+            if hit:
+                self.counters.collisions_found += 1
+                hits = checker.check(m.trajectory.q[int(np.flatnonzero(c)[0])])
+                self._hits[cache_key] = hits[0].robot if hits else None
+        self._tests[cache_key] = hit
+        return hit
+
+    def test_beam(self, traj: str, other: str) -> bool:
+        return self._collides(traj, (self.did(other),))
+
+    def test_clamp(self, traj: str, beam1: str, beam2: str) -> bool:
+        return self._collides(traj, (self.did(beam1), self.did(beam2)))
+
+    def robot_part_of(self, traj: str, key: tuple[str, ...]) -> str | None:
+        """The robot link or carried object that hit ``key`` in a failed test."""
+        return self._hits.get((traj, tuple(key)))
+
+    @property
+    def tests_done(self) -> Mapping[tuple[str, tuple[str, ...]], bool]:
+        return self._tests
+
+
+#: the robarch stream names and which GeometryStreams method implements each
+STREAM_METHODS: dict[str, str] = {
+    "sample_assembly_motion": "sample_assembly",
+    "sample_attach_motion": "sample_attach",
+    "sample_detach_motion": "sample_detach",
+    "test_traj_collides_beam": "test_beam",
+    "test_traj_collides_clamp": "test_clamp",
+}
+
+
+def build_registry(streams: StreamFile, geo: GeometryStreams) -> dict[str, Binding]:
+    """Bind every stream of the file to its callable; an unknown stream is an input error."""
+    out: dict[str, Binding] = {}
+    problems = []
+    for s in streams.streams:
+        method = STREAM_METHODS.get(s.name)
+        if method is None:
+            problems.append(Problem(s.where or streams.source, f"expected a stream robarch implements ({', '.join(STREAM_METHODS)}), found '{s.name}'"))
+            continue
+        out[s.name] = Binding(s.name, stream_kind(s), getattr(geo, method))
+    if problems:
+        raise InputError(problems, streams.source)
+    return out
+
+
+__all__ = [
+    "Binding", "Counters", "Failure", "GeometryStreams", "Motion", "SAMPLER", "STREAM_METHODS", "TEST",
+    "build_registry", "certified_facts", "instances", "stream_kind",
+]
+

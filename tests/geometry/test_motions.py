@@ -1,0 +1,135 @@
+import numpy as np
+import pytest
+
+from robarch.geometry import CollisionChecker, SceneObject, attach_tool
+from robarch.geometry.motions import (
+    FailureReason,
+    assembly_approach,
+    clamp_attach,
+    clamp_detach,
+    flange_for_interface,
+    linear_motion,
+    transit_motion,
+)
+from robarch.geometry.tools import box
+from robarch.geometry.transforms import pose
+
+
+def _assert_linear(cell, traj, direction):
+    kin = cell.kin
+    T = kin.flange_pose(traj.q)
+    steps = np.diff(T[:, :3, 3], axis=0)
+    d = steps / np.linalg.norm(steps, axis=1, keepdims=True)
+    np.testing.assert_allclose(d, np.repeat(np.asarray(direction)[None], len(d), 0), atol=1e-6)
+    # orientation constant, gantry still, joints continuous and in limits
+    np.testing.assert_allclose(T[:, :3, :3], np.repeat(T[:1, :3, :3], len(T), 0), atol=1e-6)
+    assert np.ptp(traj.q[:, :3], axis=0).max() == 0
+    assert np.abs(np.diff(traj.q, axis=0)).max() <= 0.15 + 1e-9
+    assert cell.model.within_limits(traj.q).all()
+
+
+@pytest.mark.parametrize("beam", ["a", "b", "c", "d"])
+def test_assembly_approach_found_linear_free(small_cell, beam):
+    cell = small_cell
+    r = assembly_approach(cell, beam, np.random.default_rng(0))
+    assert r.ok, str(r)
+    _assert_linear(cell, r, cell.assembly_direction(beam))
+    assert r.attached == (r.details["gripper"], beam)
+    assert cell.tool(r.details["gripper"]).type == cell.design.beam(beam).gripper_type
+    # the end pose holds the beam at its final pose: re-check the whole trajectory
+    TB = cell.beam_pose(beam)
+    g = next(g for g in cell.grasps(beam) if g.name == r.details["grasp"])
+    end = cell.model.fk(r.q[-1])[cell.model.link_index("tool_interface")] @ g.beam_in_tool
+    np.testing.assert_allclose(end, TB, atol=1e-6)
+
+
+def test_assembly_is_deterministic(small_cell):
+    a = assembly_approach(small_cell, "c", np.random.default_rng(3))
+    b = assembly_approach(small_cell, "c", np.random.default_rng(3))
+    assert a.to_dict() == b.to_dict()
+
+
+def test_blocked_approach_names_the_obstacle_and_part(small_cell):
+    cell = small_cell
+    # a slab right above beam c's final pose, across the approach path
+    slab = SceneObject("blocker", "env", "static", pose(None, (1500, 2000, 330)), (box("slab", (0, 0, 0), (600, 3000, 40)),))
+    r = assembly_approach(cell, "c", np.random.default_rng(0), obstacles=[slab])
+    assert not r.ok
+    assert r.reason is FailureReason.COLLISION
+    assert r.obstacle == "blocker"
+    assert r.robot_part in {"c", "g3"} or r.robot_part.startswith("link")
+    assert "blocker" in str(r) and r.robot_part in str(r)
+
+
+def test_unreachable_is_reported(small_cell):
+    cell = small_cell
+    far = flange_for_interface(cell.kin, pose(np.diag([1.0, -1.0, -1.0]), (0, 0, -3000)))
+    ch = CollisionChecker(cell.model, cell.scene())
+    r = linear_motion(cell.kin, ch, far, (0, 0, -1), 100, gantry=np.array([[5000.0, 3000.0, 7000.0]]))
+    assert not r.ok and r.reason is FailureReason.UNREACHABLE
+
+
+def test_ik_limits_reported_when_path_leaves_the_workspace(small_cell):
+    cell = small_cell
+    kin = cell.kin
+    g = np.array([[3000.0, 2000.0, 3000.0]])
+    # start close to full stretch and move straight out: the end is out of reach for all branches,
+    # a segment ending within reach but crossing J5's limits gives IK branch limits
+    start = kin.flange_pose(kin.full_q(g[0], np.array([0, 0.3, 0, 0, 2.0, 0])))
+    ch = CollisionChecker(cell.model, cell.scene(), self_collision=False)
+    r = linear_motion(kin, ch, start, start[:3, 0], 3000, gantry=g)
+    assert not r.ok and r.reason in (FailureReason.UNREACHABLE, FailureReason.IK_LIMITS)
+
+
+@pytest.mark.parametrize("joint", [("a", "c"), ("b", "d")])
+def test_clamp_attach_and_detach(small_cell, joint):
+    cell = small_cell
+    at = clamp_attach(cell, joint, np.random.default_rng(0))
+    assert at.ok, str(at)
+    cm = cell.tool_model(at.details["clamp"])
+    pl = next(p for p in cell.clamp_placements(joint) if p.side == at.details["side"])
+    A = pl.jaw @ cm.attach_in_jaw
+    _assert_linear(cell, at, A[:3, 2])
+    end = cell.model.fk(at.q[-1])[cell.model.link_index("tool_interface")]
+    np.testing.assert_allclose(end, A, atol=1e-6)
+    de = clamp_detach(cell, joint, np.random.default_rng(0), placement=pl, clamp_id=at.details["clamp"])
+    assert de.ok, str(de)
+    _assert_linear(cell, de, -A[:3, 2])
+
+
+def test_trapped_clamp_is_diagnosed(small_cell):
+    cell = small_cell
+    joint = ("a", "c")
+    pl = cell.clamp_placements(joint)[0]
+    cm = cell.tool_model("c1")
+    A = pl.jaw @ cm.attach_in_jaw
+    # a later element right behind the clamp, across its retreat direction
+    behind = A @ pose(None, (0, 0, -150))
+    wall = SceneObject("b_late", "beam", "assembled", behind, (box("box", (0, 0, 0), (100, 600, 2000)),))
+    r = clamp_detach(cell, joint, np.random.default_rng(0), placement=pl, clamp_id="c1", obstacles=[wall])
+    assert not r.ok and r.reason is FailureReason.COLLISION
+    assert r.obstacle == "b_late" and r.robot_part is not None
+
+
+def test_transit_motion_collision_free_and_continuous(small_cell):
+    cell = small_cell
+    gm = cell.tool_model("g3")
+    scene = cell.scene(assembled=["a", "b", "c", "d"], on_robot=["g3"])
+    ch = CollisionChecker(cell.model, scene, attached=[attach_tool("g3", gm)])
+    q0 = np.array([500, 500, 4000, 0, 0.3, 0.2, 0, 0.6, 0])
+    q1 = np.array([4500, 3500, 3000, 2.0, 0.5, 0.0, 0.3, 0.9, -0.5])
+    r = transit_motion(cell.kin, ch, q0, q1, np.random.default_rng(0))
+    assert r.ok, str(r)
+    np.testing.assert_allclose(r.q[0], q0)
+    np.testing.assert_allclose(r.q[-1], q1)
+    assert not ch.colliding(r.q).any()
+    dq = np.abs(np.diff(r.q, axis=0))
+    assert dq[:, :3].max() <= 40.0 + 1e-6 and dq[:, 3:].max() <= 0.05 + 1e-9
+    # goal in collision is named
+    bad = q1.copy()
+    bad[2] = 1800.0
+    bad[4] = 1.5
+    hits = ch.check(bad)
+    if hits:
+        f = transit_motion(cell.kin, ch, q0, bad, np.random.default_rng(0))
+        assert not f.ok and f.reason is FailureReason.COLLISION and f.obstacle is not None

@@ -20,7 +20,6 @@ import argparse
 import itertools
 import json
 import math
-import re
 import sys
 from pathlib import Path
 
@@ -312,10 +311,10 @@ def build_geometry(name):
         K1 = add(a.between(f1), mul(a.normal, D2 - D1))
         K3 = add(b.between(f3), mul(b.normal, D2 - D1))
         n = unit(add(a.normal, b.normal))
-        mid = [m for m in spec["members"] if m[0] not in (m1, m3)] + [(s,) for s in lay["sills"].values()
-                                                                       if s == lay["sills"].get(face) and s not in (m1, m3)]
-        if mid:  # split the middle member's lap error between the three laps (twisted faces)
-            c = lines[mid[0][0]]
+        crossed = [m[0] for m in spec["members"]] + ([lay["sills"][face]] if face in lay["sills"] else [])
+        mid = [m for m in crossed if m not in (m1, m3)]
+        if mid:  # share the middle lap's depth error between the three laps (twisted faces)
+            c = lines[mid[0]]
             for _ in range(3):
                 e = dot(sub(closest_on(K1, K3, c.start, c.end), closest_on(c.start, c.end, K1, K3)), c.normal) - (D2 - D1)
                 K1, K3 = add(K1, mul(n, -e / 2)), add(K3, mul(n, -e / 2))
@@ -323,9 +322,7 @@ def build_geometry(name):
         span = math.dist(K1, K3)
         if foot is None:  # stands on the platform
             foot = (K1[2] - half_height(u, n) - 0.5) / u[2]
-        ln = Line(sub(K1, mul(u, foot)), add(K3, mul(u, length[kid] - span - foot)), n, mul(n, -1.0))
-        ln.overhang = (foot, length[kid] - span - foot)
-        lines[kid] = ln
+        lines[kid] = Line(sub(K1, mul(u, foot)), add(K3, mul(u, length[kid] - span - foot)), n, mul(n, -1.0))
 
     # centre the box's plan in the cell
     xs = [v[0] for ln in lines.values() for v in (ln.start, ln.end)]
@@ -355,7 +352,9 @@ def orient(facts, lines):
     Exact and small: the beams that are the earlier beam of some clamped joint (the
     sills and posts) are tried in every sense; each remaining beam then picks its
     own best sense, since those beams share no clamped joint with each other. Ties
-    keep the construction's sense. Returns the number of disagreeing joints."""
+    keep the construction's sense; of the two mirror-image optima (every beam
+    reversed) the one with upright beams running upwards wins. Returns the number
+    of disagreeing joints."""
     want = {"CL3": 1, "CL3M": -1}
     clamped = [(a, b, want[ct]) for a, b, ct in facts["joints"] if ct]
     core = sorted({a for a, _, _ in clamped}, key=lambda i: int(i[1:]))
@@ -377,7 +376,12 @@ def orient(facts, lines):
         key = (bad, sum(1 for v in s.values() if v < 0))
         if best is None or key < best[0]:
             best = (key, s)
-    for bid, sign in best[1].items():
+    s = best[1]
+    # reversing every beam changes no angle: take the sense in which most upright beams run upwards
+    upright = [bid for bid in s if abs(lines[bid].axis[2]) > 0.7]
+    if sum(s[bid] * lines[bid].axis[2] for bid in upright) < 0:
+        s = {bid: -v for bid, v in s.items()}
+    for bid, sign in s.items():
         if sign < 0:
             ln = lines[bid]
             ln.start, ln.end = ln.end, ln.start
@@ -427,17 +431,31 @@ def design_dict(name):
     }
 
 
-def dumps(d):
-    """JSON with two-space indents and number lists kept on one line."""
-    text = json.dumps(d, indent=2)
-    text = re.sub(r"\[\s+([-0-9.eE,\s]+?)\s+\]", lambda m: "[" + " ".join(m.group(1).split()) + "]", text)
-    return text + "\n"
+def dumps(d, indent=0):
+    """JSON, two-space indents; a list or object holding no lists or objects stays on one
+    line when it fits in 100 characters (points, frames' axes, joints, the order)."""
+    if isinstance(d, (dict, list)):
+        items = list(d.items()) if isinstance(d, dict) else list(d)
+        leaf = all(not isinstance(v[1] if isinstance(d, dict) else v, (dict, list)) for v in items)
+        if leaf:
+            one = json.dumps(d, separators=(", ", ": "))
+            if len(one) + indent <= 100:
+                return one + ("\n" if indent == 0 else "")
+        pad = " " * (indent + 2)
+        if isinstance(d, dict):
+            body = [f"{pad}{json.dumps(k)}: {dumps(v, indent + 2)}" for k, v in items]
+            text = "{\n" + ",\n".join(body) + "\n" + " " * indent + "}"
+        else:
+            text = "[\n" + ",\n".join(pad + dumps(v, indent + 2) for v in items) + "\n" + " " * indent + "]"
+        return text + ("\n" if indent == 0 else "")
+    return json.dumps(d)
 
 
 def report(name, path):
+    """Load a written design and print the checks docs/cantibox.md reports."""
     sys.path.insert(0, str(ROOT))
     from robarch.design import load_design
-    from robarch.design.contacts import all_contacts
+    from robarch.design.contacts import pair_contact
     from robarch.errors import InputError
 
     try:
@@ -447,35 +465,22 @@ def report(name, path):
         for p in exc.problems:
             print("   ", p)
         return
-    facts = parse_facts(name)
-    ref = {b["id"]: b["length"] for b in facts["beams"]}
+    ref = {b["id"]: b["length"] for b in parse_facts(name)["beams"]}
     worst = max(abs(b.length - ref[b.id]) / ref[b.id] for b in design.beams)
-    con = all_contacts(design.beams)
     joined = {frozenset(j.key) for j in design.joints}
-    print(f"{name}: loads; {len(design.warnings)} warnings; worst length deviation {100 * worst:.2f} %")
+    apart = [pair_contact(design.beam(j.earlier), design.beam(j.later)).distance for j in design.joints]
+    clear = min((pair_contact(a, b).distance, a.id, b.id) for k, a in enumerate(design.beams)
+                for b in design.beams[k + 1:] if frozenset((a.id, b.id)) not in joined)
+    ranges = {t.id: t.angle_range_deg for t in design.tool_types if t.kind == "clamp"}
+    margins = sorted((min(j.angle_deg - ranges[j.clamp_type][0], ranges[j.clamp_type][1] - j.angle_deg), j.earlier, j.later)
+                     for j in design.clamped_joints())
+    print(f"{name}: {len(design.warnings)} warnings; joints in contact {sum(d <= 1.0 for d in apart)}/{len(apart)}; "
+          f"closest pair without a joint {clear[0]:.1f} mm ({clear[1]}-{clear[2]}); "
+          f"worst length deviation {100 * worst:.3f} %")
+    print(f"    clamped joints disagreeing {sum(m < 0 for m, _, _ in margins)}/{len(margins)}; "
+          f"smallest margin {margins[0][0]:.1f} deg ({margins[0][1]}-{margins[0][2]})")
     for w in design.warnings:
         print("   ", w)
-    lo = [min(min(b.start[k], b.end[k]) for b in design.beams) for k in range(3)]
-    hi = [max(max(b.start[k], b.end[k]) for b in design.beams) for k in range(3)]
-    print("    centerline bounds", [round(v) for v in lo], [round(v) for v in hi])
-    ranges = {t.id: t.angle_range_deg for t in design.tool_types if t.kind == "clamp"}
-    for j in design.clamped_joints():
-        lo_, hi_ = ranges[j.clamp_type]
-        margin = min(j.angle_deg - lo_, hi_ - j.angle_deg)
-        flag = "DISAGREE" if margin < 0 else ("weak" if margin < 5 else "")
-        if flag:
-            print(f"    {j.earlier}-{j.later} {j.clamp_type} {j.angle_deg:.1f} {flag}")
-    import fcl  # noqa: F401
-    from robarch.design.contacts import pair_contact
-    near = []
-    for i, a in enumerate(design.beams):
-        for b in design.beams[i + 1:]:
-            if frozenset((a.id, b.id)) in joined:
-                continue
-            d = pair_contact(a, b).distance
-            if d < 30:
-                near.append((round(d, 1), a.id, b.id))
-    print("    closest non-joined pairs", sorted(near)[:8])
 
 
 def main(argv=None):

@@ -25,7 +25,7 @@ def render_chart(comparison: Comparison, fmt: str) -> bytes:
         raise InputError([Problem("--chart", "expected matplotlib installed (pip install 'robarch[chart]'), found none")]) from None
 
     rows = comparison.all_rows
-    fig = Figure(figsize=(1.6 + 1.4 * len(rows), 4.2), dpi=100)
+    fig = Figure(figsize=(2.8 + 1.4 * len(rows), 4.2), dpi=100)
     ax = fig.add_subplot(1, 1, 1)
     labels = [r.label for r in rows]
     bottom = [0.0] * len(rows)
@@ -41,7 +41,7 @@ def render_chart(comparison: Comparison, fmt: str) -> bytes:
     ax.set_ylabel("robot time (min)")
     ax.set_ylim(0, max(bottom) * 1.2 if max(bottom) > 0 else 1)
     ax.set_title(" + ".join(comparison.designs), fontsize=9)
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
     fig.tight_layout()
     buf = io.BytesIO()
     with matplotlib.rc_context({"svg.hashsalt": "robarch", "svg.fonttype": "none"}):

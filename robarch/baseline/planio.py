@@ -11,14 +11,18 @@ from robarch.plans import Action, Plan, read_sas_plan
 
 
 def parse_plan_json(data: Any, source: str = "<plan>") -> Plan:
-    """A plan from JSON: ``{"actions": [...]}`` (or the bare list), each action either
+    """A plan from JSON: ``{"actions": [...]}``, ``robarch plan --json`` output (``{"plan": [...]}``)
+    or the bare list, each action either
     ``{"name": ..., "args": [...]}`` or the text ``"(name arg ...)"``; optional ``cost``.
     Names and arguments are lower-cased like sas_plan text."""
     cost = None
     prefix = "actions"
     if isinstance(data, dict):
+        if "actions" not in data and isinstance(data.get("plan"), list):  # `robarch plan --json` output
+            data = {**data, "actions": data["plan"]}
+            prefix = "plan"
         if "actions" not in data:
-            raise InputError([located(f"{source}: $", "an object with 'actions'", "none")], source)
+            raise InputError([located(f"{source}: $", "an object with 'actions' (or 'plan')", "none")], source)
         raw_cost = data.get("cost")
         if raw_cost is not None:
             if isinstance(raw_cost, bool) or not isinstance(raw_cost, (int, float)):

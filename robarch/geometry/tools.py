@@ -10,10 +10,11 @@ attachment frame at its storage frame (z down: the changer docks from above).
 * Clamps carry a **jaw frame**: placed on a joint (see
   :func:`robarch.geometry.scene.joint_frame`) it has the origin on the contact
   plane of the two beams, x along the earlier beam, z along the contact normal
-  (earlier → later), the clamp body on the +y side, beside the earlier beam and
-  never below it (ground beams lie on the platform). The clamp slides onto the
-  earlier beam along -y (its attachment z): its hook bears on the earlier
-  beam's side face and its two guide plates straddle the later beam.
+  (earlier → later), the clamp body on the +y side, beside the earlier beam.
+  The clamp slides onto the earlier beam along -y (its attachment z): its hook
+  bears on the earlier beam's side face and its two guide plates straddle the
+  later beam. The robot interface sits on an arm offset along the earlier
+  beam and below the contact plane, clear of the later beam (:func:`clamp_model`).
 
 Sizes are millimetres and approximate the case-study tools.
 """
@@ -70,18 +71,34 @@ def gripper_model(type_id: str, *, length: float, width: float = 200.0, height: 
     return ToolModel(type_id, "gripper", boxes, grasp_depth=height)
 
 
-def clamp_model(type_id: str, *, plate_offset: float = 150.0) -> ToolModel:
-    """A clamp drawn in its jaw frame, then expressed in its attachment frame."""
+def clamp_model(type_id: str, *, plate_offset: float = 150.0, interface_offset: float = 250.0, interface_depth: float = 130.0) -> ToolModel:
+    """A clamp drawn in its jaw frame, then expressed in its attachment frame.
+
+    In the jaw frame (x along the earlier beam, z the contact normal towards the
+    later beam, the earlier beam in -50 ≤ y ≤ 50, -100 ≤ z ≤ 0 for a 100 mm
+    section): the hook bears on the earlier beam's +y side face, the body sits
+    beside it, the guide plates straddle the later beam (z > 0) at
+    ``± plate_offset`` and reach no further than 40 mm past the earlier beam's
+    axis (never past its far face: a ground beam's far face is the platform).
+    The robot interface is on an arm that leaves the body along +x:
+    ``interface_offset`` mm along the earlier beam and ``interface_depth`` mm
+    below the contact plane, so the tool changer and wrist stay clear of the
+    later beam, which passes over the body in z ≥ 0. The attachment z is the
+    jaw's -y: the clamp slides on (and off) across the earlier beam.
+    """
+    o, zi = float(interface_offset), -float(interface_depth)
+    arm_x0, arm_x1 = 150.0, o + 90.0
     in_jaw = (
-        box("body", (0, 170, 27.5), (300, 200, 245)),
-        box("hook", (0, 60, -60), (300, 20, 70)),
-        box("guide0", (-plate_offset, 5, 62), (40, 130, 120)),
-        box("guide1", (plate_offset, 5, 62), (40, 130, 120)),
+        box("body", (0, 172, -20), (300, 200, 160)),
+        box("hook", (0, 62, -55), (300, 20, 70)),
+        box("guide0", (-plate_offset, 16, 62), (40, 112, 120)),
+        box("guide1", (plate_offset, 16, 62), (40, 112, 120)),
+        *((box("arm", ((arm_x0 + arm_x1) / 2, 222, zi), (arm_x1 - arm_x0, 100, 180)),) if arm_x1 > arm_x0 else ()),
     )
-    # attachment frame on the body's outer face, z into the clamp (-y of the jaw frame)
+    # attachment frame on the arm's outer face, z into the clamp (-y of the jaw frame)
     A = np.eye(4)
     A[:3, :3] = np.column_stack([(1, 0, 0), (0, 0, 1), (0, -1, 0)])
-    A[:3, 3] = (0, 270, 30)
+    A[:3, 3] = (o, 272, zi)
     Ainv = inverse(A)
     boxes = tuple(Box(b.name, b.extents, Ainv @ b.pose) for b in in_jaw)
     return ToolModel(type_id, "clamp", boxes, jaw=Ainv)

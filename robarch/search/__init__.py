@@ -170,10 +170,18 @@ def solve(
             status = Status.TIME_LIMIT if exc.kind == "time" else Status.MEMORY_LIMIT
             lower_bound = exc.lower_bound
         if status is Status.SOLVED and (improve or anytime):
+            # an admissible bound at the initial state: a plan that meets it is optimal
+            from robarch.search.heuristics import LMCut
+
+            bound, _ = LMCut(c)(c.init)
+            lower_bound = bound
             size = PNGS_START
             cap = PNGS_ANYTIME_MAX if anytime else PNGS_DEFAULT_MAX
             try:
                 while size <= cap:
+                    if plan_cost(c, best) <= bound + 1e-9:
+                        status = Status.SOLVED_OPTIMALLY
+                        break
                     if anytime:
                         note(f"anytime: neighbourhood of {size} states around a plan of cost {plan_cost(c, best):g}")
                     new = neighbourhood_search(c, best, max_states=size, budget=budget)

@@ -32,7 +32,7 @@ class Compiled:
     __slots__ = (
         "task", "n_facts", "n_ops", "pre", "pre_neg", "add", "delete", "cost",
         "pre_mask", "neg_mask", "add_mask", "keep_mask", "init", "goal", "goal_mask",
-        "goal_neg_mask", "pre_of", "by_first", "no_pre", "unit",
+        "goal_neg_mask", "pre_of", "groups", "no_pre", "unit",
     )
 
     def __init__(self, task: Task, costs: list[float] | None = None):
@@ -60,31 +60,26 @@ class Compiled:
             for f in op.pre:
                 self.pre_of[f].append(o)
         self.no_pre = [o for o, op in enumerate(ops) if not op.pre]
-        # successor generation: operators bucketed by one precondition fact
-        # (the rarest one), so a state only tests operators whose bucket fact holds
+        # successor generation: each operator is filed under its most widely
+        # shared precondition fact (robot_empty, a tool at the robot, ...), so a
+        # state skips whole groups with one mask test
         count = [len(x) for x in self.pre_of]
-        self.by_first = [[] for _ in range(self.n_facts)]
+        groups: dict[int, list] = {}
         for o, op in enumerate(ops):
-            if op.pre:
-                f = min(op.pre, key=lambda x: (count[x], x))
-                self.by_first[f].append(o)
+            f = max(op.pre, key=lambda x: (count[x], -x)) if op.pre else -1
+            groups.setdefault(f, []).append((o, self.pre_mask[o], self.neg_mask[o]))
+        self.groups = [((1 << f) if f >= 0 else 0, tuple(g)) for f, g in sorted(groups.items())]
 
     def is_goal(self, s: int) -> bool:
         return s & self.goal_mask == self.goal_mask and not s & self.goal_neg_mask
 
     def applicable(self, s: int) -> list[int]:
-        pm, nm = self.pre_mask, self.neg_mask
-        out = [o for o in self.no_pre if not s & nm[o]]
-        by_first = self.by_first
-        t = s
-        while t:
-            low = t & -t
-            for o in by_first[low.bit_length() - 1]:
-                p = pm[o]
-                if s & p == p and not s & nm[o]:
-                    out.append(o)
-            t ^= low
-        out.sort()
+        out = []
+        for fm, group in self.groups:
+            if s & fm == fm:
+                for o, p, n in group:
+                    if s & p == p and not s & n:
+                        out.append(o)
         return out
 
     def apply(self, s: int, o: int) -> int:

@@ -317,6 +317,8 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
     frontier = list(dict.fromkeys(frontier))
     expanded = 0
     applicable = c.applicable
+    # small neighbourhoods keep their edges; large ones regenerate them
+    graph: dict[int, list] | None = {} if max_states <= 300_000 else None
     while frontier and expanded < max_states:
         nxt = []
         for s in frontier:
@@ -325,11 +327,15 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
             expanded += 1
             if expanded & 1023 == 0:
                 budget.check(0)
+            edges = []
             for o in applicable(s):
                 t = (s & keep[o]) | addm[o]
+                edges.append((o, t))
                 if t not in visited:
                     visited.add(t)
                     nxt.append(t)
+            if graph is not None:
+                graph[s] = edges
         frontier = nxt
     # uniform-cost search restricted to the neighbourhood
     dist = {c.init: 0.0}
@@ -344,8 +350,10 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
         if c.is_goal(s):
             goal = s
             break
-        for o in applicable(s):
-            t = (s & keep[o]) | addm[o]
+        edges = graph.get(s) if graph is not None else None
+        if edges is None:
+            edges = [(o, (s & keep[o]) | addm[o]) for o in applicable(s)]
+        for o, t in edges:
             if t not in visited:
                 continue
             d2 = d + cost[o]
@@ -358,9 +366,7 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
         return ops
     out = []
     s = goal
-    while s != c.init or (s in back and not out and False):
-        if s not in back:
-            break
+    while s in back:
         s, o = back[s]
         out.append(o)
     out.reverse()

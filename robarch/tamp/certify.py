@@ -95,28 +95,40 @@ def _rename(m: Motion, mapping: dict[str, str]) -> tuple[tuple[Attached, ...], t
     return att, allowed
 
 
-def _clearance(checker: CollisionChecker, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
-    """Lower bound of the clearance to each scene object over the configurations ``Q``."""
+def _robot_boxes(model, attached: tuple[Attached, ...], Q: np.ndarray):
+    """Parts, half extents and world poses (N, M, 4, 4) of every robot and carried box over ``Q``."""
+    ti = model.link_index(model.tool_interface)
+    parts = [s.link for s in model.shapes] + [a.id for a in attached for _ in a.boxes]
+    links = [s.link_index for s in model.shapes] + [ti for a in attached for _ in a.boxes]
+    local = np.asarray([s.local for s in model.shapes] + [b.pose for a in attached for b in a.boxes], float)
+    half = np.asarray([s.extents / 2 for s in model.shapes] + [b.extents / 2 for a in attached for b in a.boxes], float)
+    T = model.fk(Q)
+    return parts, half, T[:, links] @ local[None]
+
+
+def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
+    """Lower bound of the clearance to each scene object over the configurations ``Q``
+    (robot boxes allowed to touch an object are left out for that object)."""
     allowed_set = {frozenset(p) for p in allowed}
-    boxes = [checker.robot_world_boxes(q) for q in Q]
-    parts = [b[0] for b in boxes[0]]
-    half = np.asarray([b[2] / 2 for b in boxes[0]])
-    W = np.asarray([[b[3] for b in bs] for bs in boxes])  # (N, M, 4, 4)
+    parts, half, W = _robot_boxes(model, attached, Q)
+    wb = scene.world_boxes()
+    if not wb:
+        return {}
+    objs = [o for o, _, _, _ in wb]
+    S, (N, M) = len(wb), W.shape[:2]
+    sc = np.asarray([T[:3, 3] for *_, T in wb])
+    sr = np.asarray([T[:3, :3] for *_, T in wb])
+    sh = np.asarray([e / 2 for _, _, e, _ in wb])
+    ii = np.arange(N * M).repeat(S)
+    jj = np.tile(np.arange(S), N * M)
+    Wf = W.reshape(-1, 4, 4)
+    pen = obb_penetration(Wf[ii, :3, 3], Wf[ii, :3, :3], np.tile(half, (N, 1))[ii], sc[jj], sr[jj], sh[jj]).reshape(N, M, S)
+    mask = np.array([[frozenset((p, o)) in allowed_set for o in objs] for p in parts])  # (M, S)
+    pen = np.where(mask[None], -np.inf, pen).max(axis=(0, 1))  # (S,)
     out: dict[str, float] = {}
-    for o in scene.objects:
-        keep = [i for i, p in enumerate(parts) if frozenset((p, o.id)) not in allowed_set]
-        if not keep:
-            continue
-        best = np.inf
-        for b in o.boxes:
-            T = o.pose @ b.pose
-            Wk = W[:, keep].reshape(-1, 4, 4)
-            hk = np.tile(half[keep], (len(Q), 1))
-            K = Wk.shape[0]
-            pen = obb_penetration(Wk[:, :3, 3], Wk[:, :3, :3], hk, np.repeat(T[None, :3, 3], K, 0),
-                                  np.repeat(T[None, :3, :3], K, 0), np.repeat((b.extents / 2)[None], K, 0))
-            best = min(best, float(-pen.max()))
-        out[o.id] = max(best, 0.0)
+    for k, o in enumerate(objs):
+        if np.isfinite(pen[k]):
+            out[o] = min(out.get(o, np.inf), max(float(-pen[k]), 0.0))
     return out
 
 
@@ -167,7 +179,7 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
                             if geo.clamp_obstacle_id(joint) == obstacle:
                                 key = joint
                 return Collision(i, traj, obstacle, part, key)
-            clear = _clearance(checker, Q, scene, allowed)
+            clear = _clearance(cell.model, att, m.trajectory.q, scene, allowed)
             allowed_objs = {y for x, y in allowed} | {x for x, y in allowed}
             for o in scene.objects:
                 if o.id not in clear:

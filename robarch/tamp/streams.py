@@ -180,6 +180,7 @@ class _SamplerPrep:
     beam: str | None
     joint: tuple[str, str] | None
     extra: list  # details per variant
+    required: tuple = ()  # obstacle keys assembled whenever the motion runs
 
 
 class GeometryStreams:
@@ -201,10 +202,16 @@ class GeometryStreams:
         distance: float = 300.0,
         clamp_distance: float = 200.0,
         step: float = 25.0,
-        n_gantry: int = 6,
-        max_grasps: int = 8,
+        n_gantry: int = 8,
+        max_grasps: int = 16,
         patience: int = 3,
+        grasp_offsets: tuple[float, ...] = (0.0, 250.0, -250.0, 500.0, -500.0),
+        required: Mapping[str, frozenset[str]] | None = None,
     ) -> None:
+        self.grasp_offsets = grasp_offsets
+        #: beam id -> beams assembled in every plan before it (joint partial order, fixed order);
+        #: samplers reject motions that hit them, since such a motion can never be used
+        self.required = dict(required or {})
         self.cell = cell
         self.rng = rng
         self.distance = distance
@@ -276,8 +283,17 @@ class GeometryStreams:
         return o
 
     # -- sampler preparation
-    def _static_scene(self, on_robot: list[str]) -> Scene:
-        return self.cell.scene(assembled=[], clamps={}, on_robot=on_robot)
+    def _static_scene(self, on_robot: list[str], assembled: tuple = ()) -> Scene:
+        """The static cell, the stored tools, and the beams built whenever the motion runs."""
+        return self.cell.scene(assembled=[k[0] for k in assembled], clamps={}, on_robot=on_robot)
+
+    def _rests_on_platform(self, beam_id: str, tolerance: float = 10.0) -> bool:
+        """The beam's final box reaches down to the platform top (z = 0): it may touch it."""
+        b = self.cell.design.beam(beam_id)
+        T = beam_pose(b)
+        half = np.asarray(b.extents, float) / 2
+        lowest = T[2, 3] - float(np.abs(T[2, :3]) @ half)
+        return lowest <= tolerance
 
     def _assembly_prep(self, beam_id: str, gtype: str) -> _SamplerPrep | Failure:
         cell, design = self.cell, self.cell.design
@@ -291,14 +307,18 @@ class GeometryStreams:
         neighbours = sorted({j.earlier for j in design.joints_into(beam_id)} | {j.later for j in design.joints if j.earlier == beam_id})
         allowed = [(beam_id, n) for n in neighbours]
         allowed += [(beam_id, self.clamp_obstacle_id(j.key)) for j in design.clamped_joints() if j.later == beam_id]
-        if beam.method == "ground_connection":
+        if beam.method == "ground_connection" or self._rests_on_platform(beam_id):
             allowed.append((beam_id, "platform"))
-        scene = self._static_scene([gid])
+        req = tuple((x,) for x in sorted(self.required.get(beam_id, ())))
+        scene = self._static_scene([gid], req)
         d = cell.assembly_direction(beam_id)
         TB = cell.beam_pose(beam_id)
         checkers, starts, targets, extra = [], [], [], []
         attached_first = None
-        for g in cell.grasps(beam_id, gtype)[: self.max_grasps]:
+        grasps = cell.grasps(beam_id, gtype, offsets=self.grasp_offsets)
+        # every face at the centre first, then the offsets (the geometry's order within each)
+        grasps = sorted(grasps, key=lambda g: self.grasp_offsets.index(g.offset) if g.offset in self.grasp_offsets else 99)
+        for g in grasps[: self.max_grasps]:
             att = (attach_tool(gid, gm), attach_beam(beam, gm, g))
             attached_first = attached_first or att
             checkers.append((CollisionChecker(cell.model, scene, attached=att, allowed=allowed), att))
@@ -308,7 +328,7 @@ class GeometryStreams:
             extra.append({"grasp": g.name, "gripper": gid, "beam": beam_id})
         if not checkers:
             return Failure("", (), label, FailureReason.INVALID.value, f"no grasp of {beam_id} for gripper type {gtype}")
-        return _SamplerPrep(label, "assemble", attached_first, tuple(allowed), checkers, starts, targets, self.distance, beam_id, None, extra)
+        return _SamplerPrep(label, "assemble", attached_first, tuple(allowed), checkers, starts, targets, self.distance, beam_id, None, extra, req)
 
     def _clamp_prep(self, joint, cid: str, pl: ClampPlacement, *, detach: bool) -> _SamplerPrep:
         cell = self.cell
@@ -317,13 +337,17 @@ class GeometryStreams:
         tm = cell.tool_model(cid)
         att = (attach_tool(cid, tm),)
         allowed = ((cid, joint.earlier), (cid, joint.later))
-        checker = CollisionChecker(cell.model, self._static_scene([cid]), attached=att, allowed=allowed)
+        built = set(self.required.get(joint.earlier, ())) | {joint.earlier}
+        if detach:
+            built |= set(self.required.get(joint.later, ())) | {joint.later}
+        req = tuple((x,) for x in sorted(built))
+        checker = CollisionChecker(cell.model, self._static_scene([cid], req), attached=att, allowed=allowed)
         A = pl.jaw @ tm.attach_in_jaw
         z = A[:3, 2]
         on = flange_for_interface(cell.kin, A)
         start = (on, -z) if detach else (translation(-self.clamp_distance * z) @ on, z)
         return _SamplerPrep(label, verb, att, allowed, [(checker, att)], [start], [on], self.clamp_distance, None, joint.key,
-                            [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}])
+                            [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}], req)
 
     def _try(self, prep: _SamplerPrep, k: int, rng: np.random.Generator) -> Trajectory | MotionFailure:
         v = k % len(prep.checkers)
@@ -352,11 +376,13 @@ class GeometryStreams:
                 self.counters.sampler_failures += 1
                 self.failures.append(Failure(stream, inputs, prep.label, r.reason.value, r.message, r.robot_part, r.obstacle))
                 continue
-            misses = 0
             name = f"t{next(self._next)}"
             traj = Trajectory(r.kind, prep.label, r.joint_names, r.q, r.branch, r.attached, {**r.details, **prep.extra[v]}, r.checks)
             m = Motion(name, stream, inputs, prep.kind, traj, prep.checkers[v][1], prep.allowed, prep.beam, prep.joint)
             self.motions[name] = m
+            for key in prep.required:  # in the sampler's scene already: free
+                self._tests[(name, key)] = False
+            misses = 0
             self.counters.samples += 1
             yield m
 

@@ -46,3 +46,12 @@ def test_text_syntax_error_located(tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(InputError, match="expected a plan file, found no such file"):
         read_plan_file(tmp_path / "none.plan")
+
+
+def test_robarch_plan_json_output_is_read():
+    plan = read_plan_text(json.dumps({"status": "solved", "plan": ["(pick_gripper_from_storage g1)", "(x)"]}))
+    assert plan.actions == (Action("pick_gripper_from_storage", ("g1",)), Action("x", ()))
+    with pytest.raises(InputError, match=r"p.json: plan\[0\]"):
+        read_plan_text(json.dumps({"plan": [3]}), "p.json")
+    with pytest.raises(InputError, match="expected an object with 'actions' \\(or 'plan'\\), found none"):
+        read_plan_text(json.dumps({"plan": None}), "p.json")

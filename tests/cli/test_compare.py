@@ -45,6 +45,12 @@ def _setup(tmp_path, name="Tiny"):
     return design, durations
 
 
+def _cells(output: str, label: str, marker: str) -> list[str]:
+    """The stripped cells of the table line starting with ``label`` and containing ``marker``."""
+    line = next(x for x in output.splitlines() if x.startswith(f"│ {label} ") and marker in x)
+    return [c.strip() for c in line.strip("│").split("│")]
+
+
 def _plan_file(tmp_path, name="Tiny", label="transfer"):
     design = build_design({**tiny_design_dict(), "name": name})
     path = tmp_path / f"{name}.{label}.plan"
@@ -99,7 +105,7 @@ def test_valid_plan_row_with_difference(runner, tmp_path):
     plan = _plan_file(tmp_path)
     result = runner.invoke(main, ["compare", str(design), "--durations", str(durations), "--plan", str(plan)])
     assert result.exit_code == 0, result.output
-    assert "│ 24.0 │ -7.69 % │" in result.output
+    assert _cells(result.output, "transfer", "%")[-2:] == ["24.0", "-7.69 %"]
     assert "replayed on the designs' E05 domain" in result.output
 
 
@@ -151,7 +157,8 @@ def test_several_designs_are_summed(runner, tmp_path):
     result = runner.invoke(main, args)
     assert result.exit_code == 0, result.output
     assert "5 + 5" in result.output and "8 + 8" in result.output and "12 + 12" in result.output
-    assert "│ 24.0+24.0 = 48.0 │ -7.69 % │" in result.output and "26.0+26.0 = 52.0" in result.output
+    assert _cells(result.output, "transfer", "%")[-2:] == ["24.0+24.0 = 48.0", "-7.69 %"]
+    assert _cells(result.output, "Flowchart", "=")[-2:] == ["26.0+26.0 = 52.0", "-"]
     swapped = runner.invoke(main, [*args[:7], "--plan", str(pb), "--plan", str(pa), "--no-validate"])
     assert swapped.exit_code == 2
     assert "expected the plan for design 'TinyA'" in swapped.output
@@ -197,10 +204,9 @@ def test_cantibox_tables_3_and_4(runner):
     out = result.output
     assert "20 + 20 + 20" in out and "34 + 38 + 32" in out and "56 + 56 + 56" in out
     assert "40 + 40 + 40" in out and "96 + 96 + 96" in out
-    e06 = next(x for x in out.splitlines() if x.startswith("│ E06") and "min" not in x and "=" in x)
-    assert e06.split("│")[-3:-1] == [" 465.4+494.8+480.9 = 1441.1 ", " -16.65 % "]
-    flow = next(x for x in out.splitlines() if x.startswith("│ Flowchart") and "=" in x)
-    assert flow.split("│")[-3].strip() == "563.4+557.7+607.9 = 1729.0"
+    assert _cells(out, "E06", "=") == ["E06", "178.8+194.2+185.0", "85.1+106.0+95.6", "201.5+194.6+200.3",
+                                       "465.4+494.8+480.9 = 1441.1", "-16.65 %"]
+    assert _cells(out, "Flowchart", "=")[-2:] == ["563.4+557.7+607.9 = 1729.0", "-"]
 
 
 def test_cantibox_json(runner):
@@ -213,3 +219,25 @@ def test_cantibox_json(runner):
     assert row["label"] == "E06"
     assert [d["total_minutes"] for d in row["designs"]] == [465.4, 494.8, 480.9]
     assert row["total_minutes"] == 1441.1 and row["difference_percent"] == -16.65
+
+
+@needs_validator
+def test_plans_written_by_robarch_plan_are_compared(runner, tmp_path):
+    if importlib.util.find_spec("cli.plan") is None:
+        pytest.skip("robarch plan not there yet")
+    design, durations = _setup(tmp_path)
+    text_plan = tmp_path / "Tiny.planned.plan"
+    made = runner.invoke(main, ["plan", str(design), "-e", "E05", "--costs", str(durations), "--out", str(text_plan),
+                                "--json"])
+    assert made.exit_code == 0, made.output
+    json_plan = tmp_path / "Tiny.planned-json.json"
+    json_plan.write_text(made.stdout)
+    result = runner.invoke(main, ["compare", str(design), "--durations", str(durations), "--plan", str(text_plan),
+                                  "--plan", str(json_plan), "--json"])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    assert out["validated"] is True
+    first, second = out["rows"]
+    assert (first["label"], second["label"]) == ("planned", "planned-json")
+    assert first["total_seconds"] == second["total_seconds"] <= out["baseline"]["total_seconds"]
+    assert first["counts"]["assemble"] == 5

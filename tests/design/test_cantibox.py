@@ -216,11 +216,34 @@ def test_tool_rack_and_pickup_station_follow_the_cell_layout(box):
     assert math.dist(p.origin, (8500.0, 3000.0, 900.0)) < 1.0 and p.zaxis == pytest.approx((0.0, 0.0, -1.0))
 
 
-def test_fixtures_are_the_builders_output_byte_for_byte():
+def builder():
     spec = importlib.util.spec_from_file_location("build_cantibox", ROOT / "tools" / "build_cantibox.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
+    return mod
+
+
+def test_fixtures_are_the_builders_output_byte_for_byte():
+    mod = builder()
     for name in BOXES:
         text = mod.dumps(mod.design_dict(name))
         assert text == (ROOT / "fixtures" / "designs" / f"{name}.json").read_text(encoding="utf-8"), name
         assert mod.dumps(mod.design_dict(name)) == text  # and the builder is deterministic
+
+
+@pytest.mark.parametrize("name, forced", [("CantiBoxLeft", 4), ("CantiBoxMid", 3), ("CantiBoxRight", 4)])
+def test_parallel_posts_would_force_disagreements_the_flared_boxes_avoid(name, forced):
+    """Why the boxes flare (docs/cantibox.md): with the four posts parallel (a sheared
+    box) the best choice of beam senses still leaves this many clamped joints
+    disagreeing; the designed geometry leaves none."""
+    mod = builder()
+    facts, lines = mod.build_geometry(name)
+    assert mod.orient(facts, lines) == len(KNOWN_DISAGREEMENTS[name]) == 0
+    layout = mod.LAYOUT[name]
+    saved = layout["lean"]
+    try:
+        layout["lean"] = {corner: (0.15, 0.10) for corner in saved}
+        facts, lines = mod.build_geometry(name)
+        assert mod.orient(facts, lines) == forced
+    finally:
+        layout["lean"] = saved

@@ -1,0 +1,428 @@
+"""The incremental TAMP loop with lazy collision tests.
+
+1. Generate the experiment's domain, problem and stream file; bind the
+   streams (:func:`robarch.tamp.streams.build_registry`).
+2. Level ``L``: call every sampler instance that has fewer than ``L``
+   outputs once more; each new motion becomes a ``trajectory`` object with
+   its certified facts.
+3. Ground once for the level (the trajectory objects are known), search.
+   Collision facts are absent, so the planner assumes every motion free.
+4. Lazy check: replay the plan and test only the (motion, object) pairs its
+   negated-exists preconditions rely on — the beams assembled and clamps on
+   joints in the state where the motion runs. Collisions become static facts,
+   the same grounder grounds again (folding each into "not assembled(o)") and
+   the search runs again: another order, another motion.
+5. A plan whose pairs are all free is certified densely
+   (:func:`robarch.tamp.certify.certify`); a dense collision is added like a
+   lazy one, a motion that hits the static cell is dropped.
+6. No plan at a level: raise the level. The run stops at a certified plan, at
+   ``max_level`` or when every sampler is exhausted (unsolvable at the
+   sampling budget, with a :class:`~robarch.tamp.diagnose.Diagnosis`), or at
+   the deadline.
+"""
+
+from __future__ import annotations
+
+import enum
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from robarch.design.model import Design
+from robarch.errors import RobarchError
+from robarch.generate import STREAM_EXPERIMENTS, generate
+from robarch.geometry import Workcell
+from robarch.pddl import Grounder, parse_domain, parse_problem, parse_stream_file
+from robarch.pddl.ast import And, Atom, Domain, Exists, Not, TypedName
+from robarch.pddl.ground import Task
+from robarch.plans import Plan
+from robarch.search import Status, solve, validate_plan
+from robarch.tamp.certify import Certificate, Collision, certify
+from robarch.tamp.diagnose import Diagnosis, diagnose
+from robarch.tamp.streams import SAMPLER, Binding, GeometryStreams, Motion, build_registry, certified_facts, instances
+
+
+class TampStatus(enum.Enum):
+    SOLVED = "solved"
+    UNSOLVABLE = "unsolvable at the sampling budget"
+    TIME_LIMIT = "time limit reached"
+
+    @property
+    def solved(self) -> bool:
+        return self is TampStatus.SOLVED
+
+
+class TampError(RobarchError):
+    """The loop was asked for something it cannot do (e.g. an experiment without streams)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Progress:
+    """One progress report: what the loop is doing and its counters so far."""
+
+    phase: str  # sample | search | check | certify | done
+    level: int
+    samples: int
+    checks: int
+    searches: int
+    elapsed: float
+    message: str = ""
+
+
+@dataclass(frozen=True, slots=True)
+class TampStatistics:
+    levels: int = 0
+    searches: int = 0
+    sampler_calls: int = 0
+    samples: int = 0
+    sampler_failures: int = 0
+    collision_tests: int = 0
+    collisions_found: int = 0
+    dense_collisions: int = 0
+    dropped_motions: int = 0
+    waypoint_checks: int = 0
+    facts: int = 0
+    operators: int = 0
+    expanded: int = 0
+    times: tuple[tuple[str, float], ...] = ()
+
+    def as_dict(self) -> dict:
+        d = {k: getattr(self, k) for k in self.__slots__ if k != "times"}
+        d["times_s"] = {k: round(v, 4) for k, v in self.times}
+        return d
+
+
+@dataclass(frozen=True, slots=True)
+class TampResult:
+    status: TampStatus
+    plan: Plan | None
+    #: trajectory object name -> motion, for the trajectories the plan uses
+    motions: Mapping[str, Motion]
+    certificate: Certificate | None
+    diagnosis: Diagnosis | None
+    statistics: TampStatistics
+    design: str
+    experiment: str
+    free_order: bool
+    #: every collision found: (trajectory, object key, robot part)
+    blocked: tuple[tuple[str, tuple[str, ...], str | None], ...] = ()
+
+    @property
+    def solved(self) -> bool:
+        return self.status.solved
+
+    def trajectory_of(self, action_index: int) -> Motion | None:
+        if self.plan is None:
+            return None
+        for a in self.plan.actions[action_index].args:
+            if a in self.motions:
+                return self.motions[a]
+        return None
+
+
+@dataclass(slots=True)
+class _Instance:
+    stream: str
+    inputs: tuple[str, ...]
+    binding: Binding
+    gen: object = None
+    outputs: list = field(default_factory=list)
+    exhausted: bool = False
+
+
+# -------------------------------------------------------------------------- lazy checks
+
+
+@dataclass(frozen=True, slots=True)
+class _Guard:
+    """``(not (exists (vars) (and guard... (test ?traj vars...))))`` in an action's precondition."""
+
+    action: str
+    variables: tuple[str, ...]
+    guards: tuple[Atom, ...]
+    test: Atom
+
+
+def _guards(domain: Domain, test_predicates: set[str]) -> dict[str, list[_Guard]]:
+    out: dict[str, list[_Guard]] = {}
+
+    def walk(action: str, f) -> None:
+        if isinstance(f, And):
+            for p in f.parts:
+                walk(action, p)
+        elif isinstance(f, Not) and isinstance(f.part, Exists) and isinstance(f.part.part, And):
+            parts = f.part.part.parts
+            tests = [p for p in parts if isinstance(p, Atom) and p.predicate in test_predicates]
+            others = tuple(p for p in parts if isinstance(p, Atom) and p.predicate not in test_predicates)
+            if len(tests) == 1 and len(others) + 1 == len(parts):
+                out.setdefault(action, []).append(_Guard(action, tuple(v.name for v in f.part.variables), others, tests[0]))
+
+    for a in domain.actions:
+        walk(a.name, a.precondition)
+    return out
+
+
+def _replay_states(task: Task, plan: Plan) -> list[set]:
+    """The set of true fluent atoms (predicate, args) before each action of ``plan``."""
+    by: dict[tuple, list] = {}
+    for op in task.operators:
+        if not op.artificial:
+            by.setdefault((op.name, op.args), []).append(op)
+    state = set(task.init)
+    out = []
+    for a in plan.actions:
+        out.append({task.atoms[i] for i in state})
+        for op in by.get((a.name, tuple(a.args)), ()):
+            if all(p in state for p in op.pre) and not any(p in state for p in op.pre_neg):
+                state = (state - set(op.delete)) | set(op.add)
+                break
+    return out
+
+
+def _relied_pairs(domain: Domain, guards: dict[str, list[_Guard]], task: Task, plan: Plan) -> list[tuple[int, str, tuple[str, ...]]]:
+    """(step, test predicate, test args) the plan assumes false, in plan order."""
+    states = _replay_states(task, plan)
+    out = []
+    for i, a in enumerate(plan.actions):
+        gs = guards.get(a.name)
+        if not gs:
+            continue
+        b = {p.name: v for p, v in zip(domain.action(a.name).parameters, a.args)}
+        by_pred: dict[str, list] = {}
+        for pred, args in states[i]:
+            by_pred.setdefault(pred, []).append(args)
+        for g in gs:
+            bindings = [dict(b)]
+            for atom in g.guards:
+                nxt = []
+                for bb in bindings:
+                    for args in by_pred.get(atom.predicate, ()):
+                        nb = dict(bb)
+                        if all(nb.setdefault(t, v) == v if t.startswith("?") else t == v for t, v in zip(atom.args, args)):
+                            nxt.append(nb)
+                bindings = nxt
+            for bb in bindings:
+                out.append((i, g.test.predicate, tuple(bb.get(t, t) for t in g.test.args)))
+    return out
+
+
+# -------------------------------------------------------------------------- the loop
+
+
+def required_before(design: Design, *, fixed_order: bool) -> dict[str, frozenset[str]]:
+    """Beam id -> the beams every plan assembles before it: the transitive earlier-beams of its
+    joints, and with a fixed order every beam before it in the order."""
+    earlier: dict[str, set[str]] = {b.id: set() for b in design.beams}
+    for j in design.joints:
+        earlier[j.later].add(j.earlier)
+    out: dict[str, frozenset[str]] = {}
+
+    def closure(b: str, stack: tuple[str, ...] = ()) -> frozenset[str]:
+        if b in out:
+            return out[b]
+        acc: set[str] = set()
+        for e in earlier[b]:
+            if e not in stack:
+                acc |= {e} | closure(e, stack + (b,))
+        out[b] = frozenset(acc)
+        return out[b]
+
+    for b in earlier:
+        closure(b)
+    if fixed_order and design.assembly_order:
+        order = list(design.assembly_order)
+        for i, b in enumerate(order):
+            out[b] = out[b] | frozenset(order[:i])
+    return out
+
+
+def plan_tamp(
+    design: Design,
+    experiment: str,
+    *,
+    rng: np.random.Generator,
+    free_order: bool = False,
+    costs: Mapping[str, float] | None = None,
+    timeout: float | None = None,
+    max_level: int = 4,
+    search: str = "lazy-gbfs",
+    heuristic: str | None = None,
+    search_seed: int = 0,
+    density: int = 5,
+    cell: Workcell | None = None,
+    progress: Callable[[Progress], None] | None = None,
+    stream_options: Mapping[str, object] | None = None,
+) -> TampResult:
+    """Plan ``experiment`` (E04 or E06) for ``design`` with geometry in the loop.
+
+    ``costs`` maps action names to costs (e.g. measured durations); ``rng``
+    drives every sampler. The returned plan (if any) has been validated on the
+    final grounded task and certified densely.
+    """
+    t0 = time.perf_counter()
+    deadline = None if timeout is None else t0 + timeout
+    experiment = experiment.upper()
+    if experiment not in STREAM_EXPERIMENTS:
+        raise TampError(f"the TAMP loop plans {', '.join(STREAM_EXPERIMENTS)}; {experiment} has no streams")
+    times: dict[str, float] = {}
+
+    def lap(name: str, since: float) -> None:
+        times[name] = times.get(name, 0.0) + time.perf_counter() - since
+
+    ts = time.perf_counter()
+    files = generate(design, experiment, free_order=free_order)
+    src = f"{design.name}-{experiment}"
+    domain = parse_domain(files.domain, f"{src}-domain.pddl")
+    problem = parse_problem(files.problem, f"{src}-problem.pddl", domain=domain)
+    sfile = parse_stream_file(files.stream, f"{src}-stream.pddl", domain=domain)
+    lap("parse", ts)
+    cell = cell or Workcell.from_design(design)
+    geo = GeometryStreams(cell, rng, required=required_before(design, fixed_order=experiment == "E06" and not free_order),
+                          **dict(stream_options or {}))
+    registry = build_registry(sfile, geo)
+    test_of_pred: dict[str, Binding] = {}
+    for s in sfile.streams:
+        if registry[s.name].kind != SAMPLER:
+            for pred, _ in certified_facts(s, tuple(v.name for v in s.inputs), ()):
+                test_of_pred[pred] = registry[s.name]
+    guards = _guards(domain, set(test_of_pred))
+
+    facts: dict[str, set] = {}
+    for a in problem.init:
+        facts.setdefault(a.predicate, set()).add(a.args)
+    insts: list[_Instance] = []
+    for s in sfile.streams:
+        if registry[s.name].kind == SAMPLER:
+            for inp in instances(s, facts):
+                insts.append(_Instance(s.name, inp, registry[s.name]))
+    sdefs = {s.name: s for s in sfile.streams}
+    certified: dict[str, list] = {}  # motion name -> its certified facts
+    collision_facts: set = set()
+    blocked: list = []
+    counters = geo.counters
+    searches = 0
+    expanded = 0
+    dense = 0
+    dropped = 0
+    level = 0
+    last_task: Task | None = None
+
+    def report(phase: str, message: str = "") -> None:
+        if progress is not None:
+            progress(Progress(phase, level, counters.samples, counters.collision_tests, searches, time.perf_counter() - t0, message))
+
+    def stats() -> TampStatistics:
+        return TampStatistics(level, searches, counters.sampler_calls, counters.samples, counters.sampler_failures,
+                              counters.collision_tests, counters.collisions_found, dense, dropped, counters.waypoint_checks,
+                              len(last_task.facts) if last_task else 0, len(last_task.operators) if last_task else 0,
+                              expanded, tuple(sorted(times.items())))
+
+    def finish(status: TampStatus, plan=None, cert=None) -> TampResult:
+        diag = None
+        if not status.solved:
+            diag = diagnose(geo, insts_view(), blocked, status.value, level=level, searches=searches)
+        used = {}
+        if plan is not None:
+            for a in plan.actions:
+                for x in a.args:
+                    if x in geo.motions:
+                        used[x] = geo.motions[x]
+        report("done", status.value)
+        return TampResult(status, plan, used, cert, diag, stats(), design.name, experiment, free_order, tuple(blocked))
+
+    def insts_view():
+        return [(i.stream, i.inputs, len(i.outputs), i.exhausted) for i in insts]
+
+    def out_of_time() -> bool:
+        return deadline is not None and time.perf_counter() > deadline
+
+    def add_collision(pred: str, args: tuple[str, ...], part: str | None) -> None:
+        collision_facts.add((pred, args))
+        blocked.append((args[0], tuple(geo.did(x) for x in args[1:]), part))
+
+    while True:
+        level += 1
+        if level > max_level:
+            level = max_level
+            return finish(TampStatus.UNSOLVABLE)
+        ts = time.perf_counter()
+        new = 0
+        for inst in insts:
+            if inst.exhausted or len(inst.outputs) >= level:
+                continue
+            if out_of_time():
+                lap("sample", ts)
+                return finish(TampStatus.TIME_LIMIT)
+            if inst.gen is None:
+                inst.gen = inst.binding.fn(*inst.inputs)
+            m = next(inst.gen, None)
+            if m is None:
+                inst.exhausted = True
+                continue
+            inst.outputs.append(m.name)
+            certified[m.name] = certified_facts(sdefs[inst.stream], inst.inputs, (m.name,))
+            new += 1
+        lap("sample", ts)
+        report("sample", f"level {level}: {new} new motions, {len(certified)} in all")
+        if new == 0 and level > 1:
+            return finish(TampStatus.UNSOLVABLE)
+        ts = time.perf_counter()
+        objs = tuple(TypedName(n, ("trajectory",)) for n in sorted(certified, key=lambda x: int(x[1:])))
+        grounder = Grounder(domain, replace(problem, objects=tuple(problem.objects) + objs))
+        lap("ground", ts)
+        while True:
+            if out_of_time():
+                return finish(TampStatus.TIME_LIMIT)
+            ts = time.perf_counter()
+            extra = [f for fs in certified.values() for f in fs] + sorted(collision_facts)
+            task = grounder.ground(extra)
+            last_task = task
+            lap("ground", ts)
+            ts = time.perf_counter()
+            remaining = None if deadline is None else max(1e-3, deadline - time.perf_counter())
+            res = solve(task, search=search, heuristic=heuristic, costs=costs, timeout=remaining, seed=search_seed)
+            searches += 1
+            expanded += res.statistics.expanded
+            lap("search", ts)
+            report("search", f"search {searches}: {res.status.value}" + (f", {len(res.plan)} steps" if res.plan else ""))
+            if res.status in (Status.TIME_LIMIT, Status.MEMORY_LIMIT):
+                return finish(TampStatus.TIME_LIMIT)
+            if res.plan is None:
+                break  # more samples
+            plan = res.plan
+            ts = time.perf_counter()
+            new_coll = 0
+            for step, pred, args in _relied_pairs(domain, guards, task, plan):
+                if (pred, args) in collision_facts:
+                    continue
+                test = test_of_pred[pred]
+                if test.fn(*args):
+                    key = tuple(geo.did(x) for x in args[1:])
+                    add_collision(pred, args, geo.robot_part_of(args[0], key))
+                    new_coll += 1
+            lap("check", ts)
+            report("check", f"{new_coll} collision(s) found" if new_coll else "every relied-on pair is free")
+            if new_coll:
+                continue
+            ts = time.perf_counter()
+            outcome = certify(geo, domain, plan, density=density)
+            lap("certify", ts)
+            if isinstance(outcome, Collision):
+                dense += 1
+                if outcome.key is not None:
+                    pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"
+                    add_collision(pred, (outcome.trajectory, *(geo.pddl(x) for x in outcome.key)), outcome.robot_part)
+                else:
+                    dropped += 1
+                    certified.pop(outcome.trajectory, None)
+                report("certify", f"dense check: {outcome.trajectory} hits {outcome.obstacle} with {outcome.robot_part}")
+                continue
+            check = validate_plan(task, plan)
+            if not check.valid:  # a bug, never bad input
+                raise TampError(f"internal error: the TAMP plan failed validation: {check}")
+            return finish(TampStatus.SOLVED, plan, outcome)
+
+
+__all__ = ["Progress", "TampError", "TampResult", "TampStatistics", "TampStatus", "plan_tamp"]

@@ -57,7 +57,12 @@ def euler_zyx_deg(R: np.ndarray) -> tuple[float, float, float]:
     else:
         a = math.atan2(-float(R[0, 1]), float(R[1, 1]))
         c = 0.0
-    return math.degrees(a), math.degrees(b), math.degrees(c)
+    return tuple(_canonical(math.degrees(v)) for v in (a, b, c))
+
+
+def _canonical(d: float) -> float:
+    """-180 and 180 are the same angle: write 180 (stable text across platforms)."""
+    return 180.0 if abs(abs(d) - 180.0) < 5e-5 else d
 
 
 def quaternion(R: np.ndarray) -> tuple[float, float, float, float]:

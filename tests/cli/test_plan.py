@@ -29,7 +29,7 @@ def test_out_file_and_json(runner, tmp_path):
     r = runner.invoke(main, ["plan", *BLOCKS, "--out", str(out), "--json"])
     assert r.exit_code == 0, r.output
     doc = json.loads(r.stdout)
-    assert doc["status"] == "solved"
+    assert doc["status"] == "solved_optimally"  # meets the LM-cut bound
     assert doc["length"] == 6 and doc["cost"] == 6
     assert doc["counts"] == {"assemble": 0, "gripper": 0, "clamp": 0, "other": 6}
     assert set(doc["statistics"]["times_s"]) >= {"parse", "ground", "search", "validate", "total"}

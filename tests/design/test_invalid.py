@@ -41,3 +41,10 @@ def test_invalid_design_is_answered_as_expected(name):
 def test_invalid_fixture_says_what_its_defect_is(name):
     data = json.loads((INVALID / name).read_text(encoding="utf-8"))
     assert isinstance(data.get("description"), str) and data["description"].strip()
+
+
+def test_docs_quote_every_expected_error():
+    """docs/design-format.md's rule table shows each of these messages as it is printed."""
+    docs = (INVALID.parents[1] / "docs" / "design-format.md").read_text(encoding="utf-8")
+    missing = [f"{w['path']}: ...{w['error']}" for w in EXPECTED.values() if w["error"] not in docs]
+    assert missing == []

@@ -1,5 +1,5 @@
-"""A small design and a hand-made plan for the export tests: two sills on the
-platform and one clamped cross beam held by two CL3 clamps while it is placed."""
+"""A small design and a hand-made plan for the export tests: two sills on
+supports and one clamped cross beam held by two CL3 clamps while it is placed."""
 
 from __future__ import annotations
 
@@ -47,11 +47,11 @@ def mini_doc() -> dict:
         },
         "tools": _rack([("g3", "PG1500"), ("c1", "CL3"), ("c2", "CL3")]),
         "beams": [
-            {"id": "a", "start": [1000, 1000, 50], "end": [3000, 1000, 50], "section": [100, 100],
+            {"id": "a", "start": [1000, 1000, 650], "end": [3000, 1000, 650], "section": [100, 100],
              "method": "ground_connection", "gripper_type": "PG1500", "assembly_direction": [0, 0, -1]},
-            {"id": "b", "start": [1000, 2600, 50], "end": [3000, 2600, 50], "section": [100, 100],
+            {"id": "b", "start": [1000, 2600, 650], "end": [3000, 2600, 650], "section": [100, 100],
              "method": "ground_connection", "gripper_type": "PG1500", "assembly_direction": [0, 0, -1]},
-            {"id": "c", "start": [2000, 800, 150], "end": [2000, 2800, 150], "section": [100, 100],
+            {"id": "c", "start": [2000, 800, 750], "end": [2000, 2800, 750], "section": [100, 100],
              "method": "clamped", "gripper_type": "PG1500"},
         ],
         "joints": [{"earlier": "a", "later": "c"}, {"earlier": "b", "later": "c"}],

@@ -86,7 +86,9 @@ def test_time_limit_is_a_status():
 def test_anytime_improves_and_keeps_the_best(blocks):
     d, p, t = blocks
     r = solve(t, anytime=True, timeout=2.0)
-    assert r.status is Status.SOLVED
+    # the 6-step plan meets LM-cut's bound at the initial state: proven optimal
+    assert r.status is Status.SOLVED_OPTIMALLY
+    assert r.statistics.lower_bound == 6
     costs = [c for _, c, _ in r.statistics.improvements]
     assert costs == sorted(costs, reverse=True)
     assert len(r.plan) == costs[-1] == 6
@@ -100,15 +102,21 @@ def test_seeds_are_deterministic(blocks):
     assert validate_plan((d, p), a.plan).valid
 
 
-def test_clamp_domain_default_is_valid_and_uses_minimum_tools():
+@pytest.mark.slow
+def test_clamp_domain_improvement_shortens_the_greedy_plan():
     d, p, t = _load("clamps_domain.pddl", "cantibox_left_e05.pddl")
+    greedy = solve(t, improve=False)
     r = solve(t)
     assert r.status is Status.SOLVED
     assert validate_plan((d, p), r.plan).valid
+    assert validate_plan((d, p), greedy.plan).valid
     counts = r.plan.counts()
     assert counts["assemble"] == 20
-    # every clamped joint is clamped and unclamped: at least 2 * 24 clamp actions
-    assert counts["clamp"] >= 48
+    # four clamps each leave storage once: 4 picks + 24 attaches + 24 detaches + 4 places
+    assert counts["clamp"] == 56
+    assert len(r.plan) < len(greedy.plan)
+    costs = [c for _, c, _ in r.statistics.improvements]
+    assert costs == sorted(costs, reverse=True) and costs[-1] == len(r.plan)
 
 
 # ------------------------------------------------------------------ validator messages

@@ -1,0 +1,78 @@
+"""``robarch export``: robot programs from a plan.
+
+``robarch export PLAN --format json|rapid|urscript|krl|report --out DIR``
+expands the plan (robarch plan JSON, with or without trajectories, or
+sas_plan text) on its design into robot actions and movements, validates
+them and writes the chosen format into DIR, all files or none. Exit codes:
+0 written, 2 bad input (or a format that cannot drive the robot), 12 the plan
+does not fit its design or fails validation (the message names the step or
+movement).
+"""
+
+from __future__ import annotations
+
+import click
+
+from cli.terminal import Terminal, guarded
+
+FORMATS = ("json", "rapid", "urscript", "krl", "report")
+
+
+@click.command("export")
+@click.argument("plan", type=click.Path(dir_okay=False))
+@click.option("--format", "-f", "fmt", type=click.Choice(FORMATS), required=True, help="Output format.")
+@click.option("--out", "-o", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
+@click.option("--design", "-d", "design", type=click.Path(dir_okay=False),
+              help="Design JSON [default: the plan's design_file, or <plan folder>/<design>.json].")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the motion sampling (deterministic output).")
+@click.option("--render", "render", type=click.Path(file_okay=False),
+              help="Also write a PNG per beam and a .glb of the finished structure into this folder.")
+@click.option("--json", "as_json", is_flag=True, help="Print the files written and the counts as JSON.")
+@guarded
+def command(term: Terminal, plan, fmt, out, design, seed, render, as_json) -> int:
+    """Write robot programs (JSON, ABB RAPID, URScript, KUKA KRL) or a report from a plan."""
+    from robarch.design import load_design
+    from robarch.export import ExpandOptions, expand
+    from robarch.export.planfile import find_design, read_plan_input
+    from robarch.export.writers import WRITERS
+    from robarch.geometry import Workcell
+    from robarch.io import write_tree
+
+    plan_input, doc = read_plan_input(plan)
+    d = load_design(find_design(plan, doc, design))
+    for w in d.warnings:
+        term.warning(str(w))
+    cell = Workcell.from_design(d)
+    program = expand(cell, plan_input, options=ExpandOptions(seed=seed))
+    files = WRITERS[fmt](program)
+    pictures = _render(program, cell) if render else {}
+    written = write_tree(out, files)
+    if render:
+        written += write_tree(render, pictures)
+    n_mv = sum(len(a.movements) for a in program.actions)
+    if as_json:
+        term.json({"format": fmt, "design": d.name, "beams": len(program.beams), "robot_actions": len(program.actions),
+                   "movements": n_mv, "files": [str(p) for p in written]})
+    else:
+        term.out.print(f"{d.name}: {len(program.beams)} beams, {len(program.actions)} robot actions, {n_mv} movements; "
+                       f"{fmt} written to {out} ({len(files)} file{'s' if len(files) != 1 else ''})", markup=False, highlight=False)
+    return 0
+
+
+def _render(program, cell) -> dict[str, bytes]:
+    """A PNG per beam (structure so far, clamps, robot at the beam's placement) and a .glb of the result."""
+    from robarch.geometry.collision import CollisionChecker
+    from robarch.geometry.render import render_png, scene_glb
+
+    out: dict[str, bytes] = {}
+    done: list[str] = []
+    for b in program.beams:
+        acts = program.actions_of(b)
+        q = next((m.q[-1] for a in acts if a.name.startswith(("BeamPlacement", "AssembleBeam")) for m in a.movements if m.q is not None),
+                 program.home)
+        done.append(b)
+        scene = cell.scene(assembled=list(done))
+        out[f"{program.design}_{b}.png"] = render_png(scene, checker=CollisionChecker(cell.model, scene), q=q)
+    scene = cell.scene(assembled=list(done))
+    out[f"{program.design}.glb"] = scene_glb(scene, checker=CollisionChecker(cell.model, scene), q=program.home)
+    return out

@@ -1,0 +1,108 @@
+"""Golden files for every writer on the mini design, and the writers' own rules."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robarch.export import UnsupportedRobot
+from robarch.export.writers import WRITERS
+
+GOLDEN = Path(__file__).parent / "golden"
+UPDATE = os.environ.get("ROBARCH_UPDATE_GOLDEN") == "1"
+
+
+def _check_golden(files: dict[str, str]) -> None:
+    for name, text in files.items():
+        path = GOLDEN / name
+        if UPDATE:
+            path.write_text(text, encoding="utf-8", newline="\n")
+        assert path.exists(), f"missing golden file {name} (regenerate with ROBARCH_UPDATE_GOLDEN=1)"
+        assert text == path.read_text(encoding="utf-8"), f"{name} differs from its golden file (ROBARCH_UPDATE_GOLDEN=1 to accept)"
+
+
+@pytest.mark.parametrize("fmt", ["json", "rapid", "krl", "report"])
+def test_golden(mini_program, fmt):
+    _check_golden(WRITERS[fmt](mini_program))
+
+
+def test_rapid_split_per_beam_golden(mini_program):
+    from robarch.export.rapid import write_rapid
+
+    files = write_rapid(mini_program, split=True, name="Mini_split")
+    assert sorted(files) == ["Mini_split_a.mod", "Mini_split_b.mod", "Mini_split_c.mod", "Mini_split_main.mod"]
+    main = files["Mini_split_main.mod"]
+    assert "A0_PickGripperFromStorage;" in main and "MoveAbsJ jA0" not in main
+    _check_golden(files)
+
+
+def test_rapid_content(mini_program):
+    text = WRITERS["rapid"](mini_program)["Mini_main.mod"]
+    assert "SetDO doTCLock, 1;" in text and "WaitDI diTCLocked, 1;" in text
+    assert "Stop;" in text and 'TPWrite "A1_M0: Load beam a' in text
+    assert "GripLoad ld_a;" in text and "GripLoad load0;" in text
+    # every movement ends in a fine point, and every output follows one
+    lines = [ln.strip() for ln in text.splitlines()]
+    for i, ln in enumerate(lines):
+        if ln.startswith(("SetDO", "Stop;")):
+            prev = next(p for p in reversed(lines[:i]) if p.startswith("MoveAbsJ") or p.startswith("PROC main"))
+            assert prev.startswith("PROC main") or ", fine," in prev, (i, ln, prev)
+    assert all(len(w) <= 32 for ln in lines if ln.startswith("CONST jointtarget") for w in [ln.split()[2]])
+
+
+def test_json_layout_is_compas_fab_joint_trajectory(mini_program):
+    doc = json.loads(WRITERS["json"](mini_program)["Mini.program.json"])
+    assert doc["format"] == "robarch.program/1"
+    assert [b["beam"] for b in doc["beams"]] == ["a", "b", "c"]
+    mv = doc["beams"][0]["actions"][0]["movements"][1]
+    assert mv["id"] == "A0_M1" and mv["kind"] == "linear"
+    traj = mv["trajectory"]
+    assert set(traj) == {"points", "joint_names", "start_configuration", "fraction", "attached_collision_meshes"}
+    p = traj["points"][-1]
+    assert set(p) == {"joint_values", "joint_types", "velocities", "accelerations", "effort", "time_from_start"}
+    assert traj["joint_names"][:3] == ["gantry_x", "gantry_y", "gantry_z"] and p["joint_types"][:4] == [2, 2, 2, 0]
+    # SI units in the trajectory: metres for the gantry; the movement's own numbers are mm
+    m = mini_program.actions[0].movements[1]
+    np.testing.assert_allclose(p["joint_values"][:3], m.q[-1, :3] / 1000.0, atol=1e-6)
+    np.testing.assert_allclose(mv["target"]["point"], m.target[:3, 3], atol=1e-3)
+    assert p["time_from_start"]["secs"] * 1e9 + p["time_from_start"]["nsecs"] > 0
+
+
+def test_krl_uses_external_axes_and_short_names(mini_program):
+    files = WRITERS["krl"](mini_program)
+    src, dat = files["robarch_Mini.src"], files["robarch_Mini.dat"]
+    assert "HALT" in src and "WAIT FOR diTCLocked" in src and "doTCLock = TRUE" in src
+    assert "SIGNAL doTCLock $OUT[1]" in src
+    assert "E1 " in dat and "E3 " in dat
+    for ln in dat.splitlines():
+        if ln.startswith("DECL"):
+            assert len(ln.split()[2].split("=")[0]) <= 24
+
+
+def test_urscript_refuses_external_axes(mini_program):
+    with pytest.raises(UnsupportedRobot, match=r"3 external axes \(gantry_x, gantry_y, gantry_z\)"):
+        WRITERS["urscript"](mini_program)
+
+
+def test_report_totals_add_up(mini_program):
+    csv = WRITERS["report"](mini_program)["Mini.report.csv"].splitlines()
+    head = csv[0].split(",")
+    rows = [dict(zip(head, r.split(","))) for r in csv[1:]]
+    total = rows[-1]
+    assert total["beam"] == "total"
+    assert sum(int(r["movements"]) for r in rows[:-1]) == int(total["movements"]) == sum(len(a.movements) for a in mini_program.actions)
+    assert int(total["tool_changes"]) == 6 and int(total["operator_stops"]) == 3
+
+
+def test_writers_are_deterministic(mini_cell, mini_program):
+    from robarch.export import PlanInput, expand
+    from robarch.plans import read_sas_plan
+    from tests.export.conftest import PLAN
+
+    again = expand(mini_cell, PlanInput(read_sas_plan(PLAN, "mini.plan"), source={"plan": "mini.plan"}))
+    for fmt in ("json", "rapid", "krl"):
+        assert WRITERS[fmt](again) == WRITERS[fmt](mini_program)

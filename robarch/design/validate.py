@@ -54,9 +54,10 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
 
     # joints
     seen: dict[tuple[str, str], int] = {}
+    declared_ids = {b["id"] for b in data["beams"]}
     for i, j in enumerate(data["joints"]):
         for end in ("earlier", "later"):
-            if j[end] not in beams:
+            if j[end] not in declared_ids:
                 p.append(Problem(f"joints[{i}].{end}", f"'{j[end]}' is not a beam id"))
         if j["earlier"] == j["later"]:
             p.append(Problem(f"joints[{i}]", f"a joint needs two different beams, found '{j['earlier']}' twice"))
@@ -64,8 +65,8 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
         if pair in seen:
             p.append(Problem(f"joints[{i}]", f"duplicate joint between '{pair[0]}' and '{pair[1]}' (see joints[{seen[pair]}])"))
         seen.setdefault(pair, i)
-    if any(x.severity == "error" and x.where.startswith("joints") for x in p):
-        return p  # the checks below need well-formed joints
+    if any(x.severity == "error" and x.where.startswith("joints") for x in p) or set(beams) != declared_ids:
+        return p  # the checks below need well-formed joints and every beam built
 
     for i, j in enumerate(design.joints):
         later = beams[j.later]
@@ -122,7 +123,9 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
                 p.append(Problem(f"assembly_order[{pos[j.later]}]",
                                  f"'{j.later}' comes before '{j.earlier}', but joints[{i}] needs '{j.earlier}' first"))
 
-    # geometry: joints are contacts, nothing else touches
+    # geometry: joints are contacts, nothing else touches (needs unique ids)
+    if len(beams) != len(design.beams):
+        return p
     contacts = all_contacts(design.beams)
     index = {b.id: k for k, b in enumerate(design.beams)}
     for i, j in enumerate(design.joints):

@@ -2,8 +2,11 @@
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-DESIGN ?= fixtures/designs/CantiBoxLeft.json
+BOX ?= CantiBoxLeft
+DESIGN ?= fixtures/designs/$(BOX).json
+DURATIONS ?= fixtures/durations/$(BOX).json
 OUT ?= out/demo
+RB := $(VENV)/bin/robarch
 
 .PHONY: demo test setup bench clean
 
@@ -17,8 +20,12 @@ $(STAMP): pyproject.toml | $(PY)
 
 setup: $(STAMP)
 
+# The main job on the built-in design: PDDL for E01-E06, a symbolic E05 plan
+# priced with measured durations, and the comparison with the flowchart.
 demo: $(STAMP)
-	$(PY) -m cli.demo $(DESIGN) --out $(OUT)
+	$(RB) generate $(DESIGN) --experiment all --out $(OUT)/pddl
+	$(RB) plan $(DESIGN) --experiment E05 --costs $(DURATIONS) --out $(OUT)/E05.plan
+	$(RB) compare $(DESIGN) --durations $(DURATIONS) --plan $(OUT)/E05.plan
 
 test: $(STAMP)
 	$(PY) -m pytest -q

@@ -57,6 +57,23 @@ def command(term: Terminal, design: str, experiment: str, out: str, free_order: 
     if as_json:
         term.json(summary)
     else:
-        for p in written:
-            term.out.print(str(p))
+        _print_table(term, d.name, results, out)
     return 0
+
+
+def _print_table(term: Terminal, name: str, results, out: str) -> None:
+    from rich.table import Table
+
+    from robarch.generate import TITLES
+
+    table = Table(title=f"robarch generate: {name} → {out}")
+    table.add_column("exp")
+    table.add_column("title")
+    for col in ("actions", "objects", "init facts", "goal facts", "streams"):
+        table.add_column(col, justify="right")
+    for g in results:
+        c = g.counts
+        streams = str(g.stream.count("(:stream ")) if g.stream else "-"
+        table.add_row(g.experiment, TITLES[g.experiment], str(c["actions"]), str(c["objects"]), str(c["init"]),
+                      str(c["goal"]), streams)
+    term.out.print(table)

@@ -49,14 +49,14 @@ def joint_trajectory(program: Program, m: Movement) -> dict:
     t = np.concatenate([[0.0], np.cumsum(segment_times(program, m.q, m.speed))])
     points = []
     for q, ts in zip(m.q, t):
-        secs = int(np.floor(ts))
+        ns = int(round(float(ts) * 1e9))
         points.append({
             "joint_values": _si(program, q),
             "joint_types": types,
             "velocities": [0.0] * dof,
             "accelerations": [0.0] * dof,
             "effort": [0.0] * dof,
-            "time_from_start": {"secs": secs, "nsecs": int(round((ts - secs) * 1e9)) % 1_000_000_000},
+            "time_from_start": {"secs": ns // 1_000_000_000, "nsecs": ns % 1_000_000_000},
         })
     return {
         "points": points,

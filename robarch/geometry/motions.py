@@ -249,6 +249,7 @@ def assembly_approach(
     n_gantry: int = 12,
     max_grasps: int = 8,
     obstacles: Iterable[SceneObject] = (),
+    extra_gantry: int = 36,
 ) -> MotionResult:
     """The beam's final linear approach: held by the right gripper, along its assembly direction.
 
@@ -256,7 +257,9 @@ def assembly_approach(
     order), ``clamps`` on joints (default for a clamped beam: one per clamped
     joint into it), every other tool stored. The held beam may touch the beams it
     joins and the clamps on its joints; the platform for a ground-connection
-    beam. Grasps are tried in the order of :meth:`Workcell.grasps`.
+    beam. Grasps are tried in the order of :meth:`Workcell.grasps` with
+    ``n_gantry`` gantry samples each; when every grasp fails, each is tried once
+    more with ``extra_gantry`` fresh samples (0: no second round).
     """
     design = cell.design
     beam = design.beam(beam_id)
@@ -277,17 +280,28 @@ def assembly_approach(
     d = cell.assembly_direction(beam_id)
     TB = cell.beam_pose(beam_id)
     worst: MotionFailure | None = None
-    for g in cell.grasps(beam_id, beam.gripper_type)[:max_grasps]:
-        checker = CollisionChecker(cell.model, scene, attached=[attach_tool(gid, gm), attach_beam(beam, gm, g)], allowed=allowed)
-        end = flange_for_interface(cell.kin, TB @ inverse(g.beam_in_tool))
-        start = translation(-distance * d) @ end
-        G = cell.kin.sample_gantry(end, rng, n_gantry)
-        r = linear_motion(cell.kin, checker, start, d, distance, gantry=G, step=step, label=label)
-        if r.ok:
-            return Trajectory(r.kind, label, r.joint_names, r.q, r.branch, r.attached, {**r.details, "grasp": g.name, "gripper": gid, "beam": beam_id}, r.checks)
-        worst = _worse(worst, r)
+    grasps = cell.grasps(beam_id, beam.gripper_type)[:max_grasps]
+    for n in _rounds(n_gantry, extra_gantry):
+        for g in grasps:
+            checker = CollisionChecker(cell.model, scene, attached=[attach_tool(gid, gm), attach_beam(beam, gm, g)], allowed=allowed)
+            end = flange_for_interface(cell.kin, TB @ inverse(g.beam_in_tool))
+            start = translation(-distance * d) @ end
+            G = cell.kin.sample_gantry(end, rng, n)
+            r = linear_motion(cell.kin, checker, start, d, distance, gantry=G, step=step, label=label)
+            if r.ok:
+                return Trajectory(r.kind, label, r.joint_names, r.q, r.branch, r.attached, {**r.details, "grasp": g.name, "gripper": gid, "beam": beam_id}, r.checks)
+            worst = _worse(worst, _tagged(r, f"grasp {g.name}"))
     assert worst is not None
     return MotionFailure(worst.reason, f"every grasp failed; most informative: {worst.message}", label, worst.robot_part, worst.obstacle, worst.attempts)
+
+
+def _rounds(n_gantry: int, extra_gantry: int) -> tuple[int, ...]:
+    return (n_gantry, extra_gantry) if extra_gantry > 0 else (n_gantry,)
+
+
+def _tagged(r: MotionFailure, what: str) -> MotionFailure:
+    """``r`` with ``what`` (the grasp or clamp side it was for) in front of its message."""
+    return MotionFailure(r.reason, f"{what}: {r.message}", r.label, r.robot_part, r.obstacle, r.attempts)
 
 
 def _box_corners(T: np.ndarray, extents: np.ndarray) -> np.ndarray:
@@ -301,7 +315,7 @@ def _with(scene: Scene, obstacles: Iterable[SceneObject]) -> Scene:
     return scene
 
 
-def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assembled, other_clamps, distance, step, n_gantry, obstacles) -> MotionResult:
+def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assembled, other_clamps, distance, step, n_gantry, obstacles, extra_gantry) -> MotionResult:
     design = cell.design
     joint = cell.joint(tuple(joint_key))
     verb = "detach" if detach else "attach"
@@ -322,19 +336,20 @@ def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assemble
     placements = (placement,) if placement is not None else cell.clamp_placements(joint)
     checker = CollisionChecker(cell.model, scene, attached=[attach_tool(cid, tm)], allowed=allowed)
     worst: MotionFailure | None = None
-    for pl in placements:
-        A = pl.jaw @ tm.attach_in_jaw
-        z = A[:3, 2]
-        on = flange_for_interface(cell.kin, A)
-        off = translation(-distance * z) @ on
-        G = cell.kin.sample_gantry(on, rng, n_gantry)
-        if detach:
-            r = linear_motion(cell.kin, checker, on, -z, distance, gantry=G, step=step, label=label)
-        else:
-            r = linear_motion(cell.kin, checker, off, z, distance, gantry=G, step=step, label=label)
-        if r.ok:
-            return Trajectory(r.kind, label, r.joint_names, r.q, r.branch, r.attached, {**r.details, "clamp": cid, "side": pl.side, "joint": list(joint.key)}, r.checks)
-        worst = _worse(worst, r)
+    for n in _rounds(n_gantry, extra_gantry):
+        for pl in placements:
+            A = pl.jaw @ tm.attach_in_jaw
+            z = A[:3, 2]
+            on = flange_for_interface(cell.kin, A)
+            off = translation(-distance * z) @ on
+            G = cell.kin.sample_gantry(on, rng, n)
+            if detach:
+                r = linear_motion(cell.kin, checker, on, -z, distance, gantry=G, step=step, label=label)
+            else:
+                r = linear_motion(cell.kin, checker, off, z, distance, gantry=G, step=step, label=label)
+            if r.ok:
+                return Trajectory(r.kind, label, r.joint_names, r.q, r.branch, r.attached, {**r.details, "clamp": cid, "side": pl.side, "joint": list(joint.key)}, r.checks)
+            worst = _worse(worst, _tagged(r, f"side {pl.side:+d}"))
     assert worst is not None
     return MotionFailure(worst.reason, worst.message, label, worst.robot_part, worst.obstacle, worst.attempts)
 
@@ -352,13 +367,16 @@ def clamp_attach(
     step: float = 25.0,
     n_gantry: int = 12,
     obstacles: Iterable[SceneObject] = (),
+    extra_gantry: int = 36,
 ) -> MotionResult:
     """Slide a clamp onto a joint's earlier beam along its attachment z (the later beam not yet there).
 
     Default scene: the beams before the joint's later beam in the assembly order.
-    Both placements are tried unless ``placement`` is given.
+    Both placements are tried (in the order of :meth:`Workcell.clamp_placements`)
+    unless ``placement`` is given, ``n_gantry`` gantry samples each; when all
+    fail, each once more with ``extra_gantry`` fresh samples (0: no second round).
     """
-    return _clamp_motion(cell, joint_key, rng, detach=False, clamp_id=clamp_id, placement=placement, assembled=tuple(assembled) if assembled is not None else None, other_clamps=other_clamps, distance=distance, step=step, n_gantry=n_gantry, obstacles=obstacles)
+    return _clamp_motion(cell, joint_key, rng, detach=False, clamp_id=clamp_id, placement=placement, assembled=tuple(assembled) if assembled is not None else None, other_clamps=other_clamps, distance=distance, step=step, n_gantry=n_gantry, obstacles=obstacles, extra_gantry=extra_gantry)
 
 
 def clamp_detach(
@@ -374,12 +392,13 @@ def clamp_detach(
     step: float = 25.0,
     n_gantry: int = 12,
     obstacles: Iterable[SceneObject] = (),
+    extra_gantry: int = 36,
 ) -> MotionResult:
     """Pull a clamp off a finished joint, back along its attachment z.
 
     Default scene: the beams up to and including the joint's later beam.
     """
-    return _clamp_motion(cell, joint_key, rng, detach=True, clamp_id=clamp_id, placement=placement, assembled=tuple(assembled) if assembled is not None else None, other_clamps=other_clamps, distance=distance, step=step, n_gantry=n_gantry, obstacles=obstacles)
+    return _clamp_motion(cell, joint_key, rng, detach=True, clamp_id=clamp_id, placement=placement, assembled=tuple(assembled) if assembled is not None else None, other_clamps=other_clamps, distance=distance, step=step, n_gantry=n_gantry, obstacles=obstacles, extra_gantry=extra_gantry)
 
 
 # ---------------------------------------------------------------------------------------------

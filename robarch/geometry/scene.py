@@ -129,6 +129,13 @@ def joint_frame(earlier: Beam, later: Beam) -> np.ndarray:
     return pose(np.column_stack([x, np.cross(n, x), n]), origin)
 
 
+def _lowest_point(jaw: np.ndarray, tm: ToolModel) -> float:
+    """Lowest world z of a clamp's solids with its jaw frame at ``jaw`` (the platform top is z = 0)."""
+    A = jaw @ tm.attach_in_jaw
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    return min(float(((signs * b.extents / 2) @ (A @ b.pose)[:3, :3].T + (A @ b.pose)[:3, 3])[:, 2].min()) for b in tm.boxes)
+
+
 # ---------------------------------------------------------------------------------------------
 # the work cell
 
@@ -189,17 +196,31 @@ class Workcell:
         raise KeyError(key)
 
     def clamp_placements(self, joint: Joint | tuple[str, str]) -> tuple[ClampPlacement, ...]:
-        """Both clamp placements on a joint, the side where the later beam overhangs less first."""
+        """Both clamp placements on a joint (body on the joint frame's +y or -y side).
+
+        Ordered: a placement that leaves the clamp's solids clear of the ground
+        platform first (at a ground beam whose contact normal is horizontal one
+        side puts the body under the beam); then the side where the later beam
+        overhangs less.
+        """
         key = joint.key if isinstance(joint, Joint) else tuple(joint)
         J = self.joint_frame(key)
         later = self.design.beam(key[1])
         ys = [(inverse(J) @ np.array([*p, 1.0]))[1] for p in (later.start, later.end)]
         reach = {s: max(s * y for y in ys) for s in (1, -1)}
-        out = []
         flip = pose(np.diag([-1.0, -1.0, 1.0]))
-        for s in sorted((1, -1), key=lambda s: reach[s]):
-            out.append(ClampPlacement(key, s, J if s == 1 else J @ flip))
-        return tuple(out)
+        jaws = {1: J, -1: J @ flip}
+        tm = self._clamp_model_of(self.joint(key)) if any(j.key == key for j in self.design.joints) else None
+        below = {s: (_lowest_point(jaws[s], tm) < -1.0) if tm is not None else False for s in (1, -1)}
+        return tuple(ClampPlacement(key, s, jaws[s]) for s in sorted((1, -1), key=lambda s: (below[s], reach[s])))
+
+    def _clamp_model_of(self, joint: Joint) -> ToolModel | None:
+        if not joint.clamp_type:
+            return None
+        ids = self.tools_of_type(joint.clamp_type)
+        if ids:
+            return self.tool_model(ids[0])
+        return tool_model_for(joint.clamp_type, "clamp", self.tool_models)
 
     def assembly_direction(self, beam_id: str) -> np.ndarray:
         """The beam's assembly direction (unit, world): declared, else minus the mean contact normal

@@ -254,12 +254,16 @@ def plan_tamp(
     cell: Workcell | None = None,
     progress: Callable[[Progress], None] | None = None,
     stream_options: Mapping[str, object] | None = None,
+    necessary_streams: bool = True,
 ) -> TampResult:
     """Plan ``experiment`` (E04 or E06) for ``design`` with geometry in the loop.
 
     ``costs`` maps action names to costs (e.g. measured durations); ``rng``
     drives every sampler. The returned plan (if any) has been validated on the
-    final grounded task and certified densely.
+    final grounded task and certified densely. ``necessary_streams``: every
+    sampler instance is needed by every plan (true of the robarch domains: each
+    beam is assembled, each clamped joint gets a clamp that must come back), so
+    one that has no motion at all ends the run as unsolvable at once.
     """
     t0 = time.perf_counter()
     deadline = None if timeout is None else t0 + timeout
@@ -360,6 +364,9 @@ def plan_tamp(
             m = next(inst.gen, None)
             if m is None:
                 inst.exhausted = True
+                if necessary_streams and not inst.outputs:
+                    lap("sample", ts)
+                    return finish(TampStatus.UNSOLVABLE)
                 continue
             inst.outputs.append(m.name)
             certified[m.name] = certified_facts(sdefs[inst.stream], inst.inputs, (m.name,))

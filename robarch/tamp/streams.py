@@ -245,25 +245,32 @@ class GeometryStreams:
         return f"clamp@{joint[0]}-{joint[1]}"
 
     def placement(self, joint: tuple[str, str]) -> ClampPlacement:
-        """The one placement a clamp takes on ``joint`` (attach, detach and tests agree on it):
-        the first of the geometry's placements with an attach motion in the empty cell."""
+        """The one placement a clamp takes on ``joint`` (attach, detach and tests agree on it).
+
+        The first of the geometry's placements where both an attach and a detach
+        motion exist among the beams always built at those times; else the first
+        with an attach motion; else the geometry's first.
+        """
         if joint in self._placements:
             return self._placements[joint]
         cell = self.cell
         j = cell.joint(joint)
         pls = cell.clamp_placements(j)
-        chosen = pls[0]
-        cid = cell.tools_of_type(j.clamp_type)[0] if cell.tools_of_type(j.clamp_type) else None
-        if cid is not None and len(pls) > 1:
+        cids = cell.tools_of_type(j.clamp_type)
+        chosen = None
+        if cids and len(pls) > 1:
             probe = np.random.default_rng(0)
+            attach_ok = []
             for pl in pls:
-                prep = self._clamp_prep(j, cid, pl, detach=False)
-                r = self._try(prep, 0, probe)
-                if r.ok:
-                    chosen = pl
-                    break
-        self._placements[joint] = chosen
-        return chosen
+                on = any(self._try(self._clamp_prep(j, cids[0], pl, detach=False), k, probe).ok for k in range(self.patience))
+                if on:
+                    attach_ok.append(pl)
+                    if any(self._try(self._clamp_prep(j, cids[0], pl, detach=True), k, probe).ok for k in range(self.patience)):
+                        chosen = pl
+                        break
+            chosen = chosen or (attach_ok[0] if attach_ok else None)
+        self._placements[joint] = chosen or pls[0]
+        return self._placements[joint]
 
     def obstacle(self, key: tuple[str, ...]) -> SceneObject:
         """A movable object as a scene object: ``(beam,)`` assembled, or ``(earlier, later)`` a clamp on that joint."""

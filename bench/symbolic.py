@@ -47,20 +47,10 @@ def generated_files(box: str, experiment: str, out: Path) -> tuple[Path, Path, s
     design_path = ROOT / "fixtures" / "designs" / f"CantiBox{box}.json"
     if design_path.exists():
         from robarch.design import load_design
-        from robarch.errors import InputError
         from robarch.generate import generate
 
-        try:
-            design = load_design(design_path)
-            origin = "generated"
-        except InputError:
-            # the fixture's geometry is still being built: the symbolic
-            # experiments do not depend on it, so skip the geometric checks
-            from unittest import mock
-
-            with mock.patch("robarch.design.validate.check_design", return_value=[]):
-                design = load_design(design_path)
-            origin = "generated (geometry checks skipped)"
+        design = load_design(design_path)
+        origin = "generated"
         files = generate(design, experiment)
         d, p = out / "domain.pddl", out / "problem.pddl"
         d.write_text(files.domain)

@@ -53,3 +53,7 @@ def main() -> None:
     reached, 12 invalid plan, 1 internal error (see docs/cli.md).
     """
 
+
+
+if __name__ == "__main__":
+    main()

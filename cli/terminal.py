@@ -16,11 +16,19 @@ from robarch.errors import InputError, RobarchError
 
 
 class Terminal:
-    def __init__(self) -> None:
+    """stdout and stderr consoles, created on first use (rich costs ~80 ms to import)."""
+
+    @functools.cached_property
+    def out(self):
         from rich.console import Console
 
-        self.out = Console(soft_wrap=True, highlight=False)
-        self.err = Console(stderr=True, soft_wrap=True, highlight=False)
+        return Console(soft_wrap=True, highlight=False)
+
+    @functools.cached_property
+    def err(self):
+        from rich.console import Console
+
+        return Console(stderr=True, soft_wrap=True, highlight=False)
 
     def json(self, data: Any) -> None:
         click.echo(json.dumps(data, indent=2, sort_keys=False))

@@ -92,8 +92,7 @@ def diagnose(geo: GeometryStreams, insts: Sequence[tuple[str, tuple[str, ...], i
         if fails:
             f = _best(fails)
             missing.append(MissingMotion(el, f.label, f.reason, f.message, f.robot_part, f.obstacle, len(fails)))
-        else:
-            missing.append(MissingMotion(el, stream, "not sampled", "the sampler was not called before the limit", None, None, 0))
+
     blk = []
     for traj, key, part in blocked:
         m = geo.motions.get(traj)

@@ -100,15 +100,6 @@ DESIGN = ROOT / "fixtures" / "designs" / "CantiBoxLeft.json"
 @pytest.mark.slow
 @pytest.mark.parametrize("experiment,gripper", [("E01", 0), ("E02", 0), ("E03", None), ("E05", None)])
 def test_design_experiments(runner, experiment, gripper):
-    from robarch.design import load_design
-    from robarch.errors import InputError
-
-    if not DESIGN.exists():
-        pytest.skip("design fixture not present")
-    try:
-        load_design(DESIGN)
-    except InputError as exc:
-        pytest.skip(f"design fixture does not load yet: {exc.problems[0]}")
     r = runner.invoke(main, ["plan", str(DESIGN), "--experiment", experiment, "--json"])
     assert r.exit_code == 0, r.output
     doc = json.loads(r.stdout)

@@ -57,3 +57,30 @@ def test_grasp_puts_gripper_face_on_beam_face(small_cell):
 def test_assembly_direction_declared_or_derived(small_cell):
     np.testing.assert_allclose(small_cell.assembly_direction("a"), [0, 0, -1])
     np.testing.assert_allclose(small_cell.assembly_direction("c"), [0, 0, -1], atol=1e-12)  # onto a and b
+
+
+def _lowest_z(scene, object_id):
+    o = scene.get(object_id)
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    return min(float(((signs * b.extents / 2) @ (o.pose @ b.pose)[:3, :3].T + (o.pose @ b.pose)[:3, 3])[:, 2].min()) for b in o.boxes)
+
+
+def test_clamp_at_ground_beam_joint_stays_above_platform():
+    """A post standing beside a ground beam: the contact normal is horizontal, so one side puts the
+    clamp body under the beam; the placement offered first (and used by attach) keeps it above z = 0."""
+    from robarch.design import build_design
+    from robarch.geometry import Workcell
+    from robarch.geometry.motions import clamp_attach
+
+    from tests.geometry.conftest import frame_doc
+
+    post = {"id": "p", "start": [2500, 1100, 0], "end": [2500, 1100, 2000], "section": [100, 100], "method": "clamped", "gripper_type": "PG1500"}
+    cell = Workcell.from_design(build_design(frame_doc([post], [{"earlier": "a", "later": "p", "clamp_type": "CL3"}]), "post.json"))
+    pls = cell.clamp_placements(("a", "p"))
+    np.testing.assert_allclose(cell.joint_frame(("a", "p"))[:3, 2], [0, 1, 0], atol=1e-9)  # horizontal normal
+    lows = [_lowest_z(cell.scene(clamps={"c1": pl}), "c1") for pl in pls]
+    assert lows[0] >= -1.0  # first placement: every clamp solid above the platform top
+    assert lows[1] < -1.0  # the other side really is under the beam (so the ordering matters)
+    r = clamp_attach(cell, ("a", "p"), np.random.default_rng(0))
+    assert r.ok, str(r)
+    assert r.details["side"] == pls[0].side

@@ -10,7 +10,9 @@ collision found, which the loop turns into a blocked fact and searches again.
 
 Clearances are lower bounds from the separating-axis test (the largest
 separation along any of the 15 box axes, which never exceeds the true
-distance), taken over every robot box that may not touch the object.
+distance), taken at the motion's waypoints over every robot box that may
+not touch the object (the dense pass decides collision, the clearance is
+reported at the sampled waypoints).
 """
 
 from __future__ import annotations
@@ -132,62 +134,45 @@ def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[st
     return out
 
 
-def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5) -> Certificate | Collision:
-    """Replay ``plan`` on the geometry; a :class:`Certificate`, or the first :class:`Collision`."""
+@dataclass(frozen=True, slots=True, eq=False)
+class Step:
+    """One plan action with a motion, and the scene it runs in."""
+
+    index: int
+    action: str
+    motion: Motion
+    scene: Scene
+    attached: tuple[Attached, ...]
+    allowed: tuple[tuple[str, str], ...]
+    assembled: tuple[str, ...]
+    clamps: tuple[tuple[str, str], ...]
+
+
+def replay(geo: GeometryStreams, domain: Domain, plan: Plan):
+    """Yield a :class:`Step` for every action of ``plan`` that has a motion, in order."""
     cell = geo.cell
     assembled: list[str] = []
     clamp_on: dict[tuple[str, str], str] = {}  # joint -> clamp id
     on_robot: str | None = None
-    pairs: list[CheckedPair] = []
-    waypoints = 0
-    min_clear: float | None = None
     for i, a in enumerate(plan.actions):
-        b = {k: geo.did(v) for k, v in _bind(domain, a.name, a.args).items()}
-        traj = a.args[list(_bind(domain, a.name, a.args)).index("?traj")] if "?traj" in b else None
+        bound = _bind(domain, a.name, a.args)
+        b = {k: geo.did(v) for k, v in bound.items()}
+        traj = bound.get("?traj")
         if a.name.startswith("detach_clamp"):
             clamp_on.pop((b["?beam1"], b["?beam2"]), None)
         if traj is not None and traj in geo.motions:
             m = geo.motions[traj]
             mapping = {}
             for att in m.attached:
-                if att.kind == "tool":
-                    actual = b.get("?clamp") or b.get("?gripper")
-                    if actual:
-                        mapping[att.id] = actual
+                actual = b.get("?clamp") or b.get("?gripper")
+                if att.kind == "tool" and actual:
+                    mapping[att.id] = actual
             att, allowed = _rename(m, mapping)
             carried = [*(clamp_on.values()), *([on_robot] if on_robot else []), *mapping.values()]
             scene = cell.scene(assembled=list(assembled), clamps={}, on_robot=carried)
             for joint in clamp_on:
                 scene = scene.with_object(geo.obstacle(joint))
-            checker = CollisionChecker(cell.model, scene, attached=att, allowed=allowed)
-            Q = densify(m.trajectory.q, density)
-            waypoints += len(Q)
-            c = checker.colliding(Q)
-            geo.counters.waypoint_checks += len(Q)
-            if c.any():
-                k = int(np.flatnonzero(c)[0])
-                hits = checker.check(Q[k])
-                h = hits[0] if hits else None
-                obstacle = h.obstacle if h else "?"
-                part = h.robot if h else "?"
-                key: tuple[str, ...] | None = None
-                if h is not None and not h.self_collision:
-                    if obstacle in assembled:
-                        key = (obstacle,)
-                    else:
-                        for joint in clamp_on:
-                            if geo.clamp_obstacle_id(joint) == obstacle:
-                                key = joint
-                return Collision(i, traj, obstacle, part, key)
-            clear = _clearance(cell.model, att, m.trajectory.q, scene, allowed)
-            allowed_objs = {y for x, y in allowed} | {x for x, y in allowed}
-            for o in scene.objects:
-                if o.id not in clear:
-                    continue
-                kind = "beam" if o.kind == "beam" else ("clamp" if o.state == "at_joint" else ("tool" if o.kind == "tool" else "env"))
-                pairs.append(CheckedPair(i, str(a), traj, o.id, kind, clear[o.id], o.id in allowed_objs))
-                min_clear = clear[o.id] if min_clear is None else min(min_clear, clear[o.id])
-        # effects on the geometric state
+            yield Step(i, str(a), m, scene, att, allowed, tuple(assembled), tuple(clamp_on))
         if a.name.startswith("assemble_beam"):
             assembled.append(b["?beam"])
         elif a.name.startswith("attach_clamp"):
@@ -199,4 +184,39 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
             on_robot = b.get("?gripper") or b.get("?clamp")
         elif a.name.startswith("place_"):
             on_robot = None
+
+
+def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5) -> Certificate | Collision:
+    """Replay ``plan`` on the geometry; a :class:`Certificate`, or the first :class:`Collision`."""
+    cell = geo.cell
+    pairs: list[CheckedPair] = []
+    waypoints = 0
+    min_clear: float | None = None
+    for st in replay(geo, domain, plan):
+        m = st.motion
+        checker = CollisionChecker(cell.model, st.scene, attached=st.attached, allowed=st.allowed)
+        Q = densify(m.trajectory.q, density)
+        waypoints += len(Q)
+        geo.counters.waypoint_checks += len(Q)
+        c = checker.colliding(Q)
+        if c.any():
+            k = int(np.flatnonzero(c)[0])
+            hits = checker.check(Q[k])
+            h = hits[0] if hits else None
+            key: tuple[str, ...] | None = None
+            if h is not None and not h.self_collision:
+                if h.obstacle in st.assembled:
+                    key = (h.obstacle,)
+                else:
+                    key = next((j for j in st.clamps if geo.clamp_obstacle_id(j) == h.obstacle), None)
+            return Collision(st.index, m.name, h.obstacle if h else "?", h.robot if h else "?", key)
+        clear = _clearance(cell.model, st.attached, m.trajectory.q, st.scene, st.allowed)
+        allowed_objs = {x for p in st.allowed for x in p}
+        for o in st.scene.objects:
+            if o.id not in clear:
+                continue
+            kind = "beam" if o.kind == "beam" else ("clamp" if o.state == "at_joint" else ("tool" if o.kind == "tool" else "env"))
+            pairs.append(CheckedPair(st.index, st.action, m.name, o.id, kind, clear[o.id], o.id in allowed_objs))
+            if o.id not in allowed_objs:  # contacts a motion may make are listed, not counted
+                min_clear = clear[o.id] if min_clear is None else min(min_clear, clear[o.id])
     return Certificate(tuple(pairs), min_clear, waypoints, density)

@@ -39,7 +39,7 @@ from robarch.pddl.ast import And, Atom, Domain, Exists, Not, TypedName
 from robarch.pddl.ground import Task
 from robarch.plans import Plan
 from robarch.search import Status, solve, validate_plan
-from robarch.tamp.certify import Certificate, Collision, certify
+from robarch.tamp.certify import Certificate, Collision, certify, replay
 from robarch.tamp.diagnose import Diagnosis, diagnose
 from robarch.tamp.streams import SAMPLER, Binding, GeometryStreams, Motion, build_registry, certified_facts, instances
 
@@ -108,10 +108,19 @@ class TampResult:
     free_order: bool
     #: every collision found: (trajectory, object key, robot part)
     blocked: tuple[tuple[str, tuple[str, ...], str | None], ...] = ()
+    #: the run's streams (motions, caches) and domain, for replays and pictures
+    geometry: GeometryStreams | None = field(default=None, compare=False, repr=False)
+    domain: Domain | None = field(default=None, compare=False, repr=False)
 
     @property
     def solved(self) -> bool:
         return self.status.solved
+
+    def steps(self):
+        """The plan's actions with motions and their scenes (:func:`robarch.tamp.certify.replay`)."""
+        if self.plan is None or self.geometry is None or self.domain is None:
+            return iter(())
+        return replay(self.geometry, self.domain, self.plan)
 
     def trajectory_of(self, action_index: int) -> Motion | None:
         if self.plan is None:
@@ -334,7 +343,7 @@ def plan_tamp(
                     if x in geo.motions:
                         used[x] = geo.motions[x]
         report("done", status.value)
-        return TampResult(status, plan, used, cert, diag, stats(), design.name, experiment, free_order, tuple(blocked))
+        return TampResult(status, plan, used, cert, diag, stats(), design.name, experiment, free_order, tuple(blocked), geo, domain)
 
     def insts_view():
         return [(i.stream, i.inputs, len(i.outputs), i.exhausted) for i in insts]

@@ -32,7 +32,7 @@ class Compiled:
     __slots__ = (
         "task", "n_facts", "n_ops", "pre", "pre_neg", "add", "delete", "cost",
         "pre_mask", "neg_mask", "add_mask", "keep_mask", "init", "goal", "goal_mask",
-        "goal_neg_mask", "pre_of", "groups", "no_pre", "unit",
+        "goal_neg_mask", "pre_of", "groups", "no_pre", "unit", "add_set", "delete_set",
     )
 
     def __init__(self, task: Task, costs: list[float] | None = None):
@@ -44,6 +44,8 @@ class Compiled:
         self.pre_neg = [op.pre_neg for op in ops]
         self.add = [op.add for op in ops]
         self.delete = [op.delete for op in ops]
+        self.add_set = [frozenset(op.add) for op in ops]
+        self.delete_set = [frozenset(op.delete) for op in ops]
         self.cost = list(costs) if costs is not None else [op.cost for op in ops]
         self.unit = all(c == 1 for c in self.cost)
         self.pre_mask = [mask(op.pre) for op in ops]

@@ -262,4 +262,209 @@ HEURISTICS = {
     "max": (lambda c, unit=False: Relaxed(c, "max", unit=unit), True),
     "lmcut": (lambda c, unit=False: LMCut(c, unit=unit), True),
     "blind": (lambda c, unit=False: Blind(c, unit=unit), True),
+    "rb": (lambda c, unit=False: RedBlack(c, unit=unit), False),
 }
+
+
+class RedBlack:
+    """Red-black relaxed-plan heuristic with one black variable.
+
+    The task's exactly-one group that most operators mention (what the robot
+    holds, found by :func:`robarch.search.invariants.black_variable`) keeps
+    its real semantics: it has one value at a time. Every other fact is red
+    (delete-relaxed). The h_FF relaxed plan is executed in red-black
+    semantics: operators run as soon as their red preconditions hold, those
+    needing the black value the variable has first; when none can run, the
+    shortest path in the black variable's transition graph (over transitions
+    whose red preconditions hold) to a value some waiting operator needs is
+    inserted. Operators the relaxed plan chose only to reach a black value
+    are left to those paths. The value is the cost of the whole sequence, so
+    each change of tool (put one down, pick another up) is counted where
+    h_FF counts it at most once. Preferred operators are the sequence's
+    operators applicable in the state. Without such a group it is h_FF.
+    """
+
+    name = "rb"
+
+    def __init__(self, c: Compiled, *, unit: bool = False, variable=None):
+        from robarch.search.invariants import black_variable
+
+        self.c = c
+        self.ff = Relaxed(c, "ff", unit=unit)
+        self.cost = self.ff.cost
+        self.var = variable if variable is not None else black_variable(c)
+        if self.var is None:
+            return
+        values = self.var.facts
+        self.black_mask = 0
+        for f in values:
+            self.black_mask |= 1 << f
+        red_keep = ~self.black_mask
+        self.red_pre = [pm & red_keep for pm in c.pre_mask]
+        self.red_add = [am & red_keep for am in c.add_mask]
+        # black precondition (fact id or -1) and black effect (fact id or -1)
+        self.bpre = [-1] * c.n_ops
+        self.bpost = [-1] * c.n_ops
+        for o, f, t in self.var.transitions:
+            self.bpre[o] = f
+            self.bpost[o] = t
+        for o in self.var.prevails:
+            self.bpre[o] = next(f for f in c.pre[o] if (self.black_mask >> f) & 1)
+        # transitions by source value and target, cheapest first:
+        # {from: [(to, [(cost, operator, red precondition mask), ...]), ...]}
+        edges: dict[int, dict[int, list]] = {f: {} for f in values}
+        for o, f, t in self.var.transitions:
+            edges[f].setdefault(t, []).append((self.cost[o], o, self.red_pre[o]))
+        self.out = {f: [(t, sorted(lst)) for t, lst in sorted(d.items())] for f, d in edges.items()}
+        self.black_goal = [g for g in c.goal if (self.black_mask >> g) & 1]
+
+    def _path(self, R: int, b: int, targets):
+        """Cheapest transition sequence from value ``b`` to one of ``targets``
+        using transitions whose red preconditions hold in ``R``."""
+        dist = {b: 0}
+        back = {}
+        heap = [(0, b)]
+        out = self.out
+        pop, push = heapq.heappop, heapq.heappush
+        while heap:
+            d, v = pop(heap)
+            if d > dist[v]:
+                continue
+            if v in targets:
+                path = []
+                while v != b:
+                    o, v = back[v]
+                    path.append(o)
+                path.reverse()
+                return d, path
+            for t, lst in out[v]:
+                for oc, o, rp in lst:
+                    if R & rp == rp:
+                        d2 = d + oc
+                        if d2 < dist.get(t, INF):
+                            dist[t] = d2
+                            back[t] = (o, v)
+                            push(heap, (d2, t))
+                        break
+        return INF, None
+
+    def __call__(self, s: int):
+        if self.var is None:
+            return self.ff(s)
+        c = self.c
+        fcost, supp = self.ff.explore(s)
+        goal = c.goal
+        for g in goal:
+            if fcost[g] == INF:
+                return INF, []
+        # relaxed plan, remembering whether an operator supports a red fact
+        black = self.black_mask
+        marked: dict[int, bool] = {}
+        todo = [g for g in goal if not (s >> g) & 1]
+        seen = set(todo)
+        pre = c.pre
+        while todo:
+            f = todo.pop()
+            o = supp[f]
+            red = not (black >> f) & 1
+            if o in marked:
+                if red:
+                    marked[o] = True
+                continue
+            marked[o] = red
+            for p in pre[o]:
+                if p not in seen and not (s >> p) & 1:
+                    seen.add(p)
+                    todo.append(p)
+        # operators kept: those supporting a red fact, in relaxed-cost order
+        bpre, bpost, red_pre, red_add, cost = self.bpre, self.bpost, self.red_pre, self.red_add, self.cost
+        keep = [o for o, red in marked.items() if red]
+        keep.sort(key=lambda o: (max((fcost[p] for p in pre[o]), default=0), o))
+        R = s
+        bv = s & black
+        b = (bv & -bv).bit_length() - 1 if bv else -1
+        h = 0
+        seq: list[int] = []
+        free: list[int] = []  # ready, no black precondition
+        prev: dict[int, list[int]] = {}  # ready, needing a black value they keep
+        chg: dict[int, list[int]] = {}  # ready, changing the black value
+        unsat: dict[int, int] = {}
+        waiting: dict[int, list[int]] = {}
+
+        def ready(o):
+            v = bpre[o]
+            if v == -1:
+                free.append(o)
+            elif bpost[o] == -1:
+                prev.setdefault(v, []).append(o)
+            else:
+                chg.setdefault(v, []).append(o)
+
+        for o in reversed(keep):
+            miss = red_pre[o] & ~R
+            if miss:
+                unsat[o] = miss.bit_count()
+                for p in bits(miss):
+                    waiting.setdefault(p, []).append(o)
+            else:
+                ready(o)
+        left = len(keep)
+
+        def run(o):
+            nonlocal R, h
+            new = red_add[o] & ~R
+            R |= new
+            h += cost[o]
+            seq.append(o)
+            while new:
+                low = new & -new
+                new ^= low
+                for o2 in waiting.pop(low.bit_length() - 1, ()):
+                    u = unsat[o2] - 1
+                    unsat[o2] = u
+                    if u == 0:
+                        ready(o2)
+
+        while left:
+            while True:
+                if free:
+                    run(free.pop())
+                    left -= 1
+                    continue
+                lst = prev.get(b)
+                if lst:
+                    run(lst.pop())
+                    left -= 1
+                    continue
+                break
+            if not left:
+                break
+            lst = chg.get(b)
+            if lst:
+                o = lst.pop()
+                run(o)
+                left -= 1
+                b = bpost[o]
+                continue
+            targets = {v for v, l in prev.items() if l} | {v for v, l in chg.items() if l}
+            if not targets:
+                # the relaxed plan cannot be followed: count what is left
+                h += sum(cost[o] for o in unsat if unsat[o] > 0)
+                break
+            d, path = self._path(R, b, targets)
+            if path is None:
+                h += sum(cost[o] for o in keep if o not in seq)
+                break
+            for o in path:
+                run(o)
+            h -= sum(cost[o] for o in path)
+            h += d
+            b = bpost[path[-1]]
+        if self.black_goal and b not in self.black_goal:
+            d, path = self._path(R, b, set(self.black_goal))
+            if path is not None:
+                h += d
+                seq.extend(path)
+        pm, nm = c.pre_mask, c.neg_mask
+        preferred = sorted({o for o in seq if s & pm[o] == pm[o] and not s & nm[o]})
+        return h, preferred

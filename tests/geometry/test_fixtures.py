@@ -37,6 +37,20 @@ def test_cantibox_motions_found_or_explained(box):
         _check(r, f"assemble {b}")
         found += r.ok
     assert found >= len(d.beams) - 3  # nearly every approach exists in the designed order
+    clamp_found = 0
     for j in d.clamped_joints():
-        _check(clamp_attach(cell, j.key, np.random.default_rng(0)), f"attach clamp {j.earlier}-{j.later}")
-        _check(clamp_detach(cell, j.key, np.random.default_rng(0)), f"detach clamp {j.earlier}-{j.later}")
+        at = clamp_attach(cell, j.key, np.random.default_rng(0))
+        _check(at, f"attach clamp {j.earlier}-{j.later}")
+        de = clamp_detach(cell, j.key, np.random.default_rng(0))
+        _check(de, f"detach clamp {j.earlier}-{j.later}")
+        clamp_found += at.ok + de.ok
+        if at.ok and d.beam(j.earlier).method == "ground_connection":
+            # a clamp on a ground beam sits above the platform, never under the beam
+            pl = next(p for p in cell.clamp_placements(j) if p.side == at.details["side"])
+            clamp = cell.scene(clamps={at.details["clamp"]: pl}).get(at.details["clamp"])
+            for b in clamp.boxes:
+                T = clamp.pose @ b.pose
+                corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * b.extents / 2 @ T[:3, :3].T + T[:3, 3]
+                assert corners[:, 2].min() >= -1.0, (j.key, b.name)
+    # clamp model with the interface clear of the later beam: at most 4 of 48 motions per box fail
+    assert clamp_found >= 2 * len(d.clamped_joints()) - 4

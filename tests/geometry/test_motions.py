@@ -81,9 +81,35 @@ def test_ik_limits_reported_when_path_leaves_the_workspace(small_cell):
     assert not r.ok and r.reason in (FailureReason.UNREACHABLE, FailureReason.IK_LIMITS)
 
 
-@pytest.mark.parametrize("joint", [("a", "c"), ("b", "d")])
-def test_clamp_attach_and_detach(small_cell, joint):
-    cell = small_cell
+@pytest.fixture(scope="module")
+def clamp_cell():
+    """The small frame plus a post beside ground beam a and a raised lap joint (e under f)."""
+    from robarch.design import build_design
+    from robarch.geometry import Workcell
+
+    from tests.geometry.conftest import frame_doc
+
+    extra = [
+        {"id": "p", "start": [2500, 1100, 0], "end": [2500, 1100, 2000], "section": [100, 100], "method": "clamped", "gripper_type": "PG1500"},
+        {"id": "e", "start": [1000, 2000, 1050], "end": [4000, 2000, 1050], "section": [100, 100], "method": "screwed", "gripper_type": "PG1500"},
+        {"id": "f", "start": [2500, 1500, 1150], "end": [2500, 2700, 1150], "section": [100, 100], "method": "clamped", "gripper_type": "PG1500"},
+    ]
+    joints = [{"earlier": "a", "later": "p", "clamp_type": "CL3"}, {"earlier": "e", "later": "f", "clamp_type": "CL3"}]
+    return Workcell.from_design(build_design(frame_doc(extra, joints), "clamps.json"))
+
+
+def test_clamp_on_a_sill_lying_on_the_platform_is_diagnosed(small_cell):
+    """The clamp's robot interface sits 130 mm below the contact plane (clear of the later beam):
+    on a 100 mm beam lying on the platform with the later beam on top it would be under the
+    platform, and the failure says so."""
+    r = clamp_attach(small_cell, ("a", "c"), np.random.default_rng(0))
+    assert not r.ok and r.reason is FailureReason.COLLISION
+    assert r.obstacle == "platform" and r.robot_part is not None
+
+
+@pytest.mark.parametrize("joint", [("a", "p"), ("e", "f")])
+def test_clamp_attach_and_detach(clamp_cell, joint):
+    cell = clamp_cell
     at = clamp_attach(cell, joint, np.random.default_rng(0))
     assert at.ok, str(at)
     cm = cell.tool_model(at.details["clamp"])
@@ -97,9 +123,9 @@ def test_clamp_attach_and_detach(small_cell, joint):
     _assert_linear(cell, de, -A[:3, 2])
 
 
-def test_trapped_clamp_is_diagnosed(small_cell):
-    cell = small_cell
-    joint = ("a", "c")
+def test_trapped_clamp_is_diagnosed(clamp_cell):
+    cell = clamp_cell
+    joint = ("e", "f")
     pl = cell.clamp_placements(joint)[0]
     cm = cell.tool_model("c1")
     A = pl.jaw @ cm.attach_in_jaw

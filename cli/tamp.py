@@ -60,7 +60,7 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
         else:
             term.error(result.diagnosis.text if result.diagnosis else result.status.value)
         return code
-    doc = plan_document(result, seed=seed)
+    doc = plan_document(result, seed=seed, design_file=str(Path(design_path).resolve()))
     doc["statistics"]["times_s"]["total"] = round(elapsed, 4)
     if out:
         if Path(out).suffix == ".plan":

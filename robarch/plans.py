@@ -95,3 +95,37 @@ def read_sas_plan(text: str, source: str = "<plan>") -> Plan:
     if problems:
         raise InputError(problems, source)
     return Plan(tuple(actions), cost)
+
+
+PLAN_FORMAT = "robarch.plan/1"
+
+
+def plan_document(plan: Plan, *, design: str | None, experiment: str | None, status: str, seed: int = 0,
+                  free_order: bool = False, design_file: str | None = None, statistics: dict | None = None,
+                  trajectories: list | None = None, certificate: dict | None = None, **extra) -> dict:
+    """The plan document (``robarch.plan/1``) read by ``compare`` and ``export``.
+
+    ``trajectories`` holds one JSON-ready trajectory (or None) per action;
+    ``extra`` keys (planner configuration, task sizes…) follow the fixed ones.
+    """
+    counts = plan.counts()
+    actions = [
+        {"name": a.name, "args": list(a.args), "trajectory": trajectories[i] if trajectories else None}
+        for i, a in enumerate(plan.actions)
+    ]
+    doc = {
+        "format": PLAN_FORMAT,
+        "design": design,
+        "design_file": design_file,
+        "experiment": experiment,
+        "free_order": free_order,
+        "seed": seed,
+        "status": status,
+        "cost": plan.cost,
+        "actions": actions,
+        "counts": {k: counts.get(k, 0) for k in GROUPS},
+        "statistics": statistics or {},
+        "certificate": certificate,
+    }
+    doc.update(extra)
+    return doc

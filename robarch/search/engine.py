@@ -371,3 +371,104 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
         out.append(o)
     out.reverse()
     return out if plan_cost(c, out) < plan_cost(c, ops) else ops
+
+
+# ------------------------------------------------- block relocation (plan space)
+
+
+def _valid_from(c: Compiled, ops: list[int], start: int, s: int) -> bool:
+    pm, nm, keep, addm = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask
+    for o in ops[start:]:
+        p = pm[o]
+        if s & p != p or s & nm[o]:
+            return False
+        s = (s & keep[o]) | addm[o]
+    return c.is_goal(s)
+
+
+def relocate_blocks(c: Compiled, ops: list[int], var, *, budget: Budget, max_rounds: int = 1000) -> list[int]:
+    """Plan-space local search along one finite-domain variable ``var``.
+
+    The plan visits each value of ``var`` (e.g. "the robot holds gripper g")
+    several times; between two visits it makes an excursion. For every two
+    consecutive visits (and excursions) of a value it tries to swap a prefix or
+    suffix of one block's actions across the actions that separate them; a
+    valid swap that leaves a round trip of the variable (``v → w`` directly
+    followed by ``w → v``) lets that pair be removed. A strictly cheaper valid
+    plan is kept and the search restarts; it ends when no move improves.
+    """
+    if var is None:
+        return ops
+    bpre = {o: f for o, f, _ in var.transitions}
+    bpost = {o: t for o, _, t in var.transitions}
+    values = set(var.facts)
+    cost = c.cost
+    keep, addm = c.keep_mask, c.add_mask
+    ops = list(ops)
+    for _ in range(max_rounds):
+        budget.check(0)
+        n = len(ops)
+        states = [c.init]
+        for o in ops:
+            states.append((states[-1] & keep[o]) | addm[o])
+        # value before each step, and the segments: (value, start, end) interiors
+        cur = next((f for f in values if (c.init >> f) & 1), None)
+        marks: dict[int, list[int]] = {}  # value -> boundary positions
+        marks.setdefault(cur, []).append(0)
+        for i, o in enumerate(ops):
+            if o in bpost:
+                marks.setdefault(bpre[o], []).append(i)
+                marks.setdefault(bpost[o], []).append(i + 1)
+                cur = bpost[o]
+        for v in marks:
+            marks[v].append(n)
+        cuts = set()
+        for v, pos in marks.items():
+            pos = sorted(set(pos))
+            # blocks between consecutive boundaries of the same value alternate
+            # between visits and excursions; swap pieces across one block
+            for k in range(len(pos) - 2):
+                a, b, e = pos[k], pos[k + 1], pos[k + 2]
+                cuts.add((a, b, e))
+        best = None
+        for a, b, e in sorted(cuts):
+            # move a suffix of [a, b) to just after b-block, or a prefix of [b, e) before it
+            for x in range(a, b):
+                for y in (b + 1, e):
+                    if y <= b or y > n:
+                        continue
+                    cand = _swap_and_trim(c, ops, states, x, b, y, bpre, bpost)
+                    if cand is not None and (best is None or _cost(cost, cand) < _cost(cost, best)):
+                        best = cand
+            for y in range(b + 1, e + 1):
+                cand = _swap_and_trim(c, ops, states, a, b, y, bpre, bpost)
+                if cand is not None and (best is None or _cost(cost, cand) < _cost(cost, best)):
+                    best = cand
+            if best is not None:
+                break
+        if best is None:
+            return ops
+        ops = eliminate_actions(c, best)
+    return ops
+
+
+def _cost(cost, ops) -> float:
+    return sum(cost[o] for o in ops)
+
+
+def _swap_and_trim(c, ops, states, x, b, y, bpre, bpost):
+    """``ops`` with segments [x, b) and [b, y) swapped, then one round trip of
+    the variable at a seam removed; None unless valid and cheaper."""
+    if x >= b or b >= y:
+        return None
+    new = ops[:x] + ops[b:y] + ops[x:b] + ops[y:]
+    for seam in (x + (y - b) - 1, x - 1, y - 1):
+        if seam < 0 or seam + 1 >= len(new):
+            continue
+        o1, o2 = new[seam], new[seam + 1]
+        if o1 in bpost and o2 in bpost and bpost[o1] == bpre[o2] and bpost[o2] == bpre[o1]:
+            trimmed = new[:seam] + new[seam + 2 :]
+            start = min(x, seam)
+            if _valid_from(c, trimmed, start, states[start]):
+                return trimmed
+    return None

@@ -8,7 +8,9 @@ limit was reached before a plan was found.
 
 from __future__ import annotations
 
+import json
 import time
+from pathlib import Path
 
 import click
 
@@ -16,8 +18,9 @@ from cli import exitcodes
 from cli.terminal import Terminal, guarded
 
 SEARCH_CHOICES = ("lazy-gbfs", "gbfs", "wastar", "lazy-wastar", "astar")
-HEURISTIC_CHOICES = ("ff", "add", "max", "lmcut", "blind")
+HEURISTIC_CHOICES = ("rb", "ff", "add", "max", "lmcut", "blind")
 SYMBOLIC_EXPERIMENTS = ("E01", "E02", "E03", "E05")
+TAMP_EXPERIMENTS = ("E04", "E06")
 
 
 @click.command("plan")
@@ -26,7 +29,7 @@ SYMBOLIC_EXPERIMENTS = ("E01", "E02", "E03", "E05")
               help="With a DESIGN: the experiment to generate and plan.")
 @click.option("--search", type=click.Choice(SEARCH_CHOICES), default="lazy-gbfs", show_default=True, help="Search algorithm.")
 @click.option("--heuristic", type=click.Choice(HEURISTIC_CHOICES), default=None,
-              help="Heuristic [default: ff; lmcut with --optimal].")
+              help="Heuristic [default: rb (red-black relaxed plans; h_FF when the task has no multi-valued invariant); lmcut with --optimal].")
 @click.option("--weight", type=click.FloatRange(min=1.0), default=None, help="Weight of weighted A* [default: 2].")
 @click.option("--optimal", is_flag=True, help="A* with an admissible heuristic: a cost-optimal plan.")
 @click.option("--anytime", is_flag=True, help="Keep improving the plan until --timeout.")
@@ -36,8 +39,11 @@ SYMBOLIC_EXPERIMENTS = ("E01", "E02", "E03", "E05")
 @click.option("--seed", type=int, default=0, show_default=True, help="0 keeps operator order; others shuffle successors reproducibly.")
 @click.option("--out", "-o", "out", type=click.Path(dir_okay=False), help="Write the plan in sas_plan form to this file.")
 @click.option("--json", "as_json", is_flag=True, help="Print plan, counts by action kind and statistics as JSON.")
+@click.option("--free-order", is_flag=True, help="E06: drop the design's fixed assembly order.")
+@click.option("--render", "render_dir", type=click.Path(file_okay=False), help="E04/E06: write a scene per plan step here.")
 @guarded
-def command(term: Terminal, inputs, experiment, search, heuristic, weight, optimal, anytime, costs_file, timeout, seed, out, as_json) -> int:
+def command(term: Terminal, inputs, experiment, search, heuristic, weight, optimal, anytime, costs_file, timeout, seed, out,
+            as_json, free_order, render_dir) -> int:
     """Plan with the built-in heuristic search planner.
 
     DOMAIN PROBLEM are PDDL files; a single DESIGN (JSON) needs --experiment
@@ -51,8 +57,13 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
 
     t_start = time.perf_counter()
     times: dict[str, float] = {}
+    if free_order and (experiment or "").upper() != "E06":
+        raise InputError([Problem("--free-order", "expected --experiment E06 with --free-order")])
+    if render_dir and (experiment or "").upper() not in TAMP_EXPERIMENTS:
+        raise InputError([Problem("--render", "expected --experiment E04 or E06 with --render (symbolic plans have no geometry)")])
     if anytime and timeout is None:
         raise InputError([Problem("--anytime", "expected --timeout S with --anytime, found none")])
+    design = None
     if len(inputs) == 2:
         if experiment:
             raise InputError([Problem("--experiment", "expected either DOMAIN PROBLEM or DESIGN --experiment E0N, found both")])
@@ -62,8 +73,11 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
         if not experiment:
             raise InputError([Problem(inputs[0], "expected DOMAIN PROBLEM, or DESIGN with --experiment E0N; found one file and no --experiment")])
         experiment = experiment.upper()
-        if experiment not in SYMBOLIC_EXPERIMENTS:
-            raise InputError([Problem("--experiment", f"expected a symbolic experiment ({', '.join(SYMBOLIC_EXPERIMENTS)}), found {experiment}: it needs the TAMP loop")])
+        if experiment in TAMP_EXPERIMENTS:
+            from cli.tamp import run_tamp
+
+            return run_tamp(term, inputs[0], experiment=experiment, free_order=free_order, costs=costs_file,
+                            timeout=timeout, seed=seed, out=out, as_json=as_json, render_dir=render_dir)
         from robarch.design import load_design
         from robarch.generate import generate
 
@@ -96,25 +110,33 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
     code = {Status.SOLVED: exitcodes.OK, Status.SOLVED_OPTIMALLY: exitcodes.OK, Status.UNSOLVABLE: exitcodes.UNSOLVABLE}.get(
         result.status, exitcodes.LIMIT)
     plan = result.plan
+    extra = {
+        "configuration": result.configuration,
+        "domain": domain.name,
+        "problem": problem.name,
+        "facts": len(task.facts),
+        "operators": len(task.operators),
+        "length": len(plan) if plan else None,
+        "out": out,
+    }
+    statistics = {**result.statistics.as_dict(), "times_s": {k: round(v, 6) for k, v in times.items()}}
+    if plan is not None:
+        from robarch.plans import plan_document
+
+        doc = plan_document(
+            plan, design=design.name if design else None,
+            design_file=str(Path(inputs[0]).resolve()) if design else None, experiment=experiment,
+            status=result.status.name.lower(), seed=seed, statistics=statistics, **extra)
+        doc["cost"] = plan.cost if plan.cost is not None else len(plan)
+        doc["plan"] = [str(a) for a in plan.actions]
+    else:
+        doc = {"format": "robarch.plan/1", "status": result.status.name.lower(), "actions": None, "counts": None,
+               "cost": None, "plan": None, "statistics": statistics, **extra}
     if plan is not None and out:
         from robarch.io import write_file
 
-        write_file(out, write_sas_plan(plan))
+        write_file(out, json.dumps(doc, indent=2) + "\n" if out.endswith(".json") else write_sas_plan(plan))
     if as_json:
-        doc = {
-            "status": result.status.name.lower(),
-            "configuration": result.configuration,
-            "domain": domain.name,
-            "problem": problem.name,
-            "facts": len(task.facts),
-            "operators": len(task.operators),
-            "plan": [str(a) for a in plan.actions] if plan else None,
-            "length": len(plan) if plan else None,
-            "cost": (plan.cost if plan.cost is not None else len(plan)) if plan else None,
-            "counts": plan.counts() if plan else None,
-            "statistics": {**result.statistics.as_dict(), "times_s": {k: round(v, 6) for k, v in times.items()}},
-            "out": out,
-        }
         term.json(doc)
         return code
     if plan is None:

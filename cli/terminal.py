@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import functools
 import json
+import os
 import sys
 from typing import Any, Callable
 
@@ -70,6 +71,12 @@ def guarded(fn: Callable[..., int | None]) -> Callable[..., None]:
         except KeyboardInterrupt:
             term.error("interrupted")
             sys.exit(130)
+        except Exception as exc:  # a bug: say so briefly; ROBARCH_DEBUG=1 shows the traceback
+            if os.environ.get("ROBARCH_DEBUG"):
+                raise
+            term.error(f"internal error ({type(exc).__name__}: {exc}); please report it "
+                       "(ROBARCH_DEBUG=1 shows the traceback)")
+            sys.exit(exitcodes.INTERNAL)
         sys.exit(code or exitcodes.OK)
 
     return wrapper

@@ -108,7 +108,6 @@ def plan_document(plan: Plan, *, design: str | None, experiment: str | None, sta
     ``trajectories`` holds one JSON-ready trajectory (or None) per action;
     ``extra`` keys (planner configuration, task sizes…) follow the fixed ones.
     """
-    counts = plan.counts()
     actions = [
         {"name": a.name, "args": list(a.args), "trajectory": trajectories[i] if trajectories else None}
         for i, a in enumerate(plan.actions)
@@ -123,7 +122,7 @@ def plan_document(plan: Plan, *, design: str | None, experiment: str | None, sta
         "status": status,
         "cost": plan.cost,
         "actions": actions,
-        "counts": {k: counts.get(k, 0) for k in GROUPS},
+        "counts": plan.counts(),
         "statistics": statistics or {},
         "certificate": certificate,
     }

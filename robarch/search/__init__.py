@@ -37,6 +37,7 @@ from robarch.search.engine import (
     lazy_greedy,
     neighbourhood_search,
     plan_cost,
+    relocate_blocks,
 )
 from robarch.search.heuristics import HEURISTICS
 from robarch.search.result import SearchResult, Statistics, Status
@@ -44,7 +45,7 @@ from robarch.search.validate import ValidationResult, validate_plan
 
 SEARCHES = ("lazy-gbfs", "gbfs", "wastar", "lazy-wastar", "astar")
 DEFAULT_SEARCH = "lazy-gbfs"
-DEFAULT_HEURISTIC = "ff"
+DEFAULT_HEURISTIC = "rb"
 #: plan neighbourhood graph search: first neighbourhood size, and the largest
 #: one tried without --anytime (deterministic); anytime doubles up to the cap
 PNGS_START = 1000
@@ -135,9 +136,17 @@ def solve(
         if progress is not None:
             progress(msg)
 
+    var = getattr(greedy_h, "var", None) if heuristic == "rb" else None
+    if var is None and (improve or anytime) and not proven_optimal:
+        from robarch.search.invariants import black_variable
+
+        var = black_variable(c)
+
     def record(ops: list[int]) -> None:
         nonlocal best
         ops = eliminate_actions(c, ops)
+        if var is not None and (improve or anytime):
+            ops = relocate_blocks(c, ops, var, budget=budget)
         if best is None or plan_cost(c, ops) < plan_cost(c, best) - 1e-9:
             best = ops
             improvements.append((time.perf_counter() - start, plan_cost(c, ops), len(ops)))

@@ -198,6 +198,7 @@ def lazy_greedy(
     turn = 0
     push, pop = heapq.heappush, heapq.heappop
     keep, addm = c.keep_mask, c.add_mask
+    ordered = getattr(h, "ordered", False) and rng is None
     while open_all or open_pref:
         if open_pref and (prio > 0 or turn % 2 == 1 or not open_all):
             _, _, sid = pop(open_pref)
@@ -228,7 +229,10 @@ def lazy_greedy(
         pref_set = set(pref) if preferred else ()
         succ = _successors(c, s, rng)
         if preferred and pref:
-            succ = [o for o in succ if o in pref_set] + [o for o in succ if o not in pref_set]
+            if ordered:
+                succ = list(pref) + [o for o in succ if o not in pref_set]
+            else:
+                succ = [o for o in succ if o in pref_set] + [o for o in succ if o not in pref_set]
         for o in succ:
             t = (s & keep[o]) | addm[o]
             g2 = gs + cost[o]

@@ -285,6 +285,8 @@ class RedBlack:
     """
 
     name = "rb"
+    #: preferred operators come in a meaningful order (successors follow it)
+    ordered = True
 
     def __init__(self, c: Compiled, *, unit: bool = False, variable=None):
         from robarch.search.invariants import black_variable
@@ -466,5 +468,6 @@ class RedBlack:
                 h += d
                 seq.extend(path)
         pm, nm = c.pre_mask, c.neg_mask
-        preferred = sorted({o for o in seq if s & pm[o] == pm[o] and not s & nm[o]})
+        # in the order the sequence uses them: work at the current value first
+        preferred = list(dict.fromkeys(o for o in seq if s & pm[o] == pm[o] and not s & nm[o]))
         return h, preferred

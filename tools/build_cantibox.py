@@ -175,6 +175,19 @@ LAYOUT = {
 }
 FACE_POSTS = {"A": ("FL", "BL"), "C": ("FR", "BR"), "B": ("FL", "FR"), "D": ("BL", "BR")}
 
+# Tool rack: two rows in front of the box (y < 0), storage frames z down at
+# z = 900, RACK_PER_ROW tools a row, RACK_PITCH apart along x. A clamp reaches
+# 400 mm along -x of its frame and a PG1500 350 mm either side, so 1400 mm
+# leaves 650 mm between neighbours for the robot's wrist (docs/cantibox.md).
+RACK_ROWS_Y = (-1500.0, -2700.0)
+RACK_X0, RACK_PITCH, RACK_PER_ROW, RACK_Z = 300.0, 1400.0, 5, 900.0
+
+
+def rack_slot(k):
+    """Storage frame origin of the k-th tool of a box's inventory."""
+    row, col = divmod(k, RACK_PER_ROW)
+    return (RACK_X0 + RACK_PITCH * col, RACK_ROWS_Y[row], RACK_Z)
+
 
 def add(a, b):
     return tuple(x + y for x, y in zip(a, b))
@@ -413,7 +426,7 @@ def design_dict(name):
     tools = []
     for k, (tid, ttype) in enumerate(facts["tools"]):
         tools.append({"id": tid, "type": ttype, "storage": {
-            "origin": [300.0 + 700.0 * k, -1500.0, 900.0], "xaxis": [1.0, 0.0, 0.0], "yaxis": [0.0, -1.0, 0.0]}})
+            "origin": list(rack_slot(k)), "xaxis": [1.0, 0.0, 0.0], "yaxis": [0.0, -1.0, 0.0]}})
     return {
         "format": "robarch.design/1",
         "name": name,

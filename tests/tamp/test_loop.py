@@ -94,7 +94,7 @@ def test_plan_document_has_the_shared_keys_and_is_deterministic(blocked_design):
         res = plan_tamp(blocked_design, "E04", rng=np.random.default_rng(3))
         docs.append(plan_document(res, seed=3))
     a, b = docs
-    assert list(a) == ["format", "design", "experiment", "free_order", "seed", "status", "cost", "actions", "counts",
+    assert list(a) == ["format", "design", "design_file", "experiment", "free_order", "seed", "status", "cost", "actions", "counts",
                        "statistics", "certificate"]
     assert a["format"] == "robarch.plan/1" and a["status"] == "solved" and a["counts"]["assemble"] == 4
     assert [x["args"] for x in a["actions"]] == [x["args"] for x in b["actions"]]

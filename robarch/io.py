@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import os
 import shutil
-import tempfile
 from pathlib import Path
 
 from robarch.errors import InputError, Problem
@@ -27,7 +26,8 @@ def write_tree(out: str | Path, files: dict[str, str | bytes]) -> list[Path]:
     except OSError as exc:
         raise InputError([Problem(str(out), f"cannot create output folder: {exc.strerror}")]) from None
     fresh = not out.exists()
-    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
+    stage = _fresh_name(parent, out.name)
+    os.mkdir(stage)  # mode 0o777 less the umask, like any folder the user makes
     try:
         for rel, data in files.items():
             path = stage / rel
@@ -51,11 +51,21 @@ def write_tree(out: str | Path, files: dict[str, str | bytes]) -> list[Path]:
     return [out / rel for rel in files]
 
 
+def _fresh_name(folder: Path, name: str) -> Path:
+    """A hidden name beside ``name`` that does not exist yet."""
+    for k in range(1000):
+        candidate = folder / f".{name}.{os.getpid()}.{k}.tmp"
+        if not candidate.exists():
+            return candidate
+    raise InputError([Problem(str(folder / name), "cannot find a free temporary name")])
+
+
 def write_file(path: str | Path, data: str | bytes) -> Path:
     """Write one file atomically (temporary name in the same folder, then rename)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    tmp = _fresh_name(path.parent, path.name)
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # permissions follow the umask
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data.encode("utf-8") if isinstance(data, str) else data)

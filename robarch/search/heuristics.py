@@ -468,6 +468,9 @@ class RedBlack:
                 h += d
                 seq.extend(path)
         pm, nm = c.pre_mask, c.neg_mask
-        # in the order the sequence uses them: work at the current value first
-        preferred = list(dict.fromkeys(o for o in seq if s & pm[o] == pm[o] and not s & nm[o]))
+        # in the order the sequence uses them: work at the current value first;
+        # operators needing the black variable only up to its first change
+        first = next((i for i, o in enumerate(seq) if bpost[o] != -1), len(seq))
+        preferred = list(dict.fromkeys(
+            o for i, o in enumerate(seq) if (i <= first or bpre[o] == -1) and s & pm[o] == pm[o] and not s & nm[o]))
         return h, preferred

@@ -20,12 +20,14 @@ $(STAMP): pyproject.toml | $(PY)
 
 setup: $(STAMP)
 
-# The main job on the built-in design: PDDL for E01-E06, a symbolic E05 plan
-# priced with measured durations, and the comparison with the flowchart.
+# The main job on the built-in design: PDDL for E01-E06, a symbolic E05 plan and a
+# geometry-certified E06 plan priced with measured durations, the comparison
+# with the flowchart, and the robot programs.
 demo: $(STAMP)
 	$(RB) generate $(DESIGN) --experiment all --out $(OUT)/pddl
 	$(RB) plan $(DESIGN) --experiment E05 --costs $(DURATIONS) --out $(OUT)/E05.plan
-	$(RB) compare $(DESIGN) --durations $(DURATIONS) --plan $(OUT)/E05.plan
+	$(RB) plan $(DESIGN) --experiment E06 --costs $(DURATIONS) --out $(OUT)/E06.json
+	$(RB) compare $(DESIGN) --durations $(DURATIONS) --plan $(OUT)/E05.plan --plan $(OUT)/E06.json
 
 test: $(STAMP)
 	$(PY) -m pytest -q

@@ -70,6 +70,7 @@ def _rows(designs, plan_files: tuple[str, ...]):
 
 
 def _validate(rows, designs, experiment: str, domains: tuple[str, ...], problems: tuple[str, ...]) -> None:
+    from robarch.baseline.planio import plan_experiment
     from robarch.baseline.validation import replay, replay_on_design
     from robarch.errors import InputError, Problem
 
@@ -90,7 +91,14 @@ def _validate(rows, designs, experiment: str, domains: tuple[str, ...], problems
                 replay(plan, texts[dom], texts[problems[k]], domain_source=dom, problem_source=problems[k],
                        plan_source=source)
             else:
-                replay_on_design(plan, d, experiment, plan_source=source)
+                # a robarch plan document says which experiment it solves; other plans use --experiment
+                replay_on_design(plan, d, plan_experiment(source) or experiment, plan_source=source)
+
+
+def _replay_experiments(rows, experiment: str) -> list[str]:
+    from robarch.baseline.planio import plan_experiment
+
+    return sorted({plan_experiment(source) or experiment for _, plans in rows for _, source in plans})
 
 
 def _cell(values: list[str], sep: str = " + ") -> str:
@@ -132,7 +140,8 @@ def print_tables(term: Terminal, comparison) -> None:
               help="Measured durations (robarch.durations/1), matched to designs by name; "
                    "default: <design folder>/../durations/<name>.json.")
 @click.option("--experiment", "-e", type=click.Choice(EXPERIMENTS, case_sensitive=False), default="E05",
-              show_default=True, help="Domain the plans are replayed on (E04/E06: their symbolic skeleton).")
+              show_default=True, help="Domain the plans are replayed on (E04/E06: their symbolic skeleton); a robarch plan "
+                   "document's own experiment takes precedence.")
 @click.option("--action-map", "action_map", type=click.Path(dir_okay=False), metavar="FILE",
               help="JSON: action name -> list of primitive kinds, for other tools' plans.")
 @click.option("--domain", "domains", multiple=True, metavar="D", help="Replay the plans on this domain instead.")
@@ -190,7 +199,8 @@ def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], du
         print_tables(term, result)
         if rows:
             how = "not replayed" if no_validate else (
-                f"replayed on {', '.join(domains)}" if domains else f"replayed on the designs' {experiment} domain")
+                f"replayed on {', '.join(domains)}" if domains else
+                f"replayed on the designs' {'/'.join(_replay_experiments(rows, experiment))} domains")
             term.out.print(f"plans {how}; minutes from measured average durations per action")
         if chart is not None:
             term.out.print(f"chart written to {chart}")

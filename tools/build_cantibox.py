@@ -319,7 +319,7 @@ def build_geometry(name):
             ln = Line(sub(P2, mul(u, ov * split)), add(Q2, mul(u, ov * (1 - split))), n, mul(n, -1.0))
             ln.crossings, ln.normal = (P2, Q2), n
             lines[bid] = ln
-        kid, (m1, f1), (m3, f3), foot = spec["key"]
+        kid, (m1, f1), (m3, f3), foot, *down = spec["key"]
         a, b = lines[m1], lines[m3]
         K1 = add(a.between(f1), mul(a.normal, D2 - D1))
         K3 = add(b.between(f3), mul(b.normal, D2 - D1))
@@ -335,7 +335,9 @@ def build_geometry(name):
         span = math.dist(K1, K3)
         if foot is None:  # stands on the platform
             foot = (K1[2] - half_height(u, n) - 0.5) / u[2]
-        lines[kid] = Line(sub(K1, mul(u, foot)), add(K3, mul(u, length[kid] - span - foot)), n, mul(n, -1.0))
+        # assembly direction: inwards onto the members, tilted downwards by ``down`` (tan of the angle)
+        d = unit(add(mul(n, -1.0), (0.0, 0.0, -down[0]))) if down else mul(n, -1.0)
+        lines[kid] = Line(sub(K1, mul(u, foot)), add(K3, mul(u, length[kid] - span - foot)), n, d)
 
     # centre the box's plan in the cell
     xs = [v[0] for ln in lines.values() for v in (ln.start, ln.end)]

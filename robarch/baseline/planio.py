@@ -81,3 +81,19 @@ def read_plan_file(path: str | Path) -> Plan:
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError([Problem(str(path), f"cannot read plan file: {exc}")]) from None
     return read_plan_text(text, str(path))
+
+
+def plan_experiment(path: str | Path) -> str | None:
+    """The experiment a robarch plan document names (``"experiment": "E06"``), else None."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
+    if not text.lstrip().startswith("{"):
+        return None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError:
+        return None
+    exp = data.get("experiment") if isinstance(data, dict) else None
+    return exp.upper() if isinstance(exp, str) and exp.upper() in {"E01", "E02", "E03", "E04", "E05", "E06"} else None

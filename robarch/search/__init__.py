@@ -146,7 +146,10 @@ def solve(
         nonlocal best
         ops = eliminate_actions(c, ops)
         if var is not None and (improve or anytime):
-            ops = relocate_blocks(c, ops, var, budget=budget)
+            try:
+                ops = relocate_blocks(c, ops, var, budget=budget)
+            except Limit:
+                pass  # keep the plan as it was; the caller sees the deadline next
         if best is None or plan_cost(c, ops) < plan_cost(c, best) - 1e-9:
             best = ops
             improvements.append((time.perf_counter() - start, plan_cost(c, ops), len(ops)))
@@ -212,7 +215,7 @@ def solve(
         times.append(("validate", time.perf_counter() - t0))
     stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound)
     if anytime:
-        config = f"anytime[{config}, then pngs+ae]"
+        config = f"anytime[{config}, then pngs+ae+reloc]"
     elif improve and search != "astar":
-        config = f"{config}+pngs({PNGS_DEFAULT_MAX})"
+        config = f"{config}+ae+reloc+pngs({PNGS_DEFAULT_MAX})"
     return SearchResult(status, plan, stats, config)

@@ -347,10 +347,14 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
     heap = [(0.0, 0, c.init)]
     tick = 1
     goal = None
+    popped = 0
     while heap:
         d, _, s = heapq.heappop(heap)
         if d > dist[s]:
             continue
+        popped += 1
+        if popped & 1023 == 0:
+            budget.check(0)
         if c.is_goal(s):
             goal = s
             break
@@ -436,6 +440,7 @@ def relocate_blocks(c: Compiled, ops: list[int], var, *, budget: Budget, max_rou
                 cuts.add((a, b, e))
         best = None
         for a, b, e in sorted(cuts):
+            budget.check(0)
             # move a suffix of [a, b) to just after b-block, or a prefix of [b, e) before it
             for x in range(a, b):
                 for y in (b + 1, e):

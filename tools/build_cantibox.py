@@ -150,9 +150,12 @@ LAYOUT = {
                       key=("b19", ("b18", 0.5), ("b10", 0.7), 150)),
             "C": dict(members=[("b7", 500, 500), ("b11", 1150, 1150), ("b12", 2270, 2270)],
                       key=("b13", ("b7", 0.35), ("b12", 0.65), 150)),
-            "B": dict(members=[("b8", 260, 1800), ("b14", 600, 2750)],
+            # b8/b9 cross their low posts at 450 (joint origin z 452): a clamp on b2-b8 / b3-b9
+            # clears the sill; at 2100 on the high posts they cross the key 350 mm from its
+            # middle, clear of the key's gripper; b14/b16 at 800 leave room for the clamp below.
+            "B": dict(members=[("b8", 450, 2100), ("b14", 800, 2750)],
                       key=("b15", ("b0", 0.35), ("b14", 0.65), None)),
-            "D": dict(members=[("b9", 260, 1800), ("b16", 600, 2750)],
+            "D": dict(members=[("b9", 450, 2100), ("b16", 800, 2750)],
                       key=("b17", ("b1", 0.35), ("b16", 0.65), None)),
         },
     ),
@@ -160,12 +163,14 @@ LAYOUT = {
         posts={"FL": "b2", "FR": "b6", "BL": "b3", "BR": "b8"},
         sills={"B": "b0", "D": "b1"},
         feet={"FL": (0.0, 0.0), "FR": (3000.0, 400.0), "BL": (0.0, 2700.0), "BR": (2800.0, 2700.0)},
-        lean={"FL": (-0.10, 0.0), "FR": (0.20, -0.10), "BL": (-0.10, 0.0), "BR": (0.47, 0.12)},
+        # BR (b8) leans over the +x end of its sill joint, where the CL3's robot interface
+        # is: its y lean is kept small (0.05) so the wrist detaching b1-b8 stays outside it.
+        lean={"FL": (-0.10, 0.0), "FR": (0.20, -0.10), "BL": (-0.10, 0.0), "BR": (0.47, 0.05)},
         faces={
             "A": dict(members=[("b4", 1300, 1000), ("b5", 2993, 1600), ("b10", 3593, 2200)],
                       key=("b11", ("b4", 0.85), ("b10", 0.15), 150)),
             "C": dict(members=[("b12", 500, 1000), ("b13", 1100, 1700), ("b14", 2700, 2620)],
-                      key=("b15", ("b12", 0.15), ("b14", 0.8), 150)),
+                      key=("b15", ("b12", 0.15), ("b14", 0.7), 150)),
             "B": dict(members=[("b7", 500, 1700), ("b16", 1800, 3150)],
                       key=("b17", ("b0", 0.2), ("b16", 0.8), None)),
             "D": dict(members=[("b9", 400, 1270), ("b18", 3000, 2320)],
@@ -319,7 +324,7 @@ def build_geometry(name):
             ln = Line(sub(P2, mul(u, ov * split)), add(Q2, mul(u, ov * (1 - split))), n, mul(n, -1.0))
             ln.crossings, ln.normal = (P2, Q2), n
             lines[bid] = ln
-        kid, (m1, f1), (m3, f3), foot, *down = spec["key"]
+        kid, (m1, f1), (m3, f3), foot = spec["key"]
         a, b = lines[m1], lines[m3]
         K1 = add(a.between(f1), mul(a.normal, D2 - D1))
         K3 = add(b.between(f3), mul(b.normal, D2 - D1))
@@ -335,9 +340,7 @@ def build_geometry(name):
         span = math.dist(K1, K3)
         if foot is None:  # stands on the platform
             foot = (K1[2] - half_height(u, n) - 0.5) / u[2]
-        # assembly direction: inwards onto the members, tilted downwards by ``down`` (tan of the angle)
-        d = unit(add(mul(n, -1.0), (0.0, 0.0, -down[0]))) if down else mul(n, -1.0)
-        lines[kid] = Line(sub(K1, mul(u, foot)), add(K3, mul(u, length[kid] - span - foot)), n, d)
+        lines[kid] = Line(sub(K1, mul(u, foot)), add(K3, mul(u, length[kid] - span - foot)), n, mul(n, -1.0))
 
     # centre the box's plan in the cell
     xs = [v[0] for ln in lines.values() for v in (ln.start, ln.end)]

@@ -132,12 +132,47 @@ def linear_motion(
     still during the segment); for each, all eight IK branches are tried. The
     first continuous, in-limits, collision-free branch wins.
     """
-    d = np.asarray(direction, float)
-    d = d / np.linalg.norm(d)
-    n = max(2, int(np.ceil(distance / step)) + 1)
-    s = np.linspace(0.0, distance, n)
-    poses = np.repeat(np.asarray(start_flange, float)[None], n, axis=0)
-    poses[:, :3, 3] += s[:, None] * d[None]
+    return polyline_motion(kin, checker, start_flange, ((direction, distance),), gantry=gantry, step=step, max_joint_step=max_joint_step, label=label)
+
+
+def polyline_waypoints(start_flange: np.ndarray, segments, *, step: float = 25.0) -> np.ndarray:
+    """Flange poses (N, 4, 4) along straight ``segments`` ``(direction, mm)`` from ``start_flange``, orientation fixed.
+
+    Each segment is cut into steps of at most ``step`` mm; the corner between
+    two segments is one waypoint.
+    """
+    T0 = np.asarray(start_flange, float)
+    pts = [T0[:3, 3]]
+    p = T0[:3, 3].copy()
+    for direction, distance in segments:
+        d = np.asarray(direction, float)
+        d = d / np.linalg.norm(d)
+        k = max(1, int(np.ceil(float(distance) / step)))
+        pts.extend(p + np.linspace(0.0, float(distance), k + 1)[1:, None] * d[None])
+        p = p + float(distance) * d
+    poses = np.repeat(T0[None], len(pts), axis=0)
+    poses[:, :3, 3] = np.asarray(pts)
+    return poses
+
+
+def polyline_motion(
+    kin: Kinematics,
+    checker: CollisionChecker,
+    start_flange: np.ndarray,
+    segments,
+    *,
+    gantry: np.ndarray,
+    step: float = 25.0,
+    max_joint_step: float = 0.15,
+    label: str = "",
+) -> MotionResult:
+    """Like :func:`linear_motion` through consecutive straight ``segments`` ``(direction, mm)``.
+
+    One gantry position and one IK branch for the whole path (no branch flip at
+    a corner); the result's kind is ``linear``.
+    """
+    poses = polyline_waypoints(start_flange, segments, step=step)
+    n = poses.shape[0]
     G = np.atleast_2d(np.asarray(gantry, float))
     if G.shape[0] == 0:
         return MotionFailure(FailureReason.UNREACHABLE, "no gantry position within the gantry's limits reaches the pose", label)
@@ -206,8 +241,18 @@ def linear_motion(
 
 
 def _worse(a: MotionFailure | None, b: MotionFailure) -> MotionFailure:
-    """Keep the most informative failure (the one that got furthest)."""
-    return b if a is None or _RANK[b.reason] > _RANK[a.reason] else a
+    """Keep the most informative failure (the one that got furthest).
+
+    A path that was free but whose free end is not (``_FREE_END`` in the
+    message) got further than any path that collided on the way.
+    """
+    if a is None:
+        return b
+    rb, ra = (_RANK[b.reason], _FREE_END in b.message), (_RANK[a.reason], _FREE_END in a.message)
+    return b if rb > ra else a
+
+
+_FREE_END = "still in collision"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -289,7 +334,13 @@ def assembly_approach(
             G = cell.kin.sample_gantry(end, rng, n)
             r = linear_motion(cell.kin, checker, start, d, distance, gantry=G, step=step, label=label)
             if r.ok:
-                return Trajectory(r.kind, label, r.joint_names, r.q, r.branch, r.attached, {**r.details, "grasp": g.name, "gripper": gid, "beam": beam_id}, r.checks)
+                # the held beam may touch its neighbours at its final pose, but the
+                # start (where the free move ends) must be clear with no contact allowed
+                hits = _strict_hits(cell, scene, checker.attached, r.q[0])
+                if not hits:
+                    return Trajectory(r.kind, label, r.joint_names, r.q, r.branch, r.attached, {**r.details, "grasp": g.name, "gripper": gid, "beam": beam_id}, r.checks)
+                h = hits[0]
+                r = MotionFailure(FailureReason.COLLISION, f"start of the {distance:g} mm approach still in collision: {h}", label, h.robot, h.obstacle)
             worst = _worse(worst, _tagged(r, f"grasp {g.name}"))
     assert worst is not None
     return MotionFailure(worst.reason, f"every grasp failed; most informative: {worst.message}", label, worst.robot_part, worst.obstacle, worst.attempts)
@@ -316,7 +367,6 @@ def _with(scene: Scene, obstacles: Iterable[SceneObject]) -> Scene:
 
 
 def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assembled, other_clamps, distance, step, n_gantry, obstacles, extra_gantry) -> MotionResult:
-    design = cell.design
     joint = cell.joint(tuple(joint_key))
     verb = "detach" if detach else "attach"
     label = f"{verb} clamp {joint.earlier}-{joint.later}"
@@ -331,27 +381,37 @@ def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assemble
     others = dict(other_clamps or {})
     others.pop(cid, None)
     scene = _with(cell.scene(assembled=assembled, clamps=others, on_robot=[cid]), obstacles)
-    allowed = [(cid, joint.earlier), (cid, joint.later)]
     tm = cell.tool_model(cid)
     placements = (placement,) if placement is not None else cell.clamp_placements(joint)
-    checker = CollisionChecker(cell.model, scene, attached=[attach_tool(cid, tm)], allowed=allowed)
+    # The clamp model fits a finished joint without penetrating its beams, and the
+    # retreat leaves both, so no contact is allowed anywhere along the path.
+    checker = CollisionChecker(cell.model, scene, attached=[attach_tool(cid, tm)])
     worst: MotionFailure | None = None
     for n in _rounds(n_gantry, extra_gantry):
         for pl in placements:
             A = pl.jaw @ tm.attach_in_jaw
-            z = A[:3, 2]
             on = flange_for_interface(cell.kin, A)
-            off = translation(-distance * z) @ on
+            retreat = cell.clamp_retreat(pl, tool_model=tm, distance=distance)
             G = cell.kin.sample_gantry(on, rng, n)
-            if detach:
-                r = linear_motion(cell.kin, checker, on, -z, distance, gantry=G, step=step, label=label)
-            else:
-                r = linear_motion(cell.kin, checker, off, z, distance, gantry=G, step=step, label=label)
+            r = polyline_motion(cell.kin, checker, on, retreat, gantry=G, step=step, label=label)
             if r.ok:
-                return Trajectory(r.kind, label, r.joint_names, r.q, r.branch, r.attached, {**r.details, "clamp": cid, "side": pl.side, "joint": list(joint.key)}, r.checks)
+                q = r.q if detach else r.q[::-1].copy()
+                free_end = q[-1] if detach else q[0]
+                hits = _strict_hits(cell, scene, [attach_tool(cid, tm)], free_end)
+                if not hits:
+                    legs = [round(float(d), 1) for _, d in retreat]
+                    details = {**r.details, "clamp": cid, "side": pl.side, "joint": list(joint.key), "retreat_mm": legs}
+                    return Trajectory(r.kind, label, r.joint_names, q, r.branch, r.attached, details, r.checks)
+                h = hits[0]
+                r = MotionFailure(FailureReason.COLLISION, f"free end of the clamp's retreat still in collision: {h}", label, h.robot, h.obstacle)
             worst = _worse(worst, _tagged(r, f"side {pl.side:+d}"))
     assert worst is not None
     return MotionFailure(worst.reason, worst.message, label, worst.robot_part, worst.obstacle, worst.attempts)
+
+
+def _strict_hits(cell: Workcell, scene: Scene, attached, q: np.ndarray) -> tuple[Hit, ...]:
+    """Every colliding pair at ``q`` with no contact allowed: where a free move starts or ends."""
+    return CollisionChecker(cell.model, scene, attached=attached).check(q)
 
 
 def clamp_attach(
@@ -369,9 +429,10 @@ def clamp_attach(
     obstacles: Iterable[SceneObject] = (),
     extra_gantry: int = 36,
 ) -> MotionResult:
-    """Slide a clamp onto a joint's earlier beam along its attachment z (the later beam not yet there).
+    """Bring a clamp onto a joint's earlier beam: the reverse of :func:`clamp_detach`'s retreat.
 
-    Default scene: the beams before the joint's later beam in the assembly order.
+    The trajectory ends on the joint; its first waypoint (where the free move
+    ends) is checked with no contact allowed. Default scene: the beams before the joint's later beam in the assembly order.
     Both placements are tried (in the order of :meth:`Workcell.clamp_placements`)
     unless ``placement`` is given, ``n_gantry`` gantry samples each; when all
     fail, each once more with ``extra_gantry`` fresh samples (0: no second round).
@@ -394,9 +455,14 @@ def clamp_detach(
     obstacles: Iterable[SceneObject] = (),
     extra_gantry: int = 36,
 ) -> MotionResult:
-    """Pull a clamp off a finished joint, back along its attachment z.
+    """Take a clamp off a finished joint: the path of :meth:`Workcell.clamp_retreat`.
 
-    Default scene: the beams up to and including the joint's later beam.
+    Two straight moves with the gantry still: along the later beam off the
+    earlier beam (``distance`` mm or more), then away from the later beam until
+    the clamp is below it. The clamp touches neither beam on the way (no
+    allowed contacts); the last waypoint, where the free move starts, is
+    checked again on its own. Default scene: the beams up to and including the
+    joint's later beam.
     """
     return _clamp_motion(cell, joint_key, rng, detach=True, clamp_id=clamp_id, placement=placement, assembled=tuple(assembled) if assembled is not None else None, other_clamps=other_clamps, distance=distance, step=step, n_gantry=n_gantry, obstacles=obstacles, extra_gantry=extra_gantry)
 

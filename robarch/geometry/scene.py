@@ -129,6 +129,12 @@ def joint_frame(earlier: Beam, later: Beam) -> np.ndarray:
     return pose(np.column_stack([x, np.cross(n, x), n]), origin)
 
 
+def _box_corners(T: np.ndarray, extents) -> np.ndarray:
+    """The eight corners (8, 3) of a box with centre pose ``T`` and full ``extents``."""
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    return (signs * np.asarray(extents, float) / 2) @ T[:3, :3].T + T[:3, 3]
+
+
 def _lowest_point(jaw: np.ndarray, tm: ToolModel) -> float:
     """Lowest world z of a clamp's solids with its jaw frame at ``jaw`` (the platform top is z = 0)."""
     A = jaw @ tm.attach_in_jaw
@@ -213,6 +219,55 @@ class Workcell:
         tm = self._clamp_model_of(self.joint(key)) if any(j.key == key for j in self.design.joints) else None
         below = {s: (_lowest_point(jaws[s], tm) < -1.0) if tm is not None else False for s in (1, -1)}
         return tuple(ClampPlacement(key, s, jaws[s]) for s in sorted((1, -1), key=lambda s: (below[s], reach[s])))
+
+    def clamp_retreat(
+        self, placement: ClampPlacement, *, tool_model: ToolModel | None = None, distance: float = 200.0, margin: float = 10.0
+    ) -> tuple[tuple[np.ndarray, float], ...]:
+        """How a clamp leaves its finished joint: straight moves ``(world direction, mm)`` from the on-joint pose.
+
+        1. **Off the earlier beam, along the later beam**: the guide plates
+           straddle the later beam, so the one direction that keeps them clear of
+           it is its axis; of its two senses, the one towards the body's side
+           (jaw +y), which pulls the hook and the plates off the earlier beam.
+           At least ``distance`` mm, longer where needed for the plates to pass
+           the earlier beam's side face by ``margin``.
+        2. **Away from the later beam**, along minus the contact normal, until
+           the clamp's highest solid is ``margin`` below the later beam's lowest
+           point (the body and arm already are).
+
+        After both moves no solid of the clamp is over the earlier beam or
+        level with the later beam. Attaching is the same path reversed. The
+        lengths come from the joint's actual beams (sections turned about their
+        axes, notch depth), measured in the placement's jaw frame.
+        """
+        tm = tool_model if tool_model is not None else self._clamp_model_of(self.joint(placement.joint))
+        if tm is None or tm.jaw is None:
+            raise ValueError(f"joint {placement.joint[0]}-{placement.joint[1]} has no clamp model")
+        J = placement.jaw
+        Ji = inverse(J)
+        e, l = (self.design.beam(b) for b in placement.joint)
+        ce = _box_corners(Ji @ beam_pose(e), np.asarray(e.extents, float))
+        cl = _box_corners(Ji @ beam_pose(l), np.asarray(l.extents, float))
+        cc = np.concatenate([_box_corners(tm.attach_in_jaw @ b.pose, b.extents) for b in tm.boxes])
+        ax = np.asarray(l.end, float) - np.asarray(l.start, float)
+        u = Ji[:3, :3] @ ax
+        u[2] = 0.0
+        if np.linalg.norm(u) < 1e-6 or abs(u[1]) < 1e-3 * np.linalg.norm(u):
+            u = np.array([0.0, 1.0, 0.0])  # later beam along the earlier one: straight off the joint
+        u = u / np.linalg.norm(u)
+        if u[1] < 0:
+            u = -u
+        # the plates (lowest jaw y of the solids above the contact plane) must pass the earlier beam's side
+        above = cc[:, 2] > 0.0
+        y_min = float(cc[above, 1].min()) if above.any() else float(cc[:, 1].min())
+        need = (float(ce[:, 1].max()) + margin - y_min) / u[1]
+        d1 = max(float(distance), need)
+        d2 = max(0.0, float(cc[:, 2].max()) - float(cl[:, 2].min()) + margin)
+        R = J[:3, :3]
+        out = [(R @ u, d1)]
+        if d2 > 0:
+            out.append((-R[:, 2], d2))
+        return tuple(out)
 
     def _clamp_model_of(self, joint: Joint) -> ToolModel | None:
         if not joint.clamp_type:

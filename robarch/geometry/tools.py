@@ -71,34 +71,54 @@ def gripper_model(type_id: str, *, length: float, width: float = 200.0, height: 
     return ToolModel(type_id, "gripper", boxes, grasp_depth=height)
 
 
-def clamp_model(type_id: str, *, plate_offset: float = 150.0, interface_offset: float = 250.0, interface_depth: float = 130.0) -> ToolModel:
+def clamp_model(
+    type_id: str,
+    *,
+    plate_offset: float = 150.0,
+    interface_offset: float = 250.0,
+    interface_depth: float = 150.0,
+    side_clearance: float = 22.0,
+    under_clearance: float = 50.0,
+) -> ToolModel:
     """A clamp drawn in its jaw frame, then expressed in its attachment frame.
 
     In the jaw frame (x along the earlier beam, z the contact normal towards the
     later beam, the earlier beam in -50 ≤ y ≤ 50, -100 ≤ z ≤ 0 for a 100 mm
-    section): the hook bears on the earlier beam's +y side face, the body sits
-    beside it, the guide plates straddle the later beam (z > 0) at
-    ``± plate_offset`` and reach no further than 40 mm past the earlier beam's
-    axis (never past its far face: a ground beam's far face is the platform).
-    The robot interface is on an arm that leaves the body along +x:
-    ``interface_offset`` mm along the earlier beam and ``interface_depth`` mm
-    below the contact plane, so the tool changer and wrist stay clear of the
-    later beam, which passes over the body in z ≥ 0. The attachment z is the
-    jaw's -y: the clamp slides on (and off) across the earlier beam.
+    section) the clamp is built to *fit* a finished joint without penetrating
+    either beam:
+
+    * the **jaw** — the hook beside the earlier beam's +y side face
+      (``side_clearance`` mm off it, room for a section turned by up to ~20°
+      about its axis) and the two guide plates that straddle the later beam at ``± plate_offset`` above the contact plane
+      (z ≥ 2, over the earlier beam's top face, ending 40 mm past its axis);
+    * the **body** and the **arm** with the robot interface, entirely beside
+      the earlier beam (y beyond the hook) and at least ``under_clearance`` mm
+      below the contact plane, so the later beam — notched into the earlier
+      one by 20–40 mm and passing over the body — never meets them.
+
+    The robot interface is on the arm's outer face, ``interface_offset`` mm
+    along the earlier beam and ``interface_depth`` mm below the contact plane;
+    the attachment z is the jaw's -y. The clamp leaves a finished joint in two
+    straight moves (:meth:`robarch.geometry.scene.Workcell.clamp_retreat`).
     """
     o, zi = float(interface_offset), -float(interface_depth)
+    y0 = 50.0 + float(side_clearance)  # hook's inner face
+    zt = -float(under_clearance)  # top of body, hook and arm
+    yb = y0 + 20.0  # body's inner face
+    yo = yb + 200.0  # body's (and the interface's) outer face
     arm_x0, arm_x1 = 150.0, o + 90.0
+    pz = 2.0  # guide plates' underside, just above the earlier beam's top face
     in_jaw = (
-        box("body", (0, 172, -20), (300, 200, 160)),
-        box("hook", (0, 62, -55), (300, 20, 70)),
-        box("guide0", (-plate_offset, 16, 62), (40, 112, 120)),
-        box("guide1", (plate_offset, 16, 62), (40, 112, 120)),
-        *((box("arm", ((arm_x0 + arm_x1) / 2, 222, zi), (arm_x1 - arm_x0, 100, 180)),) if arm_x1 > arm_x0 else ()),
+        box("body", (0, (yb + yo) / 2, (zt + zt - 100.0) / 2), (300, yo - yb, 100)),
+        box("hook", (0, (y0 + yb) / 2, (zt + zt - 60.0) / 2), (300, 20, 60)),
+        box("guide0", (-plate_offset, (-40 + y0) / 2, pz + 60), (40, y0 + 40, 120)),
+        box("guide1", (plate_offset, (-40 + y0) / 2, pz + 60), (40, y0 + 40, 120)),
+        *((box("arm", ((arm_x0 + arm_x1) / 2, yo - 50, min(zi, zt - 80)), (arm_x1 - arm_x0, 100, 160)),) if arm_x1 > arm_x0 else ()),
     )
     # attachment frame on the arm's outer face, z into the clamp (-y of the jaw frame)
     A = np.eye(4)
     A[:3, :3] = np.column_stack([(1, 0, 0), (0, 0, 1), (0, -1, 0)])
-    A[:3, 3] = (o, 272, zi)
+    A[:3, 3] = (o, yo, min(zi, zt - 80))
     Ainv = inverse(A)
     boxes = tuple(Box(b.name, b.extents, Ainv @ b.pose) for b in in_jaw)
     return ToolModel(type_id, "clamp", boxes, jaw=Ainv)

@@ -3,7 +3,9 @@
 Configurations (``search`` × ``heuristic``):
 
 * ``lazy-gbfs`` — lazy greedy best-first with preferred operators (default,
-  with ``ff``): fast first plans, then greedy action elimination;
+  with ``rb``, the red-black heuristic over the task's exactly-one invariant;
+  ``ff`` when there is none): fast first plans, then greedy action
+  elimination and block relocation along that invariant;
 * ``gbfs`` — eager greedy best-first;
 * ``wastar`` / ``lazy-wastar`` — weighted A* (``weight``, default 2);
 * ``astar`` — A*; optimal with an admissible heuristic (``max``, ``lmcut``,

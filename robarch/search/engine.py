@@ -123,7 +123,7 @@ def eager(
             return Outcome(_trace(parent, via, sid), False, lower_bound=gs if astar else None)
         closed[sid] = True
         counters.expanded += 1
-        if counters.expanded & 255 == 0:
+        if counters.expanded & 15 == 0:
             try:
                 budget.check(len(states))
             except Limit as exc:

@@ -186,8 +186,13 @@ def replay(geo: GeometryStreams, domain: Domain, plan: Plan):
             on_robot = None
 
 
-def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5) -> Certificate | Collision:
-    """Replay ``plan`` on the geometry; a :class:`Certificate`, or the first :class:`Collision`."""
+def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5, clearance: bool = True) -> Certificate | Collision:
+    """Replay ``plan`` on the geometry; a :class:`Certificate`, or the first :class:`Collision`.
+
+    ``clearance=False`` decides collision only (the same dense check) and leaves the
+    pairs and clearances out of the certificate: the loop uses it for candidate plans
+    and computes the full certificate once for the plan it returns.
+    """
     cell = geo.cell
     pairs: list[CheckedPair] = []
     waypoints = 0
@@ -210,6 +215,8 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
                 else:
                     key = next((j for j in st.clamps if geo.clamp_obstacle_id(j) == h.obstacle), None)
             return Collision(st.index, m.name, h.obstacle if h else "?", h.robot if h else "?", key)
+        if not clearance:
+            continue
         clear = _clearance(cell.model, st.attached, m.trajectory.q, st.scene, st.allowed)
         allowed_objs = {x for p in st.allowed for x in p}
         for o in st.scene.objects:

@@ -37,9 +37,12 @@ from robarch.geometry import Workcell
 from robarch.pddl import Grounder, parse_domain, parse_problem, parse_stream_file
 from robarch.pddl.ast import And, Atom, Domain, Exists, Not, TypedName
 from robarch.pddl.ground import Task
-from robarch.plans import Plan
+from robarch.plans import Action, Plan
 from robarch.search import Status, solve, validate_plan
+from robarch.search.compiled import Compiled
+from robarch.search.engine import Budget, Limit, eliminate_actions, neighbourhood_search, plan_cost
 from robarch.tamp.certify import Certificate, Collision, certify, replay
+from robarch.tamp.compile import CollisionFolder, Guard, guards_of, strip_guards
 from robarch.tamp.diagnose import Diagnosis, diagnose
 from robarch.tamp.streams import SAMPLER, Binding, GeometryStreams, Motion, build_registry, certified_facts, instances
 
@@ -87,6 +90,8 @@ class TampStatistics:
     operators: int = 0
     expanded: int = 0
     times: tuple[tuple[str, float], ...] = ()
+    #: improved plans accepted (checked and certified) after the first certified one
+    improvements: int = 0
 
     def as_dict(self) -> dict:
         d = {k: getattr(self, k) for k in self.__slots__ if k != "times"}
@@ -144,35 +149,6 @@ class _Instance:
 # -------------------------------------------------------------------------- lazy checks
 
 
-@dataclass(frozen=True, slots=True)
-class _Guard:
-    """``(not (exists (vars) (and guard... (test ?traj vars...))))`` in an action's precondition."""
-
-    action: str
-    variables: tuple[str, ...]
-    guards: tuple[Atom, ...]
-    test: Atom
-
-
-def _guards(domain: Domain, test_predicates: set[str]) -> dict[str, list[_Guard]]:
-    out: dict[str, list[_Guard]] = {}
-
-    def walk(action: str, f) -> None:
-        if isinstance(f, And):
-            for p in f.parts:
-                walk(action, p)
-        elif isinstance(f, Not) and isinstance(f.part, Exists) and isinstance(f.part.part, And):
-            parts = f.part.part.parts
-            tests = [p for p in parts if isinstance(p, Atom) and p.predicate in test_predicates]
-            others = tuple(p for p in parts if isinstance(p, Atom) and p.predicate not in test_predicates)
-            if len(tests) == 1 and len(others) + 1 == len(parts):
-                out.setdefault(action, []).append(_Guard(action, tuple(v.name for v in f.part.variables), others, tests[0]))
-
-    for a in domain.actions:
-        walk(a.name, a.precondition)
-    return out
-
-
 def _replay_states(task: Task, plan: Plan) -> list[set]:
     """The set of true fluent atoms (predicate, args) before each action of ``plan``."""
     by: dict[tuple, list] = {}
@@ -190,7 +166,7 @@ def _replay_states(task: Task, plan: Plan) -> list[set]:
     return out
 
 
-def _relied_pairs(domain: Domain, guards: dict[str, list[_Guard]], task: Task, plan: Plan) -> list[tuple[int, str, tuple[str, ...]]]:
+def _relied_pairs(domain: Domain, guards: dict[str, list[Guard]], task: Task, plan: Plan) -> list[tuple[int, str, tuple[str, ...]]]:
     """(step, test predicate, test args) the plan assumes false, in plan order."""
     states = _replay_states(task, plan)
     out = []
@@ -264,6 +240,8 @@ def plan_tamp(
     progress: Callable[[Progress], None] | None = None,
     stream_options: Mapping[str, object] | None = None,
     necessary_streams: bool = True,
+    improve_states: tuple[int, int] = (1000, 65536),
+    warm_start: bool = True,
 ) -> TampResult:
     """Plan ``experiment`` (E04 or E06) for ``design`` with geometry in the loop.
 
@@ -273,6 +251,12 @@ def plan_tamp(
     sampler instance is needed by every plan (true of the robarch domains: each
     beam is assembled, each clamped joint gets a clamp that must come back), so
     one that has no motion at all ends the run as unsolvable at once.
+    ``improve_states``: the first and the largest neighbourhood (states) of the
+    plan improvement after the first certified plan (doubling when a round finds
+    nothing better; a count, not a time, so runs are deterministic); ``(1, 0)``
+    turns improvement off. ``warm_start`` (free order only, designs with an
+    ``assembly_order``): find the first certified plan with the design's order as
+    an extra constraint, then improve it over free orders (see docs/tamp.md).
     """
     t0 = time.perf_counter()
     deadline = None if timeout is None else t0 + timeout
@@ -290,9 +274,14 @@ def plan_tamp(
     domain = parse_domain(files.domain, f"{src}-domain.pddl")
     problem = parse_problem(files.problem, f"{src}-problem.pddl", domain=domain)
     sfile = parse_stream_file(files.stream, f"{src}-stream.pddl", domain=domain)
+    warm = free_order and warm_start and experiment == "E06" and bool(design.assembly_order)
+    # the problem the first certified plan is searched on: with a warm start, the design's order
+    first_problem = problem
+    if warm:
+        first_problem = parse_problem(generate(design, experiment, free_order=False).problem, f"{src}-problem.pddl", domain=domain)
     lap("parse", ts)
     cell = cell or Workcell.from_design(design)
-    geo = GeometryStreams(cell, rng, required=required_before(design, fixed_order=experiment == "E06" and not free_order),
+    geo = GeometryStreams(cell, rng, required=required_before(design, fixed_order=experiment == "E06" and (warm or not free_order)),
                           **dict(stream_options or {}))
     registry = build_registry(sfile, geo)
     test_of_pred: dict[str, Binding] = {}
@@ -300,7 +289,7 @@ def plan_tamp(
         if registry[s.name].kind != SAMPLER:
             for pred, _ in certified_facts(s, tuple(v.name for v in s.inputs), ()):
                 test_of_pred[pred] = registry[s.name]
-    guards = _guards(domain, set(test_of_pred))
+    guards = guards_of(domain, set(test_of_pred))
 
     facts: dict[str, set] = {}
     for a in problem.init:
@@ -330,7 +319,7 @@ def plan_tamp(
         return TampStatistics(level, searches, counters.sampler_calls, counters.samples, counters.sampler_failures,
                               counters.collision_tests, counters.collisions_found, dense, dropped, counters.waypoint_checks,
                               len(last_task.facts) if last_task else 0, len(last_task.operators) if last_task else 0,
-                              expanded, tuple(sorted(times.items())))
+                              expanded, tuple(sorted(times.items())), improve_rounds)
 
     def finish(status: TampStatus, plan=None, cert=None) -> TampResult:
         diag = None
@@ -354,6 +343,88 @@ def plan_tamp(
     def add_collision(pred: str, args: tuple[str, ...], part: str | None) -> None:
         collision_facts.add((pred, args))
         blocked.append((args[0], tuple(geo.did(x) for x in args[1:]), part))
+
+    stripped = strip_guards(domain, set(test_of_pred))
+    folder: CollisionFolder | None = None
+    improve_rounds = 0
+
+    def make_task(grounder: Grounder) -> Task:
+        nonlocal folder
+        if stripped is None:  # guards the folder does not understand: ground them
+            extra = [f for fs in certified.values() for f in fs] + sorted(collision_facts)
+            return grounder.ground(extra)
+        if folder is None:
+            folder = CollisionFolder(grounder.ground([f for fs in certified.values() for f in fs]), domain, guards)
+        return folder.apply(sorted(collision_facts))
+
+    def lazy_check(task: Task, plan: Plan) -> int:
+        ts = time.perf_counter()
+        new_coll = 0
+        for step, pred, args in _relied_pairs(domain, guards, task, plan):
+            if (pred, args) in collision_facts:
+                continue
+            test = test_of_pred[pred]
+            if test.fn(*args):
+                key = tuple(geo.did(x) for x in args[1:])
+                add_collision(pred, args, geo.robot_part_of(args[0], key))
+                new_coll += 1
+        lap("check", ts)
+        return new_coll
+
+    def dense_check(plan: Plan) -> Certificate | Collision:
+        nonlocal dense, dropped, folder
+        ts = time.perf_counter()
+        outcome = certify(geo, domain, plan, density=density, clearance=False)
+        lap("certify", ts)
+        if isinstance(outcome, Collision):
+            dense += 1
+            if outcome.key is not None:
+                pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"
+                add_collision(pred, (outcome.trajectory, *(geo.pddl(x) for x in outcome.key)), outcome.robot_part)
+            else:
+                dropped += 1
+                certified.pop(outcome.trajectory, None)
+                folder = None  # the motion leaves the task: ground again
+            report("certify", f"dense check: {outcome.trajectory} hits {outcome.obstacle} with {outcome.robot_part}")
+        return outcome
+
+    def improve(task: Task, plan: Plan, cert: Certificate) -> tuple[Task, Plan, Certificate]:
+        """Plan neighbourhood graph search and action elimination around the certified plan,
+        on the motions sampled so far and the collisions known; every better candidate is
+        lazily checked and certified before it replaces the plan."""
+        nonlocal improve_rounds, expanded
+        size = improve_states[0]
+        while size <= improve_states[1] and not out_of_time():
+            ts = time.perf_counter()
+            c = Compiled(task.with_costs(costs) if costs else task)
+            ops = _op_indices(c, task, plan)
+            try:
+                cand = eliminate_actions(c, ops)
+                cand = neighbourhood_search(c, cand, max_states=size, budget=Budget(deadline, None))
+                cand = eliminate_actions(c, cand)
+            except Limit:
+                lap("improve", ts)
+                break
+            lap("improve", ts)
+            if plan_cost(c, cand) >= plan_cost(c, ops) - 1e-9:
+                size *= 2
+                continue
+            unit = task.unit_cost and costs is None
+            acts = tuple(Action(task.operators[o].name, task.operators[o].args) for o in cand if not task.operators[o].artificial)
+            candidate = Plan(acts, None if unit else plan_cost(c, cand))
+            report("improve", f"neighbourhood {size}: candidate of cost {plan_cost(c, cand):g}, {len(acts)} steps")
+            if lazy_check(task, candidate):
+                task = make_task(grounder)
+                continue
+            outcome = dense_check(candidate)
+            if isinstance(outcome, Collision):
+                if folder is None:
+                    break  # a motion was dropped; keep the certified plan
+                task = make_task(grounder)
+                continue
+            plan, cert = candidate, outcome
+            improve_rounds += 1
+        return task, plan, cert
 
     while True:
         level += 1
@@ -384,21 +455,21 @@ def plan_tamp(
         report("sample", f"level {level}: {new} new motions, {len(certified)} in all")
         if new == 0 and level > 1:
             return finish(TampStatus.UNSOLVABLE)
-        ts = time.perf_counter()
-        objs = tuple(TypedName(n, ("trajectory",)) for n in sorted(certified, key=lambda x: int(x[1:])))
-        grounder = Grounder(domain, replace(problem, objects=tuple(problem.objects) + objs))
-        lap("ground", ts)
+        folder = None
         while True:
             if out_of_time():
                 return finish(TampStatus.TIME_LIMIT)
             ts = time.perf_counter()
-            extra = [f for fs in certified.values() for f in fs] + sorted(collision_facts)
-            task = grounder.ground(extra)
+            if folder is None:
+                objs = tuple(TypedName(n, ("trajectory",)) for n in sorted(certified, key=lambda x: int(x[1:])))
+                grounder = Grounder(stripped or domain, replace(first_problem, objects=tuple(first_problem.objects) + objs))
+            task = make_task(grounder)
             last_task = task
             lap("ground", ts)
             ts = time.perf_counter()
             remaining = None if deadline is None else max(1e-3, deadline - time.perf_counter())
-            res = solve(task, search=search, heuristic=heuristic, costs=costs, timeout=remaining, seed=search_seed)
+            res = solve(task, search=search, heuristic=heuristic, costs=costs, timeout=remaining, seed=search_seed,
+                        improve=False)
             searches += 1
             expanded += res.statistics.expanded
             lap("search", ts)
@@ -408,37 +479,63 @@ def plan_tamp(
             if res.plan is None:
                 break  # more samples
             plan = res.plan
-            ts = time.perf_counter()
-            new_coll = 0
-            for step, pred, args in _relied_pairs(domain, guards, task, plan):
-                if (pred, args) in collision_facts:
-                    continue
-                test = test_of_pred[pred]
-                if test.fn(*args):
-                    key = tuple(geo.did(x) for x in args[1:])
-                    add_collision(pred, args, geo.robot_part_of(args[0], key))
-                    new_coll += 1
-            lap("check", ts)
+            new_coll = lazy_check(task, plan)
             report("check", f"{new_coll} collision(s) found" if new_coll else "every relied-on pair is free")
             if new_coll:
                 continue
-            ts = time.perf_counter()
-            outcome = certify(geo, domain, plan, density=density)
-            lap("certify", ts)
+            outcome = dense_check(plan)
             if isinstance(outcome, Collision):
-                dense += 1
-                if outcome.key is not None:
-                    pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"
-                    add_collision(pred, (outcome.trajectory, *(geo.pddl(x) for x in outcome.key)), outcome.robot_part)
-                else:
-                    dropped += 1
-                    certified.pop(outcome.trajectory, None)
-                report("certify", f"dense check: {outcome.trajectory} hits {outcome.obstacle} with {outcome.robot_part}")
                 continue
+            if first_problem is not problem:  # warm start: improve over free orders
+                ts = time.perf_counter()
+                objs = tuple(TypedName(n, ("trajectory",)) for n in sorted(certified, key=lambda x: int(x[1:])))
+                grounder = Grounder(stripped or domain, replace(problem, objects=tuple(problem.objects) + objs))
+                folder = None
+                task = make_task(grounder)
+                lap("ground", ts)
+            task, plan, outcome = improve(task, plan, outcome)
+            last_task = task
+            ts = time.perf_counter()
+            outcome = certify(geo, domain, plan, density=density)  # the same dense check, with clearances
+            lap("certify", ts)
+            if isinstance(outcome, Collision):  # it passed moments ago: a bug
+                raise TampError(f"internal error: the certified plan failed its final check: {outcome}")
+            ts = time.perf_counter()
             check = validate_plan(task, plan)
-            if not check.valid:  # a bug, never bad input
-                raise TampError(f"internal error: the TAMP plan failed validation: {check}")
+            full = validate_plan((domain, _full_problem(problem, certified, collision_facts)), plan)
+            lap("validate", ts)
+            if not (check.valid and full.valid):  # a bug, never bad input
+                raise TampError(f"internal error: the TAMP plan failed validation: {check if not check.valid else full}")
             return finish(TampStatus.SOLVED, plan, outcome)
+
+
+def _op_indices(c: Compiled, task: Task, plan: Plan) -> list[int]:
+    """The operator indices ``plan`` applies on ``task`` (the first applicable one per step)."""
+    by: dict[tuple, list[int]] = {}
+    for k, op in enumerate(task.operators):
+        if not op.artificial:
+            by.setdefault((op.name, op.args), []).append(k)
+    s = c.init
+    out = []
+    for a in plan.actions:
+        for k in by.get((a.name, tuple(a.args)), ()):
+            if s & c.pre_mask[k] == c.pre_mask[k] and not s & c.neg_mask[k]:
+                out.append(k)
+                s = (s & c.keep_mask[k]) | c.add_mask[k]
+                break
+        else:
+            raise TampError(f"internal error: plan step {a} does not apply on the grounded task")
+    # artificial goal operators (disjunctive goals) are left to the search's own plans
+    return out
+
+
+def _full_problem(problem, certified: Mapping[str, list], collisions) -> object:
+    """The PDDL problem with the trajectory objects, their certified facts and every collision
+    found: the returned plan is validated on it against the unstripped lifted domain."""
+    objs = tuple(TypedName(n, ("trajectory",)) for n in sorted(certified, key=lambda x: int(x[1:])))
+    init = tuple(problem.init) + tuple(Atom(p, a) for fs in certified.values() for p, a in fs) + tuple(
+        Atom(p, a) for p, a in sorted(collisions))
+    return replace(problem, objects=tuple(problem.objects) + objs, init=init)
 
 
 __all__ = ["Progress", "TampError", "TampResult", "TampStatistics", "TampStatus", "plan_tamp"]

@@ -232,6 +232,8 @@ class GeometryStreams:
         self._hits: dict[tuple[str, tuple[str, ...]], str | None] = {}
         self._obstacles: dict[tuple[str, ...], SceneObject] = {}
         self._next = itertools.count(1)
+        #: (joint, detach) -> the prepared sampler and the motion the placement probe found with it
+        self._probed: dict[tuple[tuple[str, str], bool], tuple[_SamplerPrep, Trajectory]] = {}
 
     # -- names
     def did(self, name: str) -> str:
@@ -258,19 +260,33 @@ class GeometryStreams:
         pls = cell.clamp_placements(j)
         cids = cell.tools_of_type(j.clamp_type)
         chosen = None
+        found: dict[tuple[int, bool], tuple[_SamplerPrep, Trajectory]] = {}
         if cids and len(pls) > 1:
             probe = np.random.default_rng(0)
             attach_ok = []
-            for pl in pls:
-                on = any(self._try(self._clamp_prep(j, cids[0], pl, detach=False), k, probe).ok for k in range(self.patience))
-                if on:
-                    attach_ok.append(pl)
-                    if any(self._try(self._clamp_prep(j, cids[0], pl, detach=True), k, probe).ok for k in range(self.patience)):
-                        chosen = pl
+
+            def works(i: int, pl: ClampPlacement, detach: bool) -> bool:
+                prep = self._clamp_prep(j, cids[0], pl, detach=detach)
+                for k in range(self.patience):
+                    r = self._try(prep, k, probe)
+                    if r.ok:  # kept: the sampler's first motion on this placement
+                        found[(i, detach)] = (prep, r)
+                        return True
+                return False
+
+            for i, pl in enumerate(pls):
+                if works(i, pl, False):
+                    attach_ok.append((i, pl))
+                    if works(i, pl, True):
+                        chosen = (i, pl)
                         break
             chosen = chosen or (attach_ok[0] if attach_ok else None)
-        self._placements[joint] = chosen or pls[0]
-        return self._placements[joint]
+        i, pl = chosen or (0, pls[0])
+        self._placements[joint] = pl
+        for detach in (False, True):
+            if (i, detach) in found:
+                self._probed[(joint, detach)] = found[(i, detach)]
+        return pl
 
     def obstacle(self, key: tuple[str, ...]) -> SceneObject:
         """A movable object as a scene object: ``(beam,)`` assembled, or ``(earlier, later)`` a clamp on that joint."""
@@ -366,7 +382,8 @@ class GeometryStreams:
         self.counters.waypoint_checks += getattr(r, "checks", 0) or 0
         return r
 
-    def _generate(self, stream: str, inputs: tuple[str, ...], prep: _SamplerPrep | Failure, rng: np.random.Generator) -> Iterator[Motion]:
+    def _generate(self, stream: str, inputs: tuple[str, ...], prep: _SamplerPrep | Failure, rng: np.random.Generator,
+                  first: Trajectory | None = None) -> Iterator[Motion]:
         if isinstance(prep, Failure):
             self.failures.append(Failure(stream, inputs, prep.label, prep.reason, prep.message))
             self.counters.sampler_failures += 1
@@ -375,9 +392,12 @@ class GeometryStreams:
         misses = 0
         limit = self.patience * len(prep.checkers)
         while misses < limit:
-            r = self._try(prep, k, rng)
-            v = k % len(prep.checkers)
-            k += 1
+            if first is not None:  # found already (the placement probe): yield it before sampling more
+                r, first, v = first, None, 0
+            else:
+                r = self._try(prep, k, rng)
+                v = k % len(prep.checkers)
+                k += 1
             if not r.ok:
                 misses += 1
                 self.counters.sampler_failures += 1
@@ -407,7 +427,12 @@ class GeometryStreams:
         if not cids:
             prep: _SamplerPrep | Failure = Failure("", (), f"clamp {joint.earlier}-{joint.later}", FailureReason.INVALID.value, f"no clamp of type {ctype} in the design")
         else:
-            prep = self._clamp_prep(joint, cids[0], self.placement(joint.key), detach=detach)
+            pl = self.placement(joint.key)
+            probed = self._probed.get((joint.key, detach))
+            if probed is not None:
+                prep, first = probed
+                return self._generate(stream, (clamptype, beam1, beam2), prep, rng, first)
+            prep = self._clamp_prep(joint, cids[0], pl, detach=detach)
         return self._generate(stream, (clamptype, beam1, beam2), prep, rng)
 
     def sample_attach(self, clamptype: str, beam1: str, beam2: str) -> Iterator[Motion]:

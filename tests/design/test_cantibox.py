@@ -204,16 +204,65 @@ def test_each_beam_can_be_brought_in_along_its_assembly_direction(box):
     assert blocked == []
 
 
+#: tool rack (docs/cantibox.md): two rows of storage frames in front of the boxes
+RACK_ROWS_Y = (-1500.0, -2700.0)
+#: storage frames of one row at least this far apart (the clamp model reaches 400 mm along -x)
+RACK_MIN_PITCH = 1100.0
+#: a tool held at its storage frame keeps the robot and itself this far from every other stored tool
+RACK_MIN_CLEARANCE = 300.0
+
+
 def test_tool_rack_and_pickup_station_follow_the_cell_layout(box):
     name, d = box
-    xs = sorted(t.storage.origin[0] for t in d.tools)
+    rows: dict[float, list[float]] = {}
     for t in d.tools:
         f = t.storage
-        assert f.origin[1] == -1500.0 and f.origin[2] == 900.0 and 0.0 <= f.origin[0] <= 7000.0
+        assert f.origin[1] in RACK_ROWS_Y and f.origin[2] == 900.0 and 0.0 <= f.origin[0] <= 10000.0
         assert f.xaxis == pytest.approx((1.0, 0.0, 0.0)) and f.zaxis == pytest.approx((0.0, 0.0, -1.0))
-    assert min(b - a for a, b in zip(xs, xs[1:])) >= 600.0
+        rows.setdefault(f.origin[1], []).append(f.origin[0])
+    for xs in rows.values():
+        xs.sort()
+        assert min((b - a for a, b in zip(xs, xs[1:])), default=math.inf) >= RACK_MIN_PITCH
+    assert abs(RACK_ROWS_Y[0] - RACK_ROWS_Y[1]) >= RACK_MIN_PITCH
     p = d.pickup_station
     assert math.dist(p.origin, (8500.0, 3000.0, 900.0)) < 1.0 and p.zaxis == pytest.approx((0.0, 0.0, -1.0))
+
+
+def test_every_tool_docks_at_its_storage_frame_clear_of_its_neighbours(box):
+    """The robot carrying a tool moves the last 200 mm down onto its storage frame
+    (as the exporter's rack motion does: robarch/export/expand.py) without collision,
+    every other tool stored; at the docked pose the robot and the tool stay
+    RACK_MIN_CLEARANCE from the other stored tools."""
+    import fcl
+
+    from robarch.geometry import CollisionChecker, Workcell, attach_tool
+    from robarch.geometry.motions import flange_for_interface, linear_motion
+    from robarch.geometry.transforms import frame_matrix, translation
+
+    def obj(ext, T):
+        return fcl.CollisionObject(fcl.Box(*ext), fcl.Transform(T[:3, :3], T[:3, 3]))
+
+    name, d = box
+    cell = Workcell.from_design(d)
+    failed, closest = [], (math.inf, None)
+    for t in d.tools:
+        scene = cell.scene(assembled=(), on_robot=[t.id])
+        checker = CollisionChecker(cell.model, scene, attached=[attach_tool(t.id, cell.tool_model(t.id))])
+        S = frame_matrix(t.storage)
+        on, z = flange_for_interface(cell.kin, S), S[:3, 2]
+        G = cell.kin.sample_gantry(on, np.random.default_rng(0), 12)
+        r = linear_motion(cell.kin, checker, translation(-200.0 * z) @ on, z, 200.0, gantry=G, label=f"dock {t.id}")
+        if not r.ok:
+            failed.append((t.id, r.message))
+            continue
+        others = [(oid, ext, T) for oid, _, ext, T in scene.world_boxes() if scene.get(oid).kind == "tool"]
+        for part, _, ext, T in checker.robot_world_boxes(r.q[-1]):
+            for oid, ext2, T2 in others:
+                dist = fcl.distance(obj(ext, T), obj(ext2, T2), fcl.DistanceRequest(), fcl.DistanceResult())
+                closest = min(closest, (dist, f"{t.id} docked: {part} - {oid}"))
+    print(f"{name}: every tool docks; closest to a neighbour {closest[0]:.0f} mm ({closest[1]})")
+    assert failed == []
+    assert closest[0] >= RACK_MIN_CLEARANCE, closest
 
 
 def builder():

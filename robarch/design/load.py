@@ -166,8 +166,13 @@ def build_design(data: dict[str, Any], source: str | None = None) -> Design:
         joints.append(Joint(j["earlier"], j["later"], ct, derived, round(angle, 6)))
     robot_d = data.get("robot", {"builtin": "gantry-irb4600"})
     robot = Robot(builtin=robot_d.get("builtin"), urdf=robot_d.get("urdf"))
-    if robot.urdf and source:
-        robot = Robot(builtin=None, urdf=str((Path(source).parent / robot.urdf)))
+    if robot.urdf:
+        urdf = Path(robot.urdf)
+        if not urdf.is_absolute() and source:
+            urdf = Path(source).parent / urdf
+        robot = Robot(builtin=None, urdf=str(urdf.resolve()))
+        if not urdf.is_file():
+            problems.append(Problem("robot.urdf", f"expected a URDF file, found no file at {urdf}"))
     pickup = _frame(data["pickup_station"], "pickup_station", problems) if "pickup_station" in data else DEFAULT_PICKUP
     design = Design(
         name=data["name"],

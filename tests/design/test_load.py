@@ -204,8 +204,12 @@ def test_robot_urdf_path_is_resolved_against_the_design_folder(tmp_path):
     data["robot"] = {"urdf": "robots/arm.urdf"}
     path = tmp_path / "d.json"
     path.write_text(json.dumps(data), encoding="utf-8")
+    with pytest.raises(InputError, match=r"robot.urdf: expected a URDF file, found no file"):
+        load_design(path)
+    (tmp_path / "robots").mkdir()
+    (tmp_path / "robots" / "arm.urdf").write_text("<robot name='arm'/>")
     d = load_design(path)
-    assert d.robot.builtin is None and d.robot.urdf == str(tmp_path / "robots" / "arm.urdf")
+    assert d.robot.builtin is None and d.robot.urdf == str((tmp_path / "robots" / "arm.urdf").resolve())
 
 
 def test_loading_does_not_change_the_input_document():

@@ -61,6 +61,24 @@ def test_blocked_approach_names_the_obstacle_and_part(small_cell):
     assert "blocker" in str(r) and r.robot_part in str(r)
 
 
+def test_approach_starting_inside_an_allowed_neighbour_is_reported(small_cell, design_file):
+    """The held beam may touch the platform at its final pose, but an approach whose start (where
+    the free move ends) is inside the platform is not a motion: declared slightly upwards, ground
+    beam a would rise out of the ground (its start 300 mm back is 15 mm deep in the platform)."""
+    from robarch.design import build_design
+    from robarch.geometry import Workcell
+
+    from tests.geometry.conftest import frame_doc
+
+    doc = frame_doc()
+    doc["beams"][0]["assembly_direction"] = [0.99875, 0, 0.05]
+    cell = Workcell.from_design(build_design(doc, "up.json"))
+    r = assembly_approach(cell, "a", np.random.default_rng(0), extra_gantry=0)
+    assert not r.ok and r.reason is FailureReason.COLLISION
+    assert "start of the 300 mm approach" in r.message
+    assert r.robot_part == "a" and r.obstacle == "platform"
+
+
 def test_unreachable_is_reported(small_cell):
     cell = small_cell
     far = flange_for_interface(cell.kin, pose(np.diag([1.0, -1.0, -1.0]), (0, 0, -3000)))
@@ -93,13 +111,19 @@ def clamp_cell():
         {"id": "p", "start": [2500, 1100, 0], "end": [2500, 1100, 2000], "section": [100, 100], "method": "clamped", "gripper_type": "PG1500"},
         {"id": "e", "start": [1000, 2000, 1050], "end": [4000, 2000, 1050], "section": [100, 100], "method": "screwed", "gripper_type": "PG1500"},
         {"id": "f", "start": [2500, 1500, 1150], "end": [2500, 2700, 1150], "section": [100, 100], "method": "clamped", "gripper_type": "PG1500"},
+        # across e at 60°, ending 300 mm past it on one side (a brace-like lap joint)
+        {"id": "g", "start": [3000.0, 2000 - 300 * 3**0.5, 1150], "end": [3600.0, 2000 + 300 * 3**0.5, 1150], "section": [100, 100], "method": "clamped", "gripper_type": "PG1500"},
     ]
-    joints = [{"earlier": "a", "later": "p", "clamp_type": "CL3"}, {"earlier": "e", "later": "f", "clamp_type": "CL3"}]
+    joints = [
+        {"earlier": "a", "later": "p", "clamp_type": "CL3"},
+        {"earlier": "e", "later": "f", "clamp_type": "CL3"},
+        {"earlier": "e", "later": "g", "clamp_type": "CL3"},
+    ]
     return Workcell.from_design(build_design(frame_doc(extra, joints), "clamps.json"))
 
 
 def test_clamp_on_a_sill_lying_on_the_platform_is_diagnosed(small_cell):
-    """The clamp's robot interface sits 130 mm below the contact plane (clear of the later beam):
+    """The clamp's robot interface sits 150 mm below the contact plane (clear of the later beam):
     on a 100 mm beam lying on the platform with the later beam on top it would be under the
     platform, and the failure says so."""
     r = clamp_attach(small_cell, ("a", "c"), np.random.default_rng(0))
@@ -107,20 +131,98 @@ def test_clamp_on_a_sill_lying_on_the_platform_is_diagnosed(small_cell):
     assert r.obstacle == "platform" and r.robot_part is not None
 
 
-@pytest.mark.parametrize("joint", [("a", "p"), ("e", "f")])
+def _clamp_penetration(cell, joint, clamp_id, Q):
+    """Deepest penetration (mm) of any clamp solid into the joint's two beams over waypoints ``Q``,
+    measured box by box with the separating-axis depth (independent of the collision checker)."""
+    from robarch.geometry.collision import obb_penetration
+    from robarch.geometry.scene import beam_pose
+
+    cm = cell.tool_model(clamp_id)
+    ti = cell.model.link_index("tool_interface")
+    T = cell.model.fk(np.atleast_2d(Q))[:, ti]
+    worst = -np.inf
+    for bid in joint:
+        B = cell.design.beam(bid)
+        TB = beam_pose(B)
+        for b in cm.boxes:
+            W = T @ b.pose
+            k = W.shape[0]
+            d = obb_penetration(W[:, :3, 3], W[:, :3, :3], np.repeat(b.extents[None] / 2, k, 0),
+                                np.repeat(TB[None, :3, 3], k, 0), np.repeat(TB[None, :3, :3], k, 0),
+                                np.repeat(np.asarray(B.extents, float)[None] / 2, k, 0))
+            worst = max(worst, float(d.max()))
+    return worst
+
+
+@pytest.mark.parametrize("joint", [("a", "p"), ("e", "f"), ("e", "g")])
 def test_clamp_attach_and_detach(clamp_cell, joint):
+    from robarch.geometry.motions import polyline_waypoints
+
     cell = clamp_cell
     at = clamp_attach(cell, joint, np.random.default_rng(0))
     assert at.ok, str(at)
-    cm = cell.tool_model(at.details["clamp"])
+    cid = at.details["clamp"]
+    cm = cell.tool_model(cid)
     pl = next(p for p in cell.clamp_placements(joint) if p.side == at.details["side"])
     A = pl.jaw @ cm.attach_in_jaw
-    _assert_linear(cell, at, A[:3, 2])
     end = cell.model.fk(at.q[-1])[cell.model.link_index("tool_interface")]
     np.testing.assert_allclose(end, A, atol=1e-6)
-    de = clamp_detach(cell, joint, np.random.default_rng(0), placement=pl, clamp_id=at.details["clamp"])
+    de = clamp_detach(cell, joint, np.random.default_rng(0), placement=pl, clamp_id=cid)
     assert de.ok, str(de)
-    _assert_linear(cell, de, -A[:3, 2])
+    # detach follows the retreat (off along the later beam, then away from it); attach is its reverse
+    retreat = cell.clamp_retreat(pl, tool_model=cm)
+    assert len(retreat) == 2
+    on = flange_for_interface(cell.kin, A)
+    want = polyline_waypoints(on, retreat)
+    for traj, poses in ((de, want), (at, want[::-1])):
+        np.testing.assert_allclose(cell.kin.flange_pose(traj.q), poses, atol=1e-6)
+        assert np.ptp(traj.q[:, :3], axis=0).max() == 0
+        assert np.abs(np.diff(traj.q, axis=0)).max() <= 0.15 + 1e-9
+    assert de.details["retreat_mm"] == [round(float(d), 1) for _, d in retreat]
+
+
+@pytest.mark.parametrize("joint", [("a", "p"), ("e", "f"), ("e", "g")])
+def test_clamp_detach_never_penetrates_the_joint_beams(clamp_cell, joint):
+    """Both beams present: the free end of the detach is collision-free with no contact allowed,
+    and no waypoint has a clamp solid inside either beam by more than the tolerance."""
+    cell = clamp_cell
+    de = clamp_detach(cell, joint, np.random.default_rng(0))
+    assert de.ok, str(de)
+    cid = de.details["clamp"]
+    scene = cell.scene(assembled=cell.earlier_in_order(joint[1]) + (joint[1],), on_robot=[cid])
+    strict = CollisionChecker(cell.model, scene, attached=[attach_tool(cid, cell.tool_model(cid))])
+    assert strict.check(de.q[-1]) == ()
+    assert not strict.colliding(de.q).any()
+    assert _clamp_penetration(cell, joint, cid, de.q) <= strict.tolerance
+    # at the free end the clamp is clear of both beams by a margin, not just touching
+    assert _clamp_penetration(cell, joint, cid, de.q[-1:]) < -5.0
+
+
+def test_straight_slide_off_an_angled_lap_joint_would_cut_through_the_later_beam(clamp_cell):
+    """What the retreat avoids: sliding the clamp straight back along its attachment z at a 60°
+    lap joint drives the guide plates through the later beam (the measure above catches it)."""
+    from robarch.geometry.motions import polyline_waypoints
+
+    cell = clamp_cell
+    joint = ("e", "g")
+    de = clamp_detach(cell, joint, np.random.default_rng(0))
+    assert de.ok, str(de)
+    cid = de.details["clamp"]
+    cm = cell.tool_model(cid)
+    pl = next(p for p in cell.clamp_placements(joint) if p.side == de.details["side"])
+    A = pl.jaw @ cm.attach_in_jaw
+    # the clamp's frame moved directly (no robot): penetration of its solids along the straight slide
+    straight = polyline_waypoints(A, ((-A[:3, 2], 200.0),))
+    from robarch.geometry.collision import obb_penetration
+    from robarch.geometry.scene import beam_pose
+
+    B = cell.design.beam("g")
+    TB = beam_pose(B)
+    depth = max(
+        float(obb_penetration((W := T @ b.pose)[None, :3, 3], W[None, :3, :3], b.extents[None] / 2, TB[None, :3, 3], TB[None, :3, :3], np.asarray(B.extents, float)[None] / 2)[0])
+        for T in straight for b in cm.boxes
+    )
+    assert depth > 10.0
 
 
 def test_trapped_clamp_is_diagnosed(clamp_cell):

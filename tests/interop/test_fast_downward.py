@@ -64,3 +64,29 @@ def test_stream_experiments_parse(tmp_path, name, path, experiment):
     # no trajectory objects exist before the streams run: the translator parses
     # the files and finds the goal unreachable, which it reports as success
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("experiment", ["E01", "E02", "E03", "E05"])
+@pytest.mark.parametrize("name,path", DESIGNS, ids=[d[0] for d in DESIGNS])
+def test_robarch_plans_pass_unified_planning_validator(tmp_path, name, path, experiment):
+    """robarch's own plans, checked by an independent validator."""
+    from robarch.pddl import ground, parse_domain, parse_problem
+    from robarch.plans import write_sas_plan
+    from robarch.search import solve
+
+    design = _design(path)
+    gen = generate(design, experiment)
+    files = _write(tmp_path, gen.files())
+    domain = parse_domain(gen.domain, "domain.pddl")
+    task = ground(domain, parse_problem(gen.problem, "problem.pddl", domain=domain))
+    result = solve(task)
+    assert result.plan is not None, result.status
+    (tmp_path / "robarch.plan").write_text(write_sas_plan(result.plan))
+    assert up_validate(files["domain.pddl"], files["problem.pddl"], tmp_path / "robarch.plan")
+    counts = result.plan.counts()
+    print(f"\n{name} {experiment}: robarch {len(result.plan)} steps, counts {counts}")
+    if experiment == "E05":
+        # every clamped joint gets one attach and one detach; each clamp leaves and returns once at least
+        used = {a.args[0] for a in result.plan.actions if a.name == "pick_clamp_from_storage"}
+        assert counts["clamp"] >= 2 * len(design.clamped_joints()) + 2 * len(used)

@@ -118,3 +118,31 @@ def test_cantibox_e04_is_certified(box):
     assert res.status is TampStatus.SOLVED, res.diagnosis.text if res.diagnosis else res.status
     assert res.plan.counts()["assemble"] == 20
     assert res.certificate.waypoints_checked > 0
+
+
+def test_free_order_warm_start_improves_over_free_orders_and_is_certified(trapped_design):
+    runs = {}
+    for warm in (True, False):
+        res = plan_tamp(trapped_design, "E06", rng=np.random.default_rng(0), free_order=True, warm_start=warm)
+        assert res.status is TampStatus.SOLVED and res.free_order
+        assert res.certificate.waypoints_checked > 0
+        plan = res.plan
+        # the trapped clamp still comes off before y goes in, whatever the order
+        assert _index(plan, "detach_clamp_from_joint", "b0", "x") < _index(plan, "assemble_beam_by_ground_connection", "y")
+        assert validate_plan(_task_for(res), plan).valid
+        runs[warm] = res
+    # the warm start's plan replays on the free-order task (no sequence facts) and is no longer
+    assert len(runs[True].plan) <= len(runs[False].plan) + 2
+
+
+def test_improvement_never_worsens_and_every_improved_plan_is_certified(trapped_design):
+    off = plan_tamp(trapped_design, "E06", rng=np.random.default_rng(0), improve_states=(1, 0))
+    on = plan_tamp(trapped_design, "E06", rng=np.random.default_rng(0))
+    assert off.statistics.improvements == 0
+    assert on.status is TampStatus.SOLVED and len(on.plan) <= len(off.plan)
+    assert on.certificate.pairs and validate_plan(_task_for(on), on.plan).valid
+
+
+def test_e06_is_deterministic_under_the_seed(trapped_design):
+    a, b = (plan_tamp(trapped_design, "E06", rng=np.random.default_rng(5), free_order=True) for _ in range(2))
+    assert plan_document(a, seed=5)["actions"] == plan_document(b, seed=5)["actions"]

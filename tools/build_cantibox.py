@@ -338,9 +338,12 @@ def build_geometry(name):
                 K1, K3 = add(K1, mul(n, -e / 2)), add(K3, mul(n, -e / 2))
         u = unit(sub(K3, K1))
         span = math.dist(K1, K3)
+        d = mul(n, -1.0)
         if foot is None:  # stands on the platform
             foot = (K1[2] - half_height(u, n) - 0.5) / u[2]
-        lines[kid] = Line(sub(K1, mul(u, foot)), add(K3, mul(u, length[kid] - span - foot)), n, mul(n, -1.0))
+            # comes in level (not rising into place): backed off along it, the foot stays above the platform
+            d = unit((d[0], d[1], min(d[2], 0.0)))
+        lines[kid] = Line(sub(K1, mul(u, foot)), add(K3, mul(u, length[kid] - span - foot)), n, d)
 
     # centre the box's plan in the cell
     xs = [v[0] for ln in lines.values() for v in (ln.start, ln.end)]

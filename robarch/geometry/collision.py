@@ -16,7 +16,8 @@ Contact within ``tolerance`` (mm of penetration, default 1) is not a
 collision, so touching faces (a beam resting on the platform, two joined
 beams) are free. Pairs in ``allowed`` (names: a link, an attached object id or
 a scene object id) are never reported: e.g. the held beam with the beams it
-joins, a clamp with its joint's two beams.
+joins at its final pose. Clamp motions need none: the clamp model fits its
+joint and its retreat leaves both beams.
 """
 
 from __future__ import annotations

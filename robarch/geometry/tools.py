@@ -94,7 +94,9 @@ def clamp_model(
     * the **body** and the **arm** with the robot interface, entirely beside
       the earlier beam (y beyond the hook) and at least ``under_clearance`` mm
       below the contact plane, so the later beam — notched into the earlier
-      one by 20–40 mm and passing over the body — never meets them.
+      one by 20–40 mm and passing over the body — never meets them. The body
+      ends 20 mm past the earlier beam's far face (z = -120), so two clamps on
+      neighbouring faces of one beam, ~200 mm apart, can sit side by side.
 
     The robot interface is on the arm's outer face, ``interface_offset`` mm
     along the earlier beam and ``interface_depth`` mm below the contact plane;
@@ -109,7 +111,7 @@ def clamp_model(
     arm_x0, arm_x1 = 150.0, o + 90.0
     pz = 2.0  # guide plates' underside, just above the earlier beam's top face
     in_jaw = (
-        box("body", (0, (yb + yo) / 2, (zt + zt - 100.0) / 2), (300, yo - yb, 100)),
+        box("body", (0, (yb + yo) / 2, (zt - 120.0) / 2), (300, yo - yb, 120.0 + zt)),  # down to z = -120: 20 mm past a 100 mm beam
         box("hook", (0, (y0 + yb) / 2, (zt + zt - 60.0) / 2), (300, 20, 60)),
         box("guide0", (-plate_offset, (-40 + y0) / 2, pz + 60), (40, y0 + 40, 120)),
         box("guide1", (plate_offset, (-40 + y0) / 2, pz + 60), (40, y0 + 40, 120)),

@@ -83,6 +83,7 @@ def eager(
     budget: Budget,
     counters: Counters,
     rng: random.Random | None = None,
+    sym=None,
 ) -> Outcome:
     """Best-first search with duplicate detection (reopening unless greedy).
 
@@ -90,13 +91,17 @@ def eager(
     the earlier generated. Paths with ``g >= bound`` are pruned, and with an
     admissible ``h`` (A*, weight 1) also those with ``g + h >= bound``.
     With weight 1 and an admissible ``h`` the first goal popped is optimal
-    and ``lower_bound`` is the largest ``f`` expanded.
+    and ``lower_bound`` is the largest ``f`` expanded. With ``sym``
+    (:class:`~robarch.search.symmetry.Symmetries`) states are identified by
+    their canonical form, so each orbit is expanded once; the plan is then
+    retraced in real states.
     """
     cost = c.cost
     keep, addm = c.keep_mask, c.add_mask
     astar = not greedy and weight == 1.0
     s0 = c.init
-    ids = {s0: 0}
+    canon = sym.canon if sym else None
+    ids = {canon(s0) if canon else s0: 0}
     states = [s0]
     g = [0]
     parent = [-1]
@@ -120,7 +125,15 @@ def eager(
         if astar and key > best_f:
             best_f = key
         if c.is_goal(s):
-            return Outcome(_trace(parent, via, sid), False, lower_bound=gs if astar else None)
+            if canon is None:
+                return Outcome(_trace(parent, via, sid), False, lower_bound=gs if astar else None)
+            from robarch.search.symmetry import retrace
+
+            chain = [sid]
+            while parent[chain[-1]] >= 0:
+                chain.append(parent[chain[-1]])
+            path = [canon(states[i]) for i in reversed(chain)]
+            return Outcome(retrace(c, sym, path), False, lower_bound=gs if astar else None)
         closed[sid] = True
         counters.expanded += 1
         if counters.expanded & 15 == 0:
@@ -135,10 +148,11 @@ def eager(
             g2 = gs + cost[o]
             if g2 >= bound:
                 continue
-            tid = ids.get(t)
+            key_t = canon(t) if canon else t
+            tid = ids.get(key_t)
             if tid is None:
                 tid = len(states)
-                ids[t] = tid
+                ids[key_t] = tid
                 states.append(t)
                 g.append(g2)
                 parent.append(sid)
@@ -156,6 +170,7 @@ def eager(
                 g[tid] = g2
                 parent[tid] = sid
                 via[tid] = o
+                states[tid] = t
                 closed[tid] = False
             else:
                 continue

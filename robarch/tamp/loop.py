@@ -40,11 +40,16 @@ from robarch.pddl.ground import Task
 from robarch.plans import Action, Plan
 from robarch.search import Status, solve, validate_plan
 from robarch.search.compiled import Compiled
-from robarch.search.engine import Budget, Limit, eliminate_actions, neighbourhood_search, plan_cost
+from robarch.search.engine import Budget, Limit, eliminate_actions, neighbourhood_search, plan_cost, relocate_blocks
+from robarch.search.invariants import black_variable
 from robarch.tamp.certify import Certificate, Collision, certify, replay
 from robarch.tamp.compile import CollisionFolder, Guard, guards_of, strip_guards
 from robarch.tamp.diagnose import Diagnosis, diagnose
 from robarch.tamp.streams import SAMPLER, Binding, GeometryStreams, Motion, build_registry, certified_facts, instances
+
+
+#: plan improvement after the first certified plan: first and largest neighbourhood (states)
+IMPROVE_STATES: dict[str, tuple[int, int]] = {"fixed": (1000, 16384), "free": (1000, 262144)}
 
 
 class TampStatus(enum.Enum):
@@ -240,7 +245,7 @@ def plan_tamp(
     progress: Callable[[Progress], None] | None = None,
     stream_options: Mapping[str, object] | None = None,
     necessary_streams: bool = True,
-    improve_states: tuple[int, int] = (1000, 65536),
+    improve_states: tuple[int, int] | None = None,
     warm_start: bool = True,
 ) -> TampResult:
     """Plan ``experiment`` (E04 or E06) for ``design`` with geometry in the loop.
@@ -254,12 +259,15 @@ def plan_tamp(
     ``improve_states``: the first and the largest neighbourhood (states) of the
     plan improvement after the first certified plan (doubling when a round finds
     nothing better; a count, not a time, so runs are deterministic); ``(1, 0)``
-    turns improvement off. ``warm_start`` (free order only, designs with an
+    turns improvement off. Default: up to 16384 states with a fixed order, 262144
+    with free order (:data:`IMPROVE_STATES`). ``warm_start`` (free order only, designs with an
     ``assembly_order``): find the first certified plan with the design's order as
     an extra constraint, then improve it over free orders (see docs/tamp.md).
     """
     t0 = time.perf_counter()
     deadline = None if timeout is None else t0 + timeout
+    if improve_states is None:
+        improve_states = IMPROVE_STATES["free" if free_order else "fixed"]
     experiment = experiment.upper()
     if experiment not in STREAM_EXPERIMENTS:
         raise TampError(f"the TAMP loop plans {', '.join(STREAM_EXPERIMENTS)}; {experiment} has no streams")
@@ -397,11 +405,15 @@ def plan_tamp(
         while size <= improve_states[1] and not out_of_time():
             ts = time.perf_counter()
             c = Compiled(task.with_costs(costs) if costs else task)
+            var = black_variable(c)  # what the robot holds: block relocation moves along it
             ops = _op_indices(c, task, plan)
+            budget = Budget(deadline, None)
             try:
                 cand = eliminate_actions(c, ops)
-                cand = neighbourhood_search(c, cand, max_states=size, budget=Budget(deadline, None))
+                cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
+                cand = neighbourhood_search(c, cand, max_states=size, budget=budget)
                 cand = eliminate_actions(c, cand)
+                cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
             except Limit:
                 lap("improve", ts)
                 break

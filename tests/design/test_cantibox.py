@@ -183,7 +183,8 @@ def test_each_beam_can_be_brought_in_along_its_assembly_direction(box):
     """In the fixed order, sliding a beam back along its assembly direction (up to
     500 mm) never brings it within 1 mm of an earlier beam it has no joint with, and
     150 mm back it is clear of the earlier beams it is joined to: the direction
-    leads into its laps."""
+    leads into its laps; and backed off it never sinks into the platform (the
+    geometry layer checks the start of the approach with no contact allowed)."""
     name, d = box
     joined = {frozenset(j.key) for j in d.joints}
     placed, blocked = [], []
@@ -193,6 +194,8 @@ def test_each_beam_can_be_brought_in_along_its_assembly_direction(box):
         assert v is not None and math.isclose(math.hypot(*v), 1.0, abs_tol=1e-6)
         for s in (25.0, 50.0, 100.0, 150.0, 250.0, 500.0):
             m = moved(b, tuple(-s * x for x in v))
+            if corners(m)[:, 2].min() < corners(b)[:, 2].min() - 1e-6 and corners(m)[:, 2].min() < -TOUCH_TOLERANCE:
+                blocked.append((bid, "platform", s, "sinks"))
             for p in placed:
                 dist = pair_contact(m, p).distance
                 if frozenset((bid, p.id)) in joined:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from robarch.design import load_design
-from robarch.geometry import Workcell
+from robarch.geometry import CollisionChecker, Workcell, attach_tool
 from robarch.geometry.motions import FailureReason, MotionFailure, Trajectory, assembly_approach, clamp_attach, clamp_detach
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "designs"
@@ -44,6 +44,13 @@ def test_cantibox_motions_found_or_explained(box):
         de = clamp_detach(cell, j.key, np.random.default_rng(0))
         _check(de, f"detach clamp {j.earlier}-{j.later}")
         clamp_found += at.ok + de.ok
+        if de.ok:
+            # the detach starts on the finished joint and ends clear of everything, with no contact allowed
+            cid = de.details["clamp"]
+            scene = cell.scene(assembled=cell.earlier_in_order(j.later) + (j.later,), on_robot=[cid])
+            strict = CollisionChecker(cell.model, scene, attached=[attach_tool(cid, cell.tool_model(cid))])
+            assert strict.check(de.q[-1]) == (), j.key
+            assert not strict.colliding(de.q).any(), j.key
         if at.ok and d.beam(j.earlier).method == "ground_connection":
             # a clamp on a ground beam sits above the platform, never under the beam
             pl = next(p for p in cell.clamp_placements(j) if p.side == at.details["side"])
@@ -52,5 +59,6 @@ def test_cantibox_motions_found_or_explained(box):
                 T = clamp.pose @ b.pose
                 corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * b.extents / 2 @ T[:3, :3].T + T[:3, 3]
                 assert corners[:, 2].min() >= -1.0, (j.key, b.name)
-    # clamp model with the interface clear of the later beam: at most 4 of 48 motions per box fail
-    assert clamp_found >= 2 * len(d.clamped_joints()) - 4
+    # the clamp fits the joint and retreats off both beams: on seed 0 every clamp motion is found
+    # (slack of 2 for design edits that leave a joint without room for the clamp)
+    assert clamp_found >= 2 * len(d.clamped_joints()) - 2

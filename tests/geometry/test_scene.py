@@ -84,3 +84,38 @@ def test_clamp_at_ground_beam_joint_stays_above_platform():
     r = clamp_attach(cell, ("a", "p"), np.random.default_rng(0))
     assert r.ok, str(r)
     assert r.details["side"] == pls[0].side
+
+
+def test_clamp_fits_the_joint_and_its_retreat_clears_both_beams(small_cell):
+    """At a 90° lap joint the clamp on the joint touches neither beam (no allowed contact needed);
+    after the first leg of the retreat no solid is over the earlier beam, after the second none
+    is level with the later beam."""
+    from robarch.geometry.collision import obb_penetration
+    from robarch.geometry.scene import _box_corners, beam_pose
+    from robarch.geometry.transforms import inverse, translation
+
+    cell = small_cell
+    joint = ("a", "c")
+    tm = cell.tool_model("c1")
+    e, l = cell.design.beam("a"), cell.design.beam("c")
+    for pl in cell.clamp_placements(joint):
+        A = pl.jaw @ tm.attach_in_jaw
+        for bm in (e, l):
+            TB = beam_pose(bm)
+            for b in tm.boxes:
+                W = A @ b.pose
+                d = obb_penetration(W[None, :3, 3], W[None, :3, :3], b.extents[None] / 2, TB[None, :3, 3], TB[None, :3, :3], np.asarray(bm.extents, float)[None] / 2)
+                assert d[0] <= 1.0, (pl.side, bm.id, b.name)
+        (u, d1), (v, d2) = cell.clamp_retreat(pl, tool_model=tm)
+        Ji = inverse(pl.jaw)
+        uj, vj = Ji[:3, :3] @ u, Ji[:3, :3] @ v
+        np.testing.assert_allclose(vj, [0, 0, -1], atol=1e-9)  # second leg: straight away from the later beam
+        assert abs(uj[2]) < 1e-9 and uj[1] > 0  # first leg: in the contact plane, towards the body's side
+        axis = Ji[:3, :3] @ (np.asarray(l.end, float) - np.asarray(l.start, float))
+        assert abs(abs(uj @ axis) - np.linalg.norm(axis)) < 1e-6  # ... along the later beam
+        ey = _box_corners(Ji @ beam_pose(e), e.extents)[:, 1].max()
+        lz = _box_corners(Ji @ beam_pose(l), l.extents)[:, 2].min()
+        after1 = np.concatenate([_box_corners(Ji @ translation(d1 * u) @ A @ b.pose, b.extents) for b in tm.boxes])
+        assert after1[:, 1].min() >= ey + 9.999  # nothing left over the earlier beam
+        after2 = np.concatenate([_box_corners(Ji @ translation(d2 * v) @ translation(d1 * u) @ A @ b.pose, b.extents) for b in tm.boxes])
+        assert after2[:, 2].max() <= lz - 9.999  # everything below the later beam

@@ -93,12 +93,15 @@ def solve(
     improve: bool = True,
     max_states: int | None = 5_000_000,
     progress: Callable[[str], None] | None = None,
+    symmetry: bool = True,
 ) -> SearchResult:
     """Search ``task`` for a plan; the result always carries a :class:`Status`.
 
     ``costs`` maps action names to costs (e.g. measured durations in
     seconds), overriding the task's own. ``seed`` 0 keeps the operator
-    order; other seeds shuffle successors reproducibly.
+    order; other seeds shuffle successors reproducibly. ``symmetry`` lets
+    optimal A* expand each orbit of interchangeable objects once (see
+    :mod:`robarch.search.symmetry`).
     """
     start = time.perf_counter()
     deadline = start + timeout if timeout is not None else None
@@ -168,7 +171,15 @@ def solve(
             elif search == "gbfs":
                 out = eager(c, h, greedy=True, budget=budget, counters=counters, rng=rng)
             else:
-                out = eager(c, h, weight=weight, budget=budget, counters=counters, rng=rng)
+                sym = None
+                if proven_optimal and symmetry:
+                    from robarch.search.symmetry import find_symmetries
+
+                    sym = find_symmetries(task, c) or None
+                    if sym is not None:
+                        note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
+                        config += f"+symmetry({sym.order})"
+                out = eager(c, h, weight=weight, budget=budget, counters=counters, rng=rng, sym=sym)
             if out.ops is None:
                 status = Status.UNSOLVABLE
             else:

@@ -319,80 +319,105 @@ def plan_cost(c: Compiled, ops: list[int]) -> float:
     return sum(c.cost[o] for o in ops)
 
 
-def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget: Budget) -> list[int]:
+def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget: Budget, sym=None) -> list[int]:
     """Plan neighbourhood graph search (Nakhost & Müller 2010).
 
     Explores breadth-first around every state the plan visits, up to
     ``max_states`` expansions, then returns the cheapest path from the initial
     state to a goal inside that neighbourhood (never worse than ``ops``).
+    With ``sym`` states are identified by their canonical form, so the same
+    budget covers every orbit once (a wider neighbourhood).
     """
-    pm, nm, keep, addm, cost = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask, c.cost
+    keep, addm, cost = c.keep_mask, c.add_mask, c.cost
+    canon = sym.canon if sym else None
     s = c.init
-    frontier = [s]
+    plan_states = [s]
     for o in ops:
         s = (s & keep[o]) | addm[o]
-        frontier.append(s)
-    visited = set(frontier)
-    frontier = list(dict.fromkeys(frontier))
+        plan_states.append(s)
+    # canonical key -> a real state of that orbit
+    visited: dict[int, int] = {}
+    for s in plan_states:
+        visited.setdefault(canon(s) if canon else s, s)
+    frontier = list(visited)
     expanded = 0
     applicable = c.applicable
     # small neighbourhoods keep their edges; large ones regenerate them
     graph: dict[int, list] | None = {} if max_states <= 300_000 else None
+
+    def edges_of(k):
+        r = visited[k]
+        out = []
+        for o in applicable(r):
+            t = (r & keep[o]) | addm[o]
+            kt = canon(t) if canon else t
+            if kt not in visited:
+                visited[kt] = t
+                fresh.append(kt)
+            out.append((o, kt))
+        return out
+
     while frontier and expanded < max_states:
-        nxt = []
-        for s in frontier:
+        fresh: list[int] = []
+        for k in frontier:
             if expanded >= max_states:
                 break
             expanded += 1
             if expanded & 1023 == 0:
                 budget.check(0)
-            edges = []
-            for o in applicable(s):
-                t = (s & keep[o]) | addm[o]
-                edges.append((o, t))
-                if t not in visited:
-                    visited.add(t)
-                    nxt.append(t)
+            e = edges_of(k)
             if graph is not None:
-                graph[s] = edges
-        frontier = nxt
+                graph[k] = e
+        frontier = fresh
     # uniform-cost search restricted to the neighbourhood
-    dist = {c.init: 0.0}
+    k0 = canon(c.init) if canon else c.init
+    dist = {k0: 0.0}
     back: dict[int, tuple[int, int]] = {}
-    heap = [(0.0, 0, c.init)]
+    heap = [(0.0, 0, k0)]
     tick = 1
     goal = None
     popped = 0
     while heap:
-        d, _, s = heapq.heappop(heap)
-        if d > dist[s]:
+        d, _, k = heapq.heappop(heap)
+        if d > dist[k]:
             continue
         popped += 1
         if popped & 1023 == 0:
             budget.check(0)
-        if c.is_goal(s):
-            goal = s
+        r = visited[k]
+        if c.is_goal(r):
+            goal = k
             break
-        edges = graph.get(s) if graph is not None else None
+        edges = graph.get(k) if graph is not None else None
         if edges is None:
-            edges = [(o, (s & keep[o]) | addm[o]) for o in applicable(s)]
-        for o, t in edges:
-            if t not in visited:
+            edges = []
+            for o in applicable(r):
+                t = (r & keep[o]) | addm[o]
+                edges.append((o, canon(t) if canon else t))
+        for o, kt in edges:
+            if kt not in visited:
                 continue
             d2 = d + cost[o]
-            if d2 < dist.get(t, INF):
-                dist[t] = d2
-                back[t] = (s, o)
-                heapq.heappush(heap, (d2, tick, t))
+            if d2 < dist.get(kt, INF):
+                dist[kt] = d2
+                back[kt] = (k, o)
+                heapq.heappush(heap, (d2, tick, kt))
                 tick += 1
     if goal is None:
         return ops
+    path = [goal]
     out = []
-    s = goal
-    while s in back:
-        s, o = back[s]
+    k = goal
+    while k in back:
+        k, o = back[k]
         out.append(o)
+        path.append(k)
     out.reverse()
+    path.reverse()
+    if canon is not None:
+        from robarch.search.symmetry import retrace
+
+        out = retrace(c, sym, path)
     return out if plan_cost(c, out) < plan_cost(c, ops) else ops
 
 

@@ -199,11 +199,18 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
     min_clear: float | None = None
     for st in replay(geo, domain, plan):
         m = st.motion
-        checker = CollisionChecker(cell.model, st.scene, attached=st.attached, allowed=st.allowed)
         Q = densify(m.trajectory.q, density)
         waypoints += len(Q)
-        geo.counters.waypoint_checks += len(Q)
-        c = checker.colliding(Q)
+        # the same motion in the same scene (same objects in the same states) was found free before
+        key = (m.name, density, tuple(a.id for a in st.attached), tuple(sorted(o.id for o in st.scene.objects)))
+        if key in geo.dense_free:
+            c = np.zeros(len(Q), bool)
+        else:
+            checker = CollisionChecker(cell.model, st.scene, attached=st.attached, allowed=st.allowed)
+            geo.counters.waypoint_checks += len(Q)
+            c = checker.colliding(Q)
+            if not c.any():
+                geo.dense_free.add(key)
         if c.any():
             k = int(np.flatnonzero(c)[0])
             hits = checker.check(Q[k])

@@ -234,6 +234,8 @@ class GeometryStreams:
         self._next = itertools.count(1)
         #: (joint, detach) -> the prepared sampler and the motion the placement probe found with it
         self._probed: dict[tuple[tuple[str, str], bool], tuple[_SamplerPrep, Trajectory]] = {}
+        #: (motion, density, carried ids, scene object ids) found free by a dense check (certify)
+        self.dense_free: set[tuple] = set()
 
     # -- names
     def did(self, name: str) -> str:

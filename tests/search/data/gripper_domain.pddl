@@ -1,0 +1,16 @@
+; two-armed robot carrying balls between rooms (the classic Gripper domain,
+; written for these tests): every ball and both hands are interchangeable
+(define (domain gripper-test)
+  (:requirements :strips :typing :action-costs)
+  (:types room ball hand)
+  (:predicates (at-robby ?r - room) (at ?b - ball ?r - room) (free ?h - hand) (carry ?b - ball ?h - hand))
+  (:functions (total-cost))
+  (:action move :parameters (?from ?to - room)
+    :precondition (at-robby ?from)
+    :effect (and (at-robby ?to) (not (at-robby ?from)) (increase (total-cost) 3)))
+  (:action pick :parameters (?b - ball ?r - room ?h - hand)
+    :precondition (and (at ?b ?r) (at-robby ?r) (free ?h))
+    :effect (and (carry ?b ?h) (not (at ?b ?r)) (not (free ?h)) (increase (total-cost) 1)))
+  (:action drop :parameters (?b - ball ?r - room ?h - hand)
+    :precondition (and (carry ?b ?h) (at-robby ?r))
+    :effect (and (at ?b ?r) (free ?h) (not (carry ?b ?h)) (increase (total-cost) 2))))

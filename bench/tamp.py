@@ -5,9 +5,11 @@
 Per box and configuration (E04; E06 fixed order; E06 free order with the
 box's measured durations as costs): wall time of plan_tamp (robot model
 loaded once per box, outside the timing), levels, sampler calls, collision
-tests, searches, plan counts (assemble / gripper / clamp) and robot minutes
-priced with fixtures/durations/<box>.json, next to the paper's Table 3 and
-its E06 figures.
+tests, searches, improved plans accepted, seconds per phase, plan counts
+(assemble / gripper / clamp) and robot minutes priced with
+fixtures/durations/<box>.json, next to the paper's Table 3 and its E06
+figures, and as a ratio to the flowchart baseline (robarch.baseline) priced
+with the same durations in the same run.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from robarch.baseline.flowchart import flowchart_plan  # noqa: E402
 from robarch.design import load_design  # noqa: E402
 from robarch.geometry import Workcell  # noqa: E402
 from robarch.search.costs import load_costs  # noqa: E402
@@ -52,6 +55,7 @@ def main() -> int:
         design = load_design(ROOT / "fixtures" / "designs" / f"{name}.json")
         durations = load_costs(ROOT / "fixtures" / "durations" / f"{name}.json")
         cell = Workcell.from_design(design)
+        flow = minutes(flowchart_plan(design), durations)
         for label, exp, free, costs in (("E04", "E04", False, None), ("E06 fixed", "E06", False, None),
                                         ("E06 free+dur", "E06", True, durations)):
             t = time.perf_counter()
@@ -67,18 +71,25 @@ def main() -> int:
                 "paper_gripper_clamp": PAPER[exp][name],
                 "minutes": round(minutes(r.plan, durations), 1) if r.plan else None,
                 "paper_e06_min": PAPER_E06_MIN[name] if exp == "E06" else None,
+                "flowchart_min": round(flow, 1), "improvements": s.improvements,
+                "phases_s": {k: round(v, 2) for k, v in s.times},
                 "diagnosis": r.diagnosis.text if r.diagnosis else None,
             })
             print(f"{name:14s} {label:13s} {r.status.value:33s} {wall:7.2f} s  levels {s.levels}  sampler calls {s.sampler_calls:4d}  "
                   f"tests {s.collision_tests:4d} ({s.collisions_found} hits)  searches {s.searches:3d}  "
                   f"counts {c.get('assemble')}/{c.get('gripper')}/{c.get('clamp')} (paper g/c {PAPER[exp][name]})  "
-                  f"minutes {rows[-1]['minutes']}", flush=True)
+                  f"minutes {rows[-1]['minutes']}"
+                  + (f" ({rows[-1]['minutes'] / flow:.3f} x flowchart {flow:.1f})" if r.plan and exp == "E06" else "")
+                  + f"  improved {s.improvements}", flush=True)
+            print("    phases: " + ", ".join(f"{k} {v:.2f}" for k, v in s.times), flush=True)
             if r.diagnosis:
                 print("    " + r.diagnosis.text[:400], flush=True)
     for cfg in ("E06 fixed", "E06 free+dur"):
         tot = [x["minutes"] for x in rows if x["config"] == cfg]
         if tot and all(m is not None for m in tot):
-            print(f"{cfg}: {sum(tot):.1f} min over {len(tot)} boxes (paper E06: 1441.1 min over three)")
+            flow = sum(x["flowchart_min"] for x in rows if x["config"] == cfg)
+            print(f"{cfg}: {sum(tot):.1f} min over {len(tot)} boxes (paper E06: 1441.1 min over three; "
+                  f"flowchart baseline {flow:.1f} min, ratio {sum(tot) / flow:.3f})")
     if args.json:
         print(json.dumps(rows, indent=1))
     return 0

@@ -43,6 +43,7 @@ from robarch.search.engine import (
 )
 from robarch.search.heuristics import HEURISTICS
 from robarch.search.result import SearchResult, Statistics, Status
+from robarch.search.symmetry import find_symmetries
 from robarch.search.validate import ValidationResult, validate_plan
 
 SEARCHES = ("lazy-gbfs", "gbfs", "wastar", "lazy-wastar", "astar")
@@ -53,6 +54,10 @@ DEFAULT_HEURISTIC = "rb"
 PNGS_START = 1000
 PNGS_DEFAULT_MAX = 4000
 PNGS_ANYTIME_MAX = 1_048_576
+#: anytime restarts: lazy weighted A* weights, one per round (the last repeats),
+#: and the state budget of the first round (doubled every round)
+ANYTIME_WEIGHTS = (5.0, 3.0, 2.0, 1.5)
+ANYTIME_STATES = 20_000
 
 __all__ = [
     "solve",
@@ -76,6 +81,41 @@ class InvalidPlanError(RobarchError):
 def _to_plan(task: Task, c: Compiled, ops: list[int], unit: bool) -> Plan:
     actions = tuple(Action(task.operators[o].name, task.operators[o].args) for o in ops if not task.operators[o].artificial)
     return Plan(actions, None if unit else plan_cost(c, ops))
+
+
+def _anytime_rounds(c: Compiled, best, record, h, bound: float, *, deadline, sym, counters: Counters, note) -> bool:
+    """Improve the incumbent (``best()``, updated by ``record``) until the
+    deadline; True when it is proven optimal.
+
+    Each round r restarts a lazy weighted A* (weight ``ANYTIME_WEIGHTS[r]``,
+    preferred operators, duplicates detected on canonical states under
+    ``sym``) that prunes every path not cheaper than the incumbent, within a
+    state budget that doubles per round; then runs plan neighbourhood graph
+    search around the incumbent, whose size also doubles. Restarts find
+    plans far from the incumbent, the neighbourhood search polishes near it.
+    A restart that exhausts its bounded space proves the incumbent optimal.
+    """
+    r = 0
+    while True:
+        cost = plan_cost(c, best())
+        if cost <= bound + 1e-9:
+            return True
+        w = ANYTIME_WEIGHTS[min(r, len(ANYTIME_WEIGHTS) - 1)]
+        states = ANYTIME_STATES << r
+        note(f"anytime: restart lazy-wastar(w={w:g}) below cost {cost:g}, up to {states} states")
+        try:
+            out = lazy_greedy(c, h, budget=Budget(deadline, states), counters=counters, weight=w, bound=cost, sym=sym)
+            if out.ops is not None:
+                record(out.ops)
+            elif out.exhausted:
+                return True
+        except Limit as exc:
+            if exc.kind == "time":
+                raise
+        size = min(PNGS_START << r, PNGS_ANYTIME_MAX)
+        note(f"anytime: neighbourhood of {size} states around a plan of cost {plan_cost(c, best()):g}")
+        record(neighbourhood_search(c, best(), max_states=size, budget=Budget(deadline, None)))
+        r += 1
 
 
 def solve(
@@ -173,8 +213,6 @@ def solve(
             else:
                 sym = None
                 if proven_optimal and symmetry:
-                    from robarch.search.symmetry import find_symmetries
-
                     sym = find_symmetries(task, c) or None
                     if sym is not None:
                         note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
@@ -200,20 +238,25 @@ def solve(
 
             bound, _ = LMCut(c)(c.init)
             lower_bound = bound
-            size = PNGS_START
-            cap = PNGS_ANYTIME_MAX if anytime else PNGS_DEFAULT_MAX
             try:
-                while size <= cap:
-                    if plan_cost(c, best) <= bound + 1e-9:
+                if anytime:
+                    sym = find_symmetries(task, c) or None if symmetry else None
+                    if sym is not None:
+                        note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
+                    if _anytime_rounds(c, lambda: best, record, make(c) if not unit else greedy_h, bound,
+                                       deadline=deadline, sym=sym, counters=counters, note=note):
                         status = Status.SOLVED_OPTIMALLY
-                        break
-                    if anytime:
-                        note(f"anytime: neighbourhood of {size} states around a plan of cost {plan_cost(c, best):g}")
-                    new = neighbourhood_search(c, best, max_states=size, budget=budget)
-                    before = plan_cost(c, best)
-                    record(new)
-                    if plan_cost(c, best) >= before - 1e-9:
-                        size *= 2
+                else:
+                    size = PNGS_START
+                    while size <= PNGS_DEFAULT_MAX:
+                        if plan_cost(c, best) <= bound + 1e-9:
+                            status = Status.SOLVED_OPTIMALLY
+                            break
+                        new = neighbourhood_search(c, best, max_states=size, budget=budget)
+                        before = plan_cost(c, best)
+                        record(new)
+                        if plan_cost(c, best) >= before - 1e-9:
+                            size *= 2
             except Limit:
                 pass
     search_time = time.perf_counter() - start
@@ -228,7 +271,7 @@ def solve(
         times.append(("validate", time.perf_counter() - t0))
     stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound)
     if anytime:
-        config = f"anytime[{config}, then pngs+ae+reloc]"
+        config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+pngs+ae+reloc]"
     elif improve and search != "astar":
         config = f"{config}+ae+reloc+pngs({PNGS_DEFAULT_MAX})"
     return SearchResult(status, plan, stats, config)

@@ -190,15 +190,19 @@ def lazy_greedy(
     boost: int = 1000,
     weight: float | None = None,
     bound: float = INF,
+    sym=None,
 ) -> Outcome:
     """Lazy greedy best-first search (or lazy weighted A* with ``weight``).
 
     Successors enter the open lists with their parent's heuristic value and
     are evaluated only when popped; those reached by a preferred operator
     also enter a second list that is preferred ``boost`` times after every
-    heuristic improvement.
+    heuristic improvement. Paths with ``g >= bound`` are pruned. With
+    ``sym`` duplicates are detected on canonical
+    states (each orbit is expanded once); paths stay in real states.
     """
     cost = c.cost
+    canon = sym.canon if sym else None
     s0 = c.init
     seen: dict[int, int] = {}  # state -> g of its expansion
     states = [s0]
@@ -224,10 +228,11 @@ def lazy_greedy(
         turn += 1
         s = states[sid]
         gs = g[sid]
-        old = seen.get(s)
+        ks = canon(s) if canon else s
+        old = seen.get(ks)
         if old is not None and (weight is None or old <= gs):
             continue
-        seen[s] = gs
+        seen[ks] = gs
         if c.is_goal(s):
             return Outcome(_trace(parent, via, sid), False)
         hs, pref = h(s)
@@ -253,7 +258,8 @@ def lazy_greedy(
             g2 = gs + cost[o]
             if g2 >= bound:
                 continue
-            if t in seen and (weight is None or seen[t] <= g2):
+            kt = canon(t) if canon else t
+            if kt in seen and (weight is None or seen[kt] <= g2):
                 continue
             counters.generated += 1
             tid = len(states)

@@ -474,3 +474,294 @@ class RedBlack:
         preferred = list(dict.fromkeys(
             o for i, o in enumerate(seq) if (i <= first or bpre[o] == -1) and s & pm[o] == pm[o] and not s & nm[o]))
         return h, preferred
+
+
+class RedBlackTracked(RedBlack):
+    """:class:`RedBlack` that also tracks the facts tool changes consume.
+
+    Facts outside the black variable that its transitions delete (a tool's
+    place in storage, a clamp on a joint, the joint being clamped) keep their
+    real truth value along the red-black sequence (*tracked* facts): a tool
+    taken from storage is no longer there, a clamp on one joint is not free for
+    another until a transition takes it off, which its red preconditions may
+    allow only later. Operators of the relaxed plan that achieve tracked facts
+    stay in the sequence. When an operator waits for a value that cannot be
+    reached, its images under the task's object symmetries (another clamp of
+    the same kind) are tried. Consumable resources (four clamps) therefore
+    show up as extra tool changes, which plain red-black relaxation cannot see.
+    """
+
+    name = "rbt"
+
+    def __init__(self, c: Compiled, *, unit: bool = False, variable=None, symmetries=None):
+        super().__init__(c, unit=unit, variable=variable)
+        if self.var is None:
+            return
+        full = (1 << c.n_facts) - 1
+        black = self.black_mask
+        tracked = 0
+        for o, _, _ in self.var.transitions:
+            tracked |= full & ~c.keep_mask[o] & ~black
+        self.tracked = tracked
+        red = full & ~(black | tracked)
+        self.red_pre = [pm & red for pm in c.pre_mask]
+        self.red_add = [am & red for am in c.add_mask]
+        self.t_pre = [pm & tracked for pm in c.pre_mask]
+        self.t_neg = [nm & tracked for nm in c.neg_mask]
+        self.t_add = [am & tracked for am in c.add_mask]
+        self.t_del = [full & ~km & tracked for km in c.keep_mask]
+        edges: dict[int, dict[int, list]] = {f: {} for f in self.var.facts}
+        for o, f, t in self.var.transitions:
+            edges[f].setdefault(t, []).append((self.cost[o], o, self.red_pre[o], self.t_pre[o], self.t_neg[o]))
+        self.out = {f: [(t, sorted(lst)) for t, lst in sorted(d.items())] for f, d in edges.items()}
+        self.tracked_goal = [g for g in c.goal if (tracked >> g) & 1]
+        self.adders_of = {g: [o for o in range(c.n_ops) if (c.add_mask[o] >> g) & 1] for g in self.tracked_goal}
+        # images of every operator under the object symmetries
+        self.images: list[tuple[int, ...]] = [()] * c.n_ops
+        if symmetries is None:
+            from robarch.search.symmetry import find_symmetries
+
+            symmetries = find_symmetries(c.task, c)
+        if symmetries:
+            index = {(c.pre_mask[o], c.add_mask[o], full & ~c.keep_mask[o]): o for o in range(c.n_ops)}
+            for o in range(c.n_ops):
+                imgs = set()
+                for p in symmetries.elements:
+                    o2 = index.get((p(c.pre_mask[o]), p(c.add_mask[o]), p(full & ~c.keep_mask[o])))
+                    if o2 is not None and o2 != o:
+                        imgs.add(o2)
+                self.images[o] = tuple(sorted(imgs))
+
+    def _tpath(self, R: int, S: int, b: int, targets, relax: bool = False):
+        dist = {b: 0}
+        back = {}
+        heap = [(0, b)]
+        out = self.out
+        pop, push = heapq.heappop, heapq.heappush
+        while heap:
+            d, v = pop(heap)
+            if d > dist[v]:
+                continue
+            if v in targets:
+                path = []
+                while v != b:
+                    o, v = back[v]
+                    path.append(o)
+                path.reverse()
+                return d, path, v if not path else self.bpost[path[-1]]
+            for t, lst in out[v]:
+                for oc, o, rp, tp, tn in lst:
+                    if R & rp == rp and S & tp == tp and (relax or not S & tn):
+                        d2 = d + oc
+                        if d2 < dist.get(t, INF):
+                            dist[t] = d2
+                            back[t] = (o, v)
+                            push(heap, (d2, t))
+                        break
+        return INF, None, None
+
+    def __call__(self, s: int):
+        if self.var is None:
+            return self.ff(s)
+        c = self.c
+        fcost, supp = self.ff.explore(s)
+        goal = c.goal
+        for g in goal:
+            if fcost[g] == INF:
+                return INF, []
+        black = self.black_mask
+        marked: dict[int, bool] = {}
+        todo = [g for g in goal if not (s >> g) & 1]
+        seen = set(todo)
+        pre = c.pre
+        while todo:
+            f = todo.pop()
+            o = supp[f]
+            nonblack = not (black >> f) & 1
+            if o in marked:
+                if nonblack:
+                    marked[o] = True
+                continue
+            marked[o] = nonblack
+            for p in pre[o]:
+                if p not in seen and not (s >> p) & 1:
+                    seen.add(p)
+                    todo.append(p)
+        bpre, bpost, red_pre, red_add, cost = self.bpre, self.bpost, self.red_pre, self.red_add, self.cost
+        t_pre, t_neg, t_add, t_del, images = self.t_pre, self.t_neg, self.t_add, self.t_del, self.images
+        keep = [o for o, nb in marked.items() if nb]
+        level = {o: max((fcost[p] for p in pre[o]), default=0) for o in keep}
+        keep.sort(key=lambda o: (level[o], o))
+        R = s
+        S = s & self.tracked
+        A = s  # facts ever reached (readiness)
+        bv = s & black
+        b = (bv & -bv).bit_length() - 1 if bv else -1
+        h = 0
+        seq: list[int] = []
+        free: list[int] = []
+        prev: dict[int, list[int]] = {}
+        chg: dict[int, list[int]] = {}
+        unsat: dict[int, int] = {}
+        waiting: dict[int, list[int]] = {}
+        done: set[int] = set()
+
+        def ready(o):
+            v = bpre[o]
+            if v == -1:
+                free.append(o)
+            elif bpost[o] == -1:
+                prev.setdefault(v, []).append(o)
+            else:
+                chg.setdefault(v, []).append(o)
+
+        for o in reversed(keep):
+            miss = (red_pre[o] | t_pre[o]) & ~A
+            if miss:
+                unsat[o] = miss.bit_count()
+                for p in bits(miss):
+                    waiting.setdefault(p, []).append(o)
+            else:
+                ready(o)
+        left = len(keep)
+
+        relaxed = False
+
+        def run(o):
+            nonlocal R, S, A, h
+            R |= red_add[o]
+            S = (S & ~t_del[o]) | t_add[o] if not relaxed else S | t_add[o]
+            new = (red_add[o] | t_add[o]) & ~A
+            A |= new
+            h += cost[o]
+            seq.append(o)
+            while new:
+                low = new & -new
+                new ^= low
+                for o2 in waiting.pop(low.bit_length() - 1, ()):
+                    u = unsat[o2] - 1
+                    unsat[o2] = u
+                    if u == 0:
+                        ready(o2)
+
+        def runnable(o):
+            tp = t_pre[o]
+            return S & tp == tp and (relaxed or not S & t_neg[o])
+
+        def take(lst):
+            for i in range(len(lst) - 1, -1, -1):
+                if runnable(lst[i]):
+                    return lst.pop(i)
+            return None
+
+        stuck = 0
+        while left:
+            while True:
+                if free:
+                    o = take(free)
+                    if o is not None:
+                        run(o)
+                        left -= 1
+                        continue
+                lst = prev.get(b)
+                if lst:
+                    o = take(lst)
+                    if o is not None:
+                        run(o)
+                        left -= 1
+                        continue
+                break
+            if not left:
+                break
+            lst = chg.get(b)
+            if lst:
+                o = take(lst)
+                if o is not None:
+                    run(o)
+                    left -= 1
+                    b = bpost[o]
+                    continue
+            # go where the earliest waiting operators (relaxed level) are
+            lv: dict[int, float] = {}
+            for group in (prev, chg):
+                for v0, l in group.items():
+                    if l and v0 != b:
+                        m = min(level.get(o, 0) for o in l)
+                        if m < lv.get(v0, INF):
+                            lv[v0] = m
+            path = None
+            if lv:
+                low = min(lv.values())
+                d, path, v = self._tpath(R, S, b, {v0 for v0, m in lv.items() if m == low}, relaxed)
+                if path is None:
+                    d, path, v = self._tpath(R, S, b, set(lv), relaxed)
+            if path is None:
+                # try the waiting operators' symmetric images
+                alt = {}
+                for group in (chg, prev):
+                    for v0, l in group.items():
+                        for o in l:
+                            for o2 in images[o]:
+                                v2 = bpre[o2]
+                                if v2 != -1 and v2 not in alt and R & red_pre[o2] == red_pre[o2]:
+                                    alt[v2] = (o, o2, l)
+                if alt:
+                    d, path, v = self._tpath(R, S, b, set(alt), relaxed)
+                    if path is not None and v in alt and not (prev.get(v) or chg.get(v)):
+                        o, o2, l = alt[v]
+                        l.remove(o)
+                        ready(o2)
+            if (path is None or not path) and not relaxed:
+                # tracking deadlocked (every tool parked): go on delete-relaxed
+                relaxed = True
+                stuck += 1
+                S = A & self.tracked
+                continue
+            if path is None or not path:
+                stuck += 1
+                h += sum(cost[o] for o in unsat if unsat[o] > 0)
+                h += sum(cost[o] for l in (free, *prev.values(), *chg.values()) for o in l)
+                break
+            for o in path:
+                run(o)
+            h -= sum(cost[o] for o in path)
+            h += d
+            b = v
+        # tracked goals (tools back in storage), then the black goal
+        for g in self.tracked_goal:
+            if (S >> g) & 1:
+                continue
+            cands = [o for o in self.adders_of[g] if R & red_pre[o] == red_pre[o]]
+            tv = {bpre[o] for o in cands if bpre[o] != -1}
+            if b in tv:
+                d, path, v = 0, [], b
+            else:
+                d, path, v = self._tpath(R, S, b, tv, relaxed) if tv else (INF, None, None)
+            if path is None:
+                h += min((cost[o] for o in cands), default=1)
+                continue
+            for o in path:
+                run(o)
+            h -= sum(cost[o] for o in path)
+            h += d
+            b = v
+            o = next((o for o in cands if bpre[o] == b and runnable(o)), None)
+            if o is not None:
+                run(o)
+                if bpost[o] != -1:
+                    b = bpost[o]
+        if self.black_goal and b not in self.black_goal:
+            d, path, v = self._tpath(R, S, b, set(self.black_goal), relaxed)
+            if path is not None:
+                h += d
+                seq.extend(path)
+        self.last_seq = seq
+        self.last_stuck = stuck
+        pm, nm = c.pre_mask, c.neg_mask
+        first = next((i for i, o in enumerate(seq) if bpost[o] != -1), len(seq))
+        preferred = list(dict.fromkeys(
+            o for i, o in enumerate(seq) if (i <= first or bpre[o] == -1) and s & pm[o] == pm[o] and not s & nm[o]))
+        return h, preferred
+
+
+HEURISTICS["rbt"] = (lambda c, unit=False: RedBlackTracked(c, unit=unit), False)

@@ -5,22 +5,28 @@
 2. Level ``L``: call every sampler instance that has fewer than ``L``
    outputs once more; each new motion becomes a ``trajectory`` object with
    its certified facts.
-3. Ground once for the level (the trajectory objects are known), search.
-   Collision facts are absent, so the planner assumes every motion free.
+3. Ground once for the level from the domain without its collision guards
+   (:mod:`robarch.tamp.compile`), search. Collision facts are absent, so the
+   planner assumes every motion free.
 4. Lazy check: replay the plan and test only the (motion, object) pairs its
    negated-exists preconditions rely on — the beams assembled and clamps on
-   joints in the state where the motion runs. Collisions become static facts,
-   the same grounder grounds again (folding each into "not assembled(o)") and
-   the search runs again: another order, another motion.
+   joints in the state where the motion runs. Each collision is folded into
+   the grounded task (``not assembled(o)`` plus its positive complement on
+   the operators of that motion, no new grounding) and the search runs
+   again: another order, another motion.
 5. A plan whose pairs are all free is certified densely
    (:func:`robarch.tamp.certify.certify`); a dense collision is added like a
    lazy one, a motion that hits the static cell is dropped.
-6. No plan at a level: raise the level. The run stops at a certified plan, at
+6. The first certified plan is improved (action elimination, block
+   relocation, plan neighbourhood graph search) on the same motions; each
+   better candidate goes through 4 and 5 before it replaces the plan. With
+   free order and a design order, the first plan is found under that order
+   (warm start) and improved over free orders.
+7. No plan at a level: raise the level. The run stops at a certified plan, at
    ``max_level`` or when every sampler is exhausted (unsolvable at the
    sampling budget, with a :class:`~robarch.tamp.diagnose.Diagnosis`), or at
    the deadline.
 """
-
 from __future__ import annotations
 
 import enum
@@ -35,7 +41,7 @@ from robarch.errors import RobarchError
 from robarch.generate import STREAM_EXPERIMENTS, generate
 from robarch.geometry import Workcell
 from robarch.pddl import Grounder, parse_domain, parse_problem, parse_stream_file
-from robarch.pddl.ast import And, Atom, Domain, Exists, Not, TypedName
+from robarch.pddl.ast import Atom, Domain, TypedName
 from robarch.pddl.ground import Task
 from robarch.plans import Action, Plan
 from robarch.search import Status, solve, validate_plan
@@ -550,4 +556,4 @@ def _full_problem(problem, certified: Mapping[str, list], collisions) -> object:
     return replace(problem, objects=tuple(problem.objects) + objs, init=init)
 
 
-__all__ = ["Progress", "TampError", "TampResult", "TampStatistics", "TampStatus", "plan_tamp"]
+__all__ = ["IMPROVE_STATES", "Progress", "TampError", "TampResult", "TampStatistics", "TampStatus", "plan_tamp"]

@@ -205,6 +205,7 @@ class GeometryStreams:
         n_gantry: int = 8,
         max_grasps: int = 16,
         patience: int = 3,
+        extra_gantry: int = 36,
         grasp_offsets: tuple[float, ...] = (0.0, 250.0, -250.0, 500.0, -500.0),
         required: Mapping[str, frozenset[str]] | None = None,
     ) -> None:
@@ -220,6 +221,8 @@ class GeometryStreams:
         self.n_gantry = n_gantry
         self.max_grasps = max_grasps
         self.patience = patience
+        #: gantry samples of the placement probe's last try on a clamp side
+        self.extra_gantry = extra_gantry
         design: Design = cell.design
         ids = [b.id for b in design.beams] + [t.id for t in design.tools] + [t.id for t in design.tool_types]
         #: PDDL name -> design id (PDDL names are lower case)
@@ -267,21 +270,30 @@ class GeometryStreams:
             probe = np.random.default_rng(0)
             attach_ok = []
 
-            def works(i: int, pl: ClampPlacement, detach: bool) -> bool:
+            def works(i: int, pl: ClampPlacement, detach: bool, second: bool) -> bool:
+                if (i, detach) in found:
+                    return True
                 prep = self._clamp_prep(j, cids[0], pl, detach=detach)
-                for k in range(self.patience):
-                    r = self._try(prep, k, probe)
+                tries = [(self.patience, self.extra_gantry)] if second else [(k, None) for k in range(self.patience)]
+                for k, n in tries:
+                    r = self._try(prep, k, probe, n)
                     if r.ok:  # kept: the sampler's first motion on this placement
                         found[(i, detach)] = (prep, r)
                         return True
                 return False
 
-            for i, pl in enumerate(pls):
-                if works(i, pl, False):
-                    attach_ok.append((i, pl))
-                    if works(i, pl, True):
-                        chosen = (i, pl)
-                        break
+            # patience tries per side; only when no side has both motions, one second round with more
+            # gantry samples per side (as the geometry's clamp_attach does)
+            for second in (False, True):
+                for i, pl in enumerate(pls):
+                    if works(i, pl, False, second):
+                        if (i, pl) not in attach_ok:
+                            attach_ok.append((i, pl))
+                        if works(i, pl, True, second):
+                            chosen = (i, pl)
+                            break
+                if chosen:
+                    break
             chosen = chosen or (attach_ok[0] if attach_ok else None)
         i, pl = chosen or (0, pls[0])
         self._placements[joint] = pl
@@ -374,11 +386,11 @@ class GeometryStreams:
         return _SamplerPrep(label, verb, att, allowed, [(checker, att)], [start], [on], self.clamp_distance, None, joint.key,
                             [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}], req)
 
-    def _try(self, prep: _SamplerPrep, k: int, rng: np.random.Generator) -> Trajectory | MotionFailure:
+    def _try(self, prep: _SamplerPrep, k: int, rng: np.random.Generator, n_gantry: int | None = None) -> Trajectory | MotionFailure:
         v = k % len(prep.checkers)
         checker, _ = prep.checkers[v]
         start, d = prep.starts[v]
-        G = self.cell.kin.sample_gantry(prep.targets[v], rng, self.n_gantry)
+        G = self.cell.kin.sample_gantry(prep.targets[v], rng, n_gantry or self.n_gantry)
         self.counters.sampler_calls += 1
         r = linear_motion(self.cell.kin, checker, start, d, prep.distance, gantry=G, step=self.step, label=prep.label)
         self.counters.waypoint_checks += getattr(r, "checks", 0) or 0

@@ -146,3 +146,20 @@ def test_improvement_never_worsens_and_every_improved_plan_is_certified(trapped_
 def test_e06_is_deterministic_under_the_seed(trapped_design):
     a, b = (plan_tamp(trapped_design, "E06", rng=np.random.default_rng(5), free_order=True) for _ in range(2))
     assert plan_document(a, seed=5)["actions"] == plan_document(b, seed=5)["actions"]
+
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("box,free", [("CantiBoxLeft", False), ("CantiBoxMid", False), ("CantiBoxRight", False),
+                                      ("CantiBoxRight", True)])
+def test_cantibox_e06_is_certified_with_the_minimum_clamp_actions(box, free):
+    design = load_design(Path(__file__).resolve().parents[2] / "fixtures" / "designs" / f"{box}.json")
+    res = plan_tamp(design, "E06", rng=np.random.default_rng(0), free_order=free, timeout=300)
+    assert res.status is TampStatus.SOLVED, res.diagnosis.text if res.diagnosis else res.status
+    c = res.plan.counts()
+    assert c["assemble"] == 20 and c["clamp"] == 2 * 28  # one attach and one detach per clamped joint
+    assert res.certificate.waypoints_checked > 0 and res.certificate.min_clearance_mm is not None
+    assert validate_plan(_task_for(res), res.plan).valid
+    if free:  # the improvement over free orders moved beams out of the design's order
+        order = [a.args[0] for a in res.plan.actions if a.name.startswith("assemble")]
+        assert res.statistics.improvements > 0 and order != [b.lower() for b in design.assembly_order]

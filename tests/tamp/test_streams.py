@@ -67,3 +67,26 @@ def test_densify_keeps_the_waypoints():
     q = np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 2.0]])
     d = densify(q, 4)
     assert len(d) == 9 and np.allclose(d[::4], q) and np.allclose(d[1], [0.25, 0.5])
+
+
+def test_a_clamp_sampler_starts_with_the_motion_the_placement_probe_found():
+    from tests.tamp.conftest import trapped_clamp_dict
+    from robarch.design import build_design
+
+    d = trapped_clamp_dict()
+    d["beams"][3]["start"], d["beams"][3]["end"] = [600, 2000, 430], [1400, 2000, 430]
+    cell = Workcell.from_design(build_design(d, "trapped.json"))
+    geo = GeometryStreams(cell, np.random.default_rng(0))
+    pl = geo.placement(("b0", "x"))
+    calls = geo.counters.sampler_calls
+    assert calls >= 2  # the probe sampled an attach and a detach motion
+    attach = next(geo.sample_attach("cl3", "b0", "x"))
+    detach = next(geo.sample_detach("cl3", "b0", "x"))
+    assert geo.counters.sampler_calls == calls  # no new sampling for the first motions
+    assert attach.kind == "attach" and detach.kind == "detach" and attach.joint == ("b0", "x")
+    assert attach.trajectory.details["side"] == detach.trajectory.details["side"] == pl.side
+    # and the next ones are sampled
+    gen = geo.sample_attach("cl3", "b0", "x")
+    next(gen)
+    second = next(gen, None)
+    assert second is None or geo.counters.sampler_calls > calls

@@ -6,9 +6,14 @@ import re
 
 from robarch.design.model import Design
 from robarch.errors import InputError, Problem
-from robarch.generate.domains import TITLES, domain_name
+from robarch.generate.domains import EXPERIMENTS, TITLES, domain_name
 
 _NAME = re.compile(r"^[a-z][a-z0-9_-]*$")
+
+
+def _since(experiment: str, first: str) -> bool:
+    """Whether ``experiment`` includes what ``first`` introduced (the experiments are incremental)."""
+    return EXPERIMENTS.index(experiment) >= EXPERIMENTS.index(first)
 
 
 def pddl_name(ident: str) -> str:
@@ -39,11 +44,11 @@ def check_names(design: Design) -> None:
 def _objects(design: Design, experiment: str) -> list[tuple[list[str], str]]:
     n = pddl_name
     groups = [([n(b.id) for b in design.beams], "element")]
-    if experiment >= "E03":
+    if _since(experiment, "E03"):
         used = sorted({b.gripper_type for b in design.beams} | {t.type for t in design.grippers})
         groups.append(([n(g.id) for g in design.grippers], "gripper"))
         groups.append(([n(t) for t in used], "gripper_type"))
-    if experiment >= "E05":
+    if _since(experiment, "E05"):
         ctypes = [t.id for t in design.tool_types if t.kind == "clamp"]
         groups.append(([n(c.id) for c in design.clamps], "clamp"))
         groups.append(([n(t) for t in ctypes], "clamp_type"))
@@ -56,14 +61,14 @@ def _init(design: Design, experiment: str, *, free_order: bool) -> list[str]:
     facts += [f"(beam_at_storage {n(b.id)})" for b in design.beams]
     if experiment in ("E04", "E06"):
         facts += [f"(beam {n(b.id)})" for b in design.beams]
-    if experiment >= "E02":
+    if _since(experiment, "E02"):
         facts += [f"(joint {n(j.earlier)} {n(j.later)})" for j in design.joints]
-    if experiment >= "E03":
+    if _since(experiment, "E03"):
         facts += [f"(beam_needs_gripper {n(b.id)} {n(b.gripper_type)})" for b in design.beams]
         facts += [f"(gripper_of_type {n(g.id)} {n(g.type)})" for g in design.grippers]
         facts += [f"(gripper_at_storage {n(g.id)})" for g in design.grippers]
         facts.append("(robot_empty)")
-    if experiment >= "E05":
+    if _since(experiment, "E05"):
         method = {"clamped": "method_clamped", "screwed": "method_screwed", "ground_connection": "method_ground"}
         facts += [f"({method[b.method]} {n(b.id)})" for b in design.beams]
         for j in design.clamped_joints():
@@ -80,9 +85,9 @@ def _init(design: Design, experiment: str, *, free_order: bool) -> list[str]:
 def _goal(design: Design, experiment: str) -> list[str]:
     n = pddl_name
     goal = [f"(beam_assembled {n(b.id)})" for b in design.beams]
-    if experiment >= "E03":
+    if _since(experiment, "E03"):
         goal += [f"(gripper_at_storage {n(g.id)})" for g in design.grippers]
-    if experiment >= "E05":
+    if _since(experiment, "E05"):
         goal += [f"(clamp_at_storage {n(c.id)})" for c in design.clamps]
     return goal
 

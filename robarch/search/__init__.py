@@ -58,6 +58,9 @@ PNGS_ANYTIME_MAX = 1_048_576
 #: and the state budget of the first round (doubled every round)
 ANYTIME_WEIGHTS = (5.0, 3.0, 2.0, 1.5)
 ANYTIME_STATES = 20_000
+#: anytime window re-plans per round, and the first rounds' state budget per window
+ANYTIME_WINDOWS = 40
+ANYTIME_WINDOW_STATES = 5_000
 
 __all__ = [
     "solve",
@@ -83,18 +86,26 @@ def _to_plan(task: Task, c: Compiled, ops: list[int], unit: bool) -> Plan:
     return Plan(actions, None if unit else plan_cost(c, ops))
 
 
-def _anytime_rounds(c: Compiled, best, record, h, bound: float, *, deadline, sym, counters: Counters, note) -> bool:
+def _anytime_rounds(c: Compiled, best, record, h, make_h, bound: float, *, var, deadline, sym, counters: Counters,
+                    note, seed: int) -> bool:
     """Improve the incumbent (``best()``, updated by ``record``) until the
     deadline; True when it is proven optimal.
 
-    Each round r restarts a lazy weighted A* (weight ``ANYTIME_WEIGHTS[r]``,
-    preferred operators, duplicates detected on canonical states under
-    ``sym``) that prunes every path not cheaper than the incumbent, within a
-    state budget that doubles per round; then runs plan neighbourhood graph
-    search around the incumbent, whose size also doubles. Restarts find
-    plans far from the incumbent, the neighbourhood search polishes near it.
-    A restart that exhausts its bounded space proves the incumbent optimal.
+    Round r (0, 1, ...): a restart of lazy weighted A* (weight
+    ``ANYTIME_WEIGHTS[r]``, preferred operators, duplicates detected on
+    canonical states under ``sym``) that prunes every path not cheaper than
+    the incumbent, within a state budget that doubles per round; then
+    ``ANYTIME_WINDOWS`` window re-plans (:mod:`robarch.search.windows`) whose
+    state budget grows every round; then plan neighbourhood graph search
+    around the incumbent, doubling too. Restarts find plans far from the
+    incumbent, windows re-route stretches of it, the neighbourhood search
+    polishes near it. A restart that exhausts its bounded space proves the
+    incumbent optimal.
     """
+    from robarch.search.windows import OperatorImages, improve_windows
+
+    rng = random.Random(seed)
+    images = OperatorImages(c, sym) if sym else None
     r = 0
     while True:
         cost = plan_cost(c, best())
@@ -112,6 +123,12 @@ def _anytime_rounds(c: Compiled, best, record, h, bound: float, *, deadline, sym
         except Limit as exc:
             if exc.kind == "time":
                 raise
+        size = ANYTIME_WINDOW_STATES << (r // 2)
+        note(f"anytime: {ANYTIME_WINDOWS} windows re-planned within {size} states each, plan of cost {plan_cost(c, best()):g}")
+        for _ in range(ANYTIME_WINDOWS):
+            new = improve_windows(c, best(), make_h, var=var, budget=Budget(deadline, None), rng=rng, attempts=1,
+                                  max_states=size, sym=sym, images=images, counters=counters)
+            record(new)
         size = min(PNGS_START << r, PNGS_ANYTIME_MAX)
         note(f"anytime: neighbourhood of {size} states around a plan of cost {plan_cost(c, best()):g}")
         record(neighbourhood_search(c, best(), max_states=size, budget=Budget(deadline, None)))
@@ -243,8 +260,15 @@ def solve(
                     sym = find_symmetries(task, c) or None if symmetry else None
                     if sym is not None:
                         note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
-                    if _anytime_rounds(c, lambda: best, record, make(c) if not unit else greedy_h, bound,
-                                       deadline=deadline, sym=sym, counters=counters, note=note):
+                    hc = make(c) if not unit else greedy_h
+                    if heuristic == "rb" and var is not None:
+                        from robarch.search.heuristics import RedBlack
+
+                        make_h = lambda sub: RedBlack(sub, unit=unit, variable=var)  # noqa: E731
+                    else:
+                        make_h = lambda sub: make(sub, unit=unit)  # noqa: E731
+                    if _anytime_rounds(c, lambda: best, record, hc, make_h, bound, var=var, deadline=deadline, sym=sym,
+                                       counters=counters, note=note, seed=seed):
                         status = Status.SOLVED_OPTIMALLY
                 else:
                     size = PNGS_START
@@ -271,7 +295,7 @@ def solve(
         times.append(("validate", time.perf_counter() - t0))
     stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound)
     if anytime:
-        config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+pngs+ae+reloc]"
+        config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+windows+pngs+ae+reloc]"
     elif improve and search != "astar":
         config = f"{config}+ae+reloc+pngs({PNGS_DEFAULT_MAX})"
     return SearchResult(status, plan, stats, config)

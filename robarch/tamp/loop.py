@@ -385,7 +385,9 @@ def plan_tamp(
         lap("check", ts)
         return new_coll
 
-    def dense_check(plan: Plan) -> Certificate | Collision:
+    def dense_check(plan: Plan, *, drop: bool = True) -> Certificate | Collision:
+        """Certify ``plan`` (no clearances); a collision with a movable object becomes a fact,
+        one with the static cell drops the motion (``drop``) and grounds again."""
         nonlocal dense, dropped, folder
         ts = time.perf_counter()
         outcome = certify(geo, domain, plan, density=density, clearance=False)
@@ -395,7 +397,7 @@ def plan_tamp(
             if outcome.key is not None:
                 pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"
                 add_collision(pred, (outcome.trajectory, *(geo.pddl(x) for x in outcome.key)), outcome.robot_part)
-            else:
+            elif drop:
                 dropped += 1
                 certified.pop(outcome.trajectory, None)
                 folder = None  # the motion leaves the task: ground again
@@ -434,10 +436,10 @@ def plan_tamp(
             if lazy_check(task, candidate):
                 task = make_task(grounder)
                 continue
-            outcome = dense_check(candidate)
+            outcome = dense_check(candidate, drop=False)
             if isinstance(outcome, Collision):
-                if folder is None:
-                    break  # a motion was dropped; keep the certified plan
+                if outcome.key is None:
+                    break  # the static cell (or a stored tool) in the way: keep the certified plan, which may use it
                 task = make_task(grounder)
                 continue
             plan, cert = candidate, outcome

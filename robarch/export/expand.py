@@ -36,6 +36,8 @@ PICKUP_DISTANCE = 200.0
 SYNC_DISTANCE = 100.0
 #: waits (s) after outputs without a feedback input
 GRIPPER_WAIT = 1.0
+#: a retract cut short where it would bring the robot into what it just released keeps at least this (mm)
+MIN_RETRACT = 50.0
 
 ASSEMBLE = ("assemble_beam", "assemble_beam_by_clamping_method", "assemble_beam_by_screwing_method",
             "assemble_beam_by_ground_connection")
@@ -100,6 +102,8 @@ class _Expander:
         self.held: str | None = None
         self.grasp = None
         self.q: np.ndarray | None = None
+        self.goal_from = ""  # what starts at the goal of the next free move
+        self.q_from = ""  # what ended at self.q (named in free-move failures)
         self.home: np.ndarray | None = None
         # output
         self.actions: list[RobotAction] = []
@@ -210,12 +214,18 @@ class _Expander:
                 last = r
             else:
                 where = f" ({last.robot_part} with {last.obstacle})" if last.robot_part else ""
-                raise self.fail(f"free move '{tag}': {last.reason.value}: {last.message}{where}")
+                cause = ""
+                if "start in collision" in last.message and self.q_from:
+                    cause = f"; the start is the end of {self.q_from}"
+                elif "goal in collision" in last.message and self.goal_from:
+                    cause = f"; the goal is the start of {self.goal_from}"
+                raise self.fail(f"free move '{tag}': {last.reason.value}: {last.message}{where}{cause}")
             path = np.asarray(r.q, dtype=float)
             path[0], path[-1] = self.q, q_goal
             path = self.simplify(path, checker)
         mv.append(self.motion("free", tag, path, "transit"))
         self.q = q_goal
+        self.q_from = f"free move '{tag}'"
 
     def simplify(self, path: np.ndarray, checker) -> np.ndarray:
         """Keep the fewest waypoints whose straight joint-space segments stay collision-free."""
@@ -248,11 +258,44 @@ class _Expander:
             return home
         return q_first.copy()
 
-    def run(self, mv: list[Movement], kind: str, tag: str, path: np.ndarray, speed: str, **kw) -> None:
+    def run(self, mv: list[Movement], kind: str, tag: str, path: np.ndarray, speed: str, *, source: str = "", **kw) -> None:
+        """Append a motion along ``path``, joined to the current configuration by a free move if needed.
+
+        ``source`` names where the path comes from (a plan trajectory, reversed or not), for the
+        diagnosis of a free move that cannot start or end there.
+        """
+        what = f"'{tag}'" + (f" ({source})" if source else "")
         if self.q is None or np.max(np.abs(path[0] - self.q)) > 1e-6:
+            self.goal_from = what
             self.free_to(mv, path[0], f"Free move before: {tag}")
         mv.append(self.motion(kind, tag, path, speed, **kw))
         self.q = path[-1]
+        self.q_from = what
+
+    def clear_retract(self, path: np.ndarray, *, released: str, what: str) -> np.ndarray:
+        """A retract (an advance run backwards) up to the last waypoint before it would bring the robot
+        into ``released``, the object it has just let go of (the robot may touch it where it let go).
+
+        The advance was checked with the object carried; run backwards without it, a robot link can
+        sweep through the place the object now occupies. The free move that follows starts where the
+        retract stops. Raises when less than :data:`MIN_RETRACT` mm would be left.
+        """
+        checker = self.checker(allowed=[(self.tool, released)] if self.tool is not None else [])
+        hit = checker.colliding(path)
+        if not hit.any():
+            return path
+        i = int(np.flatnonzero(hit)[0])
+        keep = path[:i]
+        length = 0.0
+        if len(keep) >= 2:
+            P = np.stack([self.target(q)[:3, 3] for q in (keep[0], keep[-1])])
+            length = float(np.linalg.norm(P[1] - P[0]))
+        if len(keep) < 2 or length < MIN_RETRACT - 1e-6:
+            hits = checker.check(path[i])
+            h = str(hits[0]) if hits else "collision"
+            raise self.fail(f"{what}: waypoint {i + 1} of {len(path)} in collision: {h}; the retract is the reverse of "
+                            f"the plan's motion, which was checked with {released} carried, not in place")
+        return keep
 
     # ---------------------------------------------------------------- tool rack
     def storage_segment(self, tool_id: str, *, with_tool: bool) -> np.ndarray:

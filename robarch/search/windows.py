@@ -92,10 +92,13 @@ def improve_windows(
     sym=None,
     images: OperatorImages | None = None,
     counters: Counters | None = None,
+    sideways: bool = False,
 ) -> list[int]:
-    """Up to ``attempts`` window re-plans on ``ops``; returns the cheapest valid
-    plan found (``ops`` itself when none is cheaper). Raises :class:`Limit`
-    only for the deadline of ``budget``."""
+    """Up to ``attempts`` window re-plans on ``ops``; returns the last plan
+    accepted: a strictly cheaper one, or with ``sideways`` also one of equal
+    cost (a plateau move that lets later windows find what this plan's
+    neighbourhood lacks). Raises :class:`Limit` only for the deadline of
+    ``budget``."""
     counters = counters if counters is not None else Counters()
     keep, addm = c.keep_mask, c.add_mask
     home = next((f for f in var.facts if (c.init >> f) & 1), None) if var is not None else None
@@ -127,7 +130,7 @@ def improve_windows(
         h = make_h(sub)
         try:
             out = lazy_greedy(sub, h, budget=Budget(budget.deadline, max_states), counters=counters, weight=weight,
-                              bound=window_cost, sym=sym)
+                              bound=window_cost + (1e-6 if sideways else 0.0), sym=sym)
         except Limit as exc:
             if exc.kind == "time":
                 raise
@@ -141,6 +144,6 @@ def improve_windows(
                 continue
             suffix = renamed
         new = ops[:i] + out.ops + suffix
-        if plan_cost(c, new) < plan_cost(c, ops) - 1e-9:
+        if plan_cost(c, new) < plan_cost(c, ops) - 1e-9 or (sideways and new != ops and plan_cost(c, new) <= plan_cost(c, ops) + 1e-9):
             ops = new
     return ops

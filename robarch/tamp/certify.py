@@ -3,7 +3,9 @@
 For each action with a trajectory the scene is rebuilt as it stands at that
 step — beams assembled so far, clamps sitting on joints, tools in storage,
 the static cell — and every waypoint of the trajectory, subdivided
-``density`` times, is checked against it (self-collision included). The
+``density`` times, is checked against it (self-collision included), with the
+contacts the motion may make allowed; the waypoint where the free move joins
+it (:attr:`Motion.free_end`) is checked again with none allowed. The
 result is either a :class:`Certificate` (every checked pair with its
 clearance, the minimum clearance, the number of waypoints) or the first
 collision found, which the loop turns into a blocked fact and searches again.
@@ -203,17 +205,22 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
         waypoints += len(Q)
         # the same motion in the same scene (same objects in the same states) was found free before
         key = (m.name, density, tuple(a.id for a in st.attached), tuple(sorted(o.id for o in st.scene.objects)))
+        hits: tuple = ()
         if key in geo.dense_free:
             c = np.zeros(len(Q), bool)
         else:
             checker = CollisionChecker(cell.model, st.scene, attached=st.attached, allowed=st.allowed)
             geo.counters.waypoint_checks += len(Q)
             c = checker.colliding(Q)
+            if c.any():
+                hits = checker.check(Q[int(np.flatnonzero(c)[0])])
+            elif st.allowed:  # the waypoint where the free move joins: no contact allowed
+                geo.counters.waypoint_checks += 1
+                hits = CollisionChecker(cell.model, st.scene, attached=st.attached).check(m.free_end_q)
+                c = np.array([bool(hits)])
             if not c.any():
                 geo.dense_free.add(key)
         if c.any():
-            k = int(np.flatnonzero(c)[0])
-            hits = checker.check(Q[k])
             h = hits[0] if hits else None
             key: tuple[str, ...] | None = None
             if h is not None and not h.self_collision:

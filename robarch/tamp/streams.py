@@ -33,7 +33,9 @@ import numpy as np
 from robarch.design.model import Design
 from robarch.errors import InputError, Problem
 from robarch.geometry import Attached, CollisionChecker, Scene, SceneObject, Workcell, attach_beam, attach_tool
-from robarch.geometry.motions import FailureReason, MotionFailure, Trajectory, flange_for_interface, linear_motion
+from robarch.geometry.motions import (
+    FailureReason, MotionFailure, MotionResult, Trajectory, clamp_attach, clamp_detach, flange_for_interface, linear_motion,
+)
 from robarch.geometry.scene import ClampPlacement, beam_box, beam_pose
 from robarch.geometry.transforms import inverse, translation
 from robarch.pddl.ast import And, Atom, StreamDef, StreamFile
@@ -52,6 +54,9 @@ class Motion:
     ``attached`` and ``allowed`` rebuild the collision checker the sampler
     used (tool on the robot, held beam, contacts it may make); ``beam`` is
     the beam it assembles, ``joint`` the joint whose clamp it moves.
+    ``free_end`` is the index of the waypoint where a free move joins the
+    motion (0: the approach's start; -1: a detach's last waypoint); it is
+    checked with no contact allowed, whatever ``allowed`` says.
     """
 
     name: str  # the PDDL object, e.g. "t12"
@@ -63,10 +68,15 @@ class Motion:
     allowed: tuple[tuple[str, str], ...]
     beam: str | None = None  # design id
     joint: tuple[str, str] | None = None  # design ids
+    free_end: int = 0
 
     @property
     def label(self) -> str:
         return self.trajectory.label
+
+    @property
+    def free_end_q(self) -> np.ndarray:
+        return self.trajectory.q[self.free_end]
 
 
 @dataclass(frozen=True, slots=True)
@@ -169,18 +179,20 @@ class Counters:
 
 @dataclass(slots=True)
 class _SamplerPrep:
+    """What one sampler instance needs for a try: per variant (grasp, or the clamp's one placement)
+    the carried objects, and ``attempt(variant, rng, n_gantry)`` that samples gantry positions and
+    returns the geometry's result (a free motion whose free end is clear, or why not)."""
+
     label: str
     kind: str
-    attached: tuple[Attached, ...]
     allowed: tuple[tuple[str, str], ...]
-    checkers: list
-    starts: list  # (start flange, direction) per variant
-    targets: list  # pose that gantry positions are sampled around, per variant
-    distance: float
+    attached: list  # tuple[Attached, ...] per variant
+    attempt: Callable[[int, np.random.Generator, int], MotionResult]
     beam: str | None
     joint: tuple[str, str] | None
     extra: list  # details per variant
     required: tuple = ()  # obstacle keys assembled whenever the motion runs
+    free_end: int = 0
 
 
 class GeometryStreams:
@@ -350,49 +362,62 @@ class GeometryStreams:
         scene = self._static_scene([gid], req)
         d = cell.assembly_direction(beam_id)
         TB = cell.beam_pose(beam_id)
-        checkers, starts, targets, extra = [], [], [], []
-        attached_first = None
+        variants, attached, extra = [], [], []
         grasps = cell.grasps(beam_id, gtype, offsets=self.grasp_offsets)
         # every face at the centre first, then the offsets (the geometry's order within each)
         grasps = sorted(grasps, key=lambda g: self.grasp_offsets.index(g.offset) if g.offset in self.grasp_offsets else 99)
         for g in grasps[: self.max_grasps]:
             att = (attach_tool(gid, gm), attach_beam(beam, gm, g))
-            attached_first = attached_first or att
-            checkers.append((CollisionChecker(cell.model, scene, attached=att, allowed=allowed), att))
             end = flange_for_interface(cell.kin, TB @ inverse(g.beam_in_tool))
-            starts.append((translation(-self.distance * d) @ end, d))
-            targets.append(end)
+            # the held beam may touch its neighbours (final pose); the approach's start, where the
+            # free move ends, must be clear with no contact allowed (as in geometry's assembly_approach)
+            variants.append((CollisionChecker(cell.model, scene, attached=att, allowed=allowed),
+                             CollisionChecker(cell.model, scene, attached=att), end))
+            attached.append(att)
             extra.append({"grasp": g.name, "gripper": gid, "beam": beam_id})
-        if not checkers:
+        if not variants:
             return Failure("", (), label, FailureReason.INVALID.value, f"no grasp of {beam_id} for gripper type {gtype}")
-        return _SamplerPrep(label, "assemble", attached_first, tuple(allowed), checkers, starts, targets, self.distance, beam_id, None, extra, req)
+        distance, kin, step = self.distance, cell.kin, self.step
+
+        def attempt(v: int, rng: np.random.Generator, n: int) -> MotionResult:
+            checker, strict, end = variants[v]
+            G = kin.sample_gantry(end, rng, n)
+            r = linear_motion(kin, checker, translation(-distance * d) @ end, d, distance, gantry=G, step=step, label=label)
+            if r.ok:
+                hits = strict.check(r.q[0])
+                if hits:
+                    h = hits[0]
+                    return MotionFailure(FailureReason.COLLISION, f"start of the {distance:g} mm approach still in collision: {h}", label, h.robot, h.obstacle)
+            return r
+
+        return _SamplerPrep(label, "assemble", tuple(allowed), attached, attempt, beam_id, None, extra, req, 0)
 
     def _clamp_prep(self, joint, cid: str, pl: ClampPlacement, *, detach: bool) -> _SamplerPrep:
+        """A clamp motion on one placement: the geometry's :func:`clamp_attach` / :func:`clamp_detach`
+        (the two-leg :meth:`Workcell.clamp_retreat`, no contact allowed, free end checked on its own)
+        among the static cell, the stored tools and the beams built whenever the motion runs."""
         cell = self.cell
         verb = "detach" if detach else "attach"
         label = f"{verb} clamp {joint.earlier}-{joint.later}"
-        tm = cell.tool_model(cid)
-        att = (attach_tool(cid, tm),)
-        allowed = ((cid, joint.earlier), (cid, joint.later))
+        att = (attach_tool(cid, cell.tool_model(cid)),)
         built = set(self.required.get(joint.earlier, ())) | {joint.earlier}
         if detach:
             built |= set(self.required.get(joint.later, ())) | {joint.later}
         req = tuple((x,) for x in sorted(built))
-        checker = CollisionChecker(cell.model, self._static_scene([cid], req), attached=att, allowed=allowed)
-        A = pl.jaw @ tm.attach_in_jaw
-        z = A[:3, 2]
-        on = flange_for_interface(cell.kin, A)
-        start = (on, -z) if detach else (translation(-self.clamp_distance * z) @ on, z)
-        return _SamplerPrep(label, verb, att, allowed, [(checker, att)], [start], [on], self.clamp_distance, None, joint.key,
-                            [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}], req)
+        assembled = [k[0] for k in req]
+        fn = clamp_detach if detach else clamp_attach
+        key, distance, step = joint.key, self.clamp_distance, self.step
 
-    def _try(self, prep: _SamplerPrep, k: int, rng: np.random.Generator, n_gantry: int | None = None) -> Trajectory | MotionFailure:
-        v = k % len(prep.checkers)
-        checker, _ = prep.checkers[v]
-        start, d = prep.starts[v]
-        G = self.cell.kin.sample_gantry(prep.targets[v], rng, n_gantry or self.n_gantry)
+        def attempt(v: int, rng: np.random.Generator, n: int) -> MotionResult:
+            return fn(cell, key, rng, clamp_id=cid, placement=pl, assembled=assembled, other_clamps={},
+                      distance=distance, step=step, n_gantry=n, extra_gantry=0)
+
+        return _SamplerPrep(label, verb, (), [att], attempt, None, joint.key,
+                            [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}], req, -1 if detach else 0)
+
+    def _try(self, prep: _SamplerPrep, k: int, rng: np.random.Generator, n_gantry: int | None = None) -> MotionResult:
         self.counters.sampler_calls += 1
-        r = linear_motion(self.cell.kin, checker, start, d, prep.distance, gantry=G, step=self.step, label=prep.label)
+        r = prep.attempt(k % len(prep.attached), rng, n_gantry or self.n_gantry)
         self.counters.waypoint_checks += getattr(r, "checks", 0) or 0
         return r
 
@@ -404,13 +429,13 @@ class GeometryStreams:
             return
         k = 0
         misses = 0
-        limit = self.patience * len(prep.checkers)
+        limit = self.patience * len(prep.attached)
         while misses < limit:
             if first is not None:  # found already (the placement probe): yield it before sampling more
                 r, first, v = first, None, 0
             else:
                 r = self._try(prep, k, rng)
-                v = k % len(prep.checkers)
+                v = k % len(prep.attached)
                 k += 1
             if not r.ok:
                 misses += 1
@@ -419,7 +444,7 @@ class GeometryStreams:
                 continue
             name = f"t{next(self._next)}"
             traj = Trajectory(r.kind, prep.label, r.joint_names, r.q, r.branch, r.attached, {**r.details, **prep.extra[v]}, r.checks)
-            m = Motion(name, stream, inputs, prep.kind, traj, prep.checkers[v][1], prep.allowed, prep.beam, prep.joint)
+            m = Motion(name, stream, inputs, prep.kind, traj, prep.attached[v], prep.allowed, prep.beam, prep.joint, prep.free_end)
             self.motions[name] = m
             for key in prep.required:  # in the sampler's scene already: free
                 self._tests[(name, key)] = False
@@ -465,14 +490,19 @@ class GeometryStreams:
             hit = False  # its own beam / the clamp it carries: not an obstacle
         else:
             obj = self.obstacle(key)
-            checker = CollisionChecker(self.cell.model, Scene((obj,)), attached=m.attached, allowed=m.allowed, self_collision=False)
+            scene = Scene((obj,))
+            checker = CollisionChecker(self.cell.model, scene, attached=m.attached, allowed=m.allowed, self_collision=False)
             self.counters.collision_tests += 1
             self.counters.waypoint_checks += len(m.trajectory)
             c = checker.colliding(m.trajectory.q)
             hit = bool(c.any())
             if hit:
-                self.counters.collisions_found += 1
                 hits = checker.check(m.trajectory.q[int(np.flatnonzero(c)[0])])
+            elif m.allowed:  # where the free move joins, no contact is allowed
+                hits = CollisionChecker(self.cell.model, scene, attached=m.attached, self_collision=False).check(m.free_end_q)
+                hit = bool(hits)
+            if hit:
+                self.counters.collisions_found += 1
                 self._hits[cache_key] = hits[0].robot if hits else None
         self._tests[cache_key] = hit
         return hit

@@ -90,3 +90,100 @@ def test_a_clamp_sampler_starts_with_the_motion_the_placement_probe_found():
     next(gen)
     second = next(gen, None)
     assert second is None or geo.counters.sampler_calls > calls
+
+
+def _trapped_cell():
+    from tests.tamp.conftest import trapped_clamp_dict
+    from robarch.design import build_design
+
+    d = trapped_clamp_dict()
+    d["beams"][3]["start"], d["beams"][3]["end"] = [600, 2000, 430], [1400, 2000, 430]
+    return Workcell.from_design(build_design(d, "trapped.json"))
+
+
+def test_clamp_motions_are_the_geometry_retreat_with_no_contact_allowed():
+    from robarch.geometry import CollisionChecker, attach_tool
+    from robarch.geometry.motions import flange_for_interface, polyline_waypoints
+
+    cell = _trapped_cell()
+    geo = GeometryStreams(cell, np.random.default_rng(0))
+    pl = geo.placement(("b0", "x"))
+    for m in (next(geo.sample_attach("cl3", "b0", "x")), next(geo.sample_detach("cl3", "b0", "x"))):
+        assert m.allowed == ()  # the clamp touches neither beam of its joint
+        cid = m.trajectory.details["clamp"]
+        tm = cell.tool_model(cid)
+        retreat = cell.clamp_retreat(pl, tool_model=tm, distance=geo.clamp_distance)
+        assert len(retreat) == 2 and m.trajectory.details["retreat_mm"] == [round(float(d), 1) for _, d in retreat]
+        # the flange follows the two legs from the on-joint pose (reversed for an attach)
+        on = flange_for_interface(cell.kin, pl.jaw @ tm.attach_in_jaw)
+        want = polyline_waypoints(on, retreat, step=geo.step)[:, :3, 3]
+        got = cell.model.fk(m.trajectory.q)[:, cell.kin.flange_link, :3, 3]
+        assert np.allclose(got if m.kind == "detach" else got[::-1], want, atol=1e-3)
+        assert m.free_end == (-1 if m.kind == "detach" else 0)
+        # the free end is clear of both joint beams with no contact allowed
+        scene = cell.scene(assembled=["b0", "b1", "x"], clamps={}, on_robot=[cid])
+        assert CollisionChecker(cell.model, scene, attached=[attach_tool(cid, tm)]).check(m.free_end_q) == ()
+
+
+def test_a_clamp_obstacle_is_where_the_attach_motion_left_it():
+    cell = _trapped_cell()
+    geo = GeometryStreams(cell, np.random.default_rng(0))
+    m = next(geo.sample_attach("cl3", "b0", "x"))
+    tm = cell.tool_model(m.trajectory.details["clamp"])
+    T = cell.model.fk(m.trajectory.q[-1])[cell.model.link_index(cell.model.tool_interface)]
+    o = geo.obstacle(("b0", "x"))
+    assert np.allclose(T, o.pose, atol=1e-6) and o.boxes == tm.boxes
+    assert m.trajectory.details["side"] == geo.placement(("b0", "x")).side
+
+
+def test_the_free_end_of_an_approach_is_tested_with_no_contact_allowed(blocked_design):
+    from robarch.geometry import CollisionChecker, Scene
+    from robarch.geometry.motions import Trajectory
+    from robarch.tamp.streams import Motion
+
+    geo = GeometryStreams(Workcell.from_design(blocked_design), np.random.default_rng(0))
+    m = next(geo.sample_assembly("under", "pg1500"))  # its path runs through 'top' (see above)
+    assert m.free_end == 0
+    # the same path with every contact with 'top' allowed: only the free end counts
+    parts = [*geo.cell.model.link_names, *(a.id for a in m.attached)]
+    allowed = m.allowed + tuple((p, "top") for p in parts)
+    strict = CollisionChecker(geo.cell.model, Scene((geo.obstacle(("top",)),)), attached=m.attached, self_collision=False)
+    assert strict.colliding(m.trajectory.q).all()
+    # the path with a first waypoint moved away along the gantry, where 'top' is out of reach
+    model = geo.cell.model
+    far = m.trajectory.q[0].copy()
+    g = int(np.flatnonzero(model.joint_prismatic)[0])
+    far[g] = model.upper[g] if far[g] - model.lower[g] < model.upper[g] - far[g] else model.lower[g]
+    assert not strict.colliding(far[None]).any()
+    t = m.trajectory
+    path = Trajectory(t.kind, t.label, t.joint_names, np.vstack([far, t.q]), t.branch, t.attached, dict(t.details), t.checks)
+    for name, end in (("t_hit", -1), ("t_free", 0)):
+        geo.motions[name] = Motion(name, m.stream, m.inputs, m.kind, path, m.attached, allowed, m.beam, None, end)
+    assert geo.test_beam("t_hit", "top") is True and geo.test_beam("t_free", "top") is False
+
+
+def test_clamp_tests_see_the_clamp_where_the_scene_puts_it():
+    """Clamps on neighbouring faces of one beam (CantiBoxLeft b3-b9 and b3-b18, one of four side
+    combinations free): the lazy clamp-vs-clamp test agrees with the scene the exporter builds."""
+    from pathlib import Path
+
+    from robarch.design import load_design
+    from robarch.geometry import CollisionChecker, attach_tool
+
+    design = load_design(Path(__file__).resolve().parents[2] / "fixtures" / "designs" / "CantiBoxLeft.json")
+    cell = Workcell.from_design(design)
+    geo = GeometryStreams(cell, np.random.default_rng(0))
+    hits = 0
+    for moving, sitting in ((("b3", "b9"), ("b3", "b18")), (("b3", "b18"), ("b3", "b9"))):
+        ctype = cell.joint(moving).clamp_type
+        for sample in (geo.sample_attach, geo.sample_detach):
+            m = next(sample(ctype.lower(), *moving))
+            cid = m.trajectory.details["clamp"]
+            other = next(c for c in cell.tools_of_type(cell.joint(sitting).clamp_type) if c != cid)
+            scene = cell.scene(clamps={other: geo.placement(sitting)}, on_robot=[cid], environment=False)
+            scene = scene.without(*[t.id for t in design.tools if t.id != other])
+            direct = bool(CollisionChecker(cell.model, scene, attached=[attach_tool(cid, cell.tool_model(cid))],
+                                           self_collision=False).colliding(m.trajectory.q).any())
+            assert geo.test_clamp(m.name, *sitting) is direct
+            hits += direct
+    assert hits >= 1  # with one placement per joint, at least one of these motions hits the other clamp

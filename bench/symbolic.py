@@ -4,7 +4,8 @@ Not a test. For each box and experiment (E01, E02, E03, E05) it writes the
 generated PDDL to a temporary folder and runs, end to end as subprocesses
 (so parsing, translation and interpreter start-up count for both):
 
-* ``robarch plan D P`` (default configuration), and ``--anytime --timeout A``;
+* ``robarch plan D P`` (default configuration), ``--anytime --timeout A``, and
+  the same with ``--costs`` (the box's measured durations) on E05;
 * Fast Downward ``lama-first`` and ``eager_wastar([ff], preferred=[ff], w=2)``.
 
 It prints wall time, plan length, gripper and clamp action counts, the cost
@@ -136,6 +137,11 @@ def main(argv=None) -> int:
                 if exp == "E05" and args.anytime > 0:
                     wall, text = robarch(d, p, work, ["--anytime", "--timeout", str(args.anytime)], args.anytime + 30)
                     results.append((f"robarch anytime {args.anytime:g}s", wall, text))
+                    cost_file = ROOT / "fixtures" / "durations" / f"CantiBox{box}.json"
+                    if cost_file.exists():
+                        wall, text = robarch(d, p, work, ["--anytime", "--timeout", str(args.anytime), "--costs", str(cost_file)],
+                                             args.anytime + 30)
+                        results.append((f"robarch anytime {args.anytime:g}s, durations", wall, text))
                 if fd_driver() is not None:
                     for cfg in ("lama-first", "wastar2-ff"):
                         wall, text = fast_downward(d, p, work, cfg, args.fd_timeout)

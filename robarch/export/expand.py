@@ -110,6 +110,7 @@ class _Expander:
         self.pending: list[tuple[str, str, list[Movement]]] = []  # name, tag, movements (current plan step)
         self.step = 0
         self.step_text = ""
+        self.traj_name = ""  # the PDDL trajectory object of the current plan step, if any
 
     # ---------------------------------------------------------------- helpers
     def fail(self, message: str) -> ExportError:
@@ -194,7 +195,8 @@ class _Expander:
         return self.linear(linear_motion(self.kin, checker, start, d, distance, gantry=G, label=what), what)
 
     def free_to(self, mv: list[Movement], q_goal: np.ndarray, tag: str) -> None:
-        """Append a free move from the current configuration to ``q_goal`` (RRT-Connect)."""
+        """Append a free move from the current configuration to ``q_goal``: the straight joint-space
+        line where it is collision-free (checked at the transit planner's resolution), else RRT-Connect."""
         from robarch.geometry.motions import transit_motion
 
         q_goal = np.asarray(q_goal, dtype=float)
@@ -202,7 +204,7 @@ class _Expander:
         if self.q is None:
             self.home = self.home_for(q_goal, checker)
             self.q = self.home
-        if np.max(np.abs(q_goal - self.q)) < 1e-9:
+        if np.max(np.abs(q_goal - self.q)) < 1e-9 or self.straight_free(self.q, q_goal, checker):
             path = np.stack([self.q, q_goal])
         else:
             last = None
@@ -227,15 +229,19 @@ class _Expander:
         self.q = q_goal
         self.q_from = f"free move '{tag}'"
 
+    def straight_free(self, a: np.ndarray, b: np.ndarray, checker) -> bool:
+        """Whether the straight joint-space segment a→b is collision-free at the transit planner's
+        resolution (40 mm, 0.05 rad), both ends included."""
+        res = np.where(self.model.joint_prismatic, 1.0 / 40.0, 1.0 / 0.05)
+        k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)))))
+        t = np.linspace(0.0, 1.0, k + 1)[:, None]
+        return not checker.colliding(a[None] + t * (b - a)[None]).any()
+
     def simplify(self, path: np.ndarray, checker) -> np.ndarray:
         """Keep the fewest waypoints whose straight joint-space segments stay collision-free."""
-        pris = self.model.joint_prismatic
-        res = np.where(pris, 1.0 / 40.0, 1.0 / 0.05)  # the transit planner's resolution: 40 mm, 0.05 rad
 
         def free(a: np.ndarray, b: np.ndarray) -> bool:
-            k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)))))
-            t = np.linspace(0.0, 1.0, k + 1)[:, None]
-            return not checker.colliding(a[None] + t * (b - a)[None]).any()
+            return self.straight_free(a, b, checker)
 
         keep = [0]
         i = 0
@@ -280,7 +286,9 @@ class _Expander:
         sweep through the place the object now occupies. The free move that follows starts where the
         retract stops. Raises when less than :data:`MIN_RETRACT` mm would be left.
         """
-        checker = self.checker(allowed=[(self.tool, released)] if self.tool is not None else [])
+        # where it let go: the gripper on the beam, or the tool changer on the clamp it unlocked
+        touching = [self.tool] if self.tool is not None else ["tool_changer", "tool_interface"]
+        checker = self.checker(allowed=[(t, released) for t in touching])
         hit = checker.colliding(path)
         if not hit.any():
             return path
@@ -358,23 +366,28 @@ class _Expander:
             raise self.fail(f"expected joint {key[0]}-{key[1]} open (its later beam not yet assembled), found '{key[1]}' assembled")
         if traj is not None:
             path = self.plan_trajectory(traj)
-            side = traj.get("details", {}).get("side")
+            side = (traj.get("details") or {}).get("side")
         else:
             r = clamp_attach(self.cell, key, self.rng, clamp_id=clamp, assembled=list(self.assembled),
                              other_clamps=dict(self.clamps), n_gantry=self.opt.n_gantry)
             path = self.linear(r, f"attach clamp {clamp} on {key[0]}-{key[1]}")
             side = r.details.get("side")
         placements = self.cell.clamp_placements(key)
+        if traj is not None and side is not None and not any(p.side == side for p in placements):
+            raise self.fail(f"expected the trajectory's clamp side to be one of {', '.join(f'{p.side:+d}' for p in placements)}, found {side}")
+        # the placement the motion was made for (the plan's trajectory says which side); else the geometry's first
         placement = next((p for p in placements if p.side == side), placements[0])
         label = self.tool_label(clamp)
         j = f"Joint ('{key[0]}-{key[1]}')"
         mv = self.begin("PlaceClampToStructure", f"Place {label} to {j}")
-        self.run(mv, "linear", f"Linear approach to attach {label} to structure", path, "approach")
+        self.run(mv, "linear", f"Linear approach to attach {label} to structure", path, "approach", source=self.source(traj))
         mv.append(self.step_mv("digital_output", f"{label} close gripper and attach to structure", io=tool_gripper(True)))
         mv.append(self.step_mv("digital_output", f"Tool changer unlock {label}", io=tc_lock(False)))
         self.tool = None
         self.clamps[clamp] = placement
-        self.run(mv, "linear", f"Linear retract after attaching {label} on structure", path[::-1], "approach")
+        tag = f"Linear retract after attaching {label} on structure"
+        back = self.clear_retract(path[::-1], released=clamp, what=f"'{tag}'")
+        self.run(mv, "linear", tag, back, "approach", source=self.source(traj, backwards=True))
 
     def detach_clamp(self, clamp: str, key, traj: Mapping | None) -> None:
         from robarch.geometry.motions import clamp_detach
@@ -387,6 +400,10 @@ class _Expander:
                 f"on {placement.joint[0]}-{placement.joint[1]}" if placement is not None else "not on any joint"))
         if traj is not None:
             path = self.plan_trajectory(traj)
+            side = (traj.get("details") or {}).get("side")
+            if side is not None and side != placement.side:
+                raise self.fail(f"expected a detach motion for the side clamp '{clamp}' was attached on ({placement.side:+d}), "
+                                f"found one for side {side}")
         else:
             others = {c: p for c, p in self.clamps.items() if c != clamp}
             r = clamp_detach(self.cell, key, self.rng, clamp_id=clamp, placement=placement, assembled=list(self.assembled),
@@ -394,16 +411,25 @@ class _Expander:
             path = self.linear(r, f"detach clamp {clamp} from {key[0]}-{key[1]}")
         label = self.tool_label(clamp)
         mv = self.begin("PickClampFromStructure", f"Pick {label} from Joint ('{key[0]}-{key[1]}')")
-        self.run(mv, "linear", f"Linear advance to dock tool changer of {label}", path[::-1], "approach")
+        self.run(mv, "linear", f"Linear advance to dock tool changer of {label}", path[::-1], "approach",
+                 source=self.source(traj, backwards=True))
         mv.append(self.step_mv("digital_output", f"Tool changer lock {label}", io=tc_lock(True)))
         self.tool = clamp
         del self.clamps[clamp]
         mv.append(self.step_mv("clamp_jaw", f"{label} open clamp jaws to be released",
                                io=(IOEvent("set", clamp_signal(clamp, "Open"), 1.0), IOEvent("wait_input", clamp_done(clamp), 1.0))))
         mv.append(self.step_mv("digital_output", f"{label} open gripper to be released from structure", io=tool_gripper(False)))
-        self.run(mv, "linear", f"Linear retract after picking up {label} from structure", path, "approach")
+        self.run(mv, "linear", f"Linear retract after picking up {label} from structure", path, "approach", source=self.source(traj))
 
     # ---------------------------------------------------------------- beams
+    def source(self, traj: Mapping | None, *, backwards: bool = False) -> str:
+        """How a diagnosis names a segment: the plan's trajectory object (e.g. ``t40``) or the geometry layer."""
+        if traj is None:
+            return "computed by the geometry layer" + (", run backwards" if backwards else "")
+        name = self.traj_name or "the plan's trajectory"
+        label = traj.get("label")
+        return f"plan trajectory {name}" + (f" '{label}'" if label else "") + (", run backwards" if backwards else "")
+
     def plan_trajectory(self, traj: Mapping) -> np.ndarray:
         names = tuple(traj.get("joint_names") or ())
         if names and names != tuple(self.model.joint_names):
@@ -519,7 +545,7 @@ class _Expander:
             cl = sorted(clamps_here)
             names = ", ".join(f"'{c}'" for c in cl)
             mv = self.begin("BeamPlacementWithClamps", f"Place {blabel} to final location with clamps [{names}]")
-            self.run(mv, "linear", f"Linear advance to bring {blabel} into clamp jaws", path[: k + 1], "approach")
+            self.run(mv, "linear", f"Linear advance to bring {blabel} into clamp jaws", path[: k + 1], "approach", source=self.source(traj))
             touch = tuple(e for c in cl for e in (IOEvent("set", clamp_signal(c, "Touch"), 1.0), IOEvent("wait_input", clamp_done(c), 1.0)))
             mv.append(self.step_mv("clamp_jaw", f"Clamps [{names}] close slightly to touch {blabel}", io=touch))
             start = tuple(IOEvent("set", clamp_signal(c, "Sync"), 1.0) for c in cl)
@@ -531,7 +557,7 @@ class _Expander:
             sd = [s for s, _ in drivers]
             names = ", ".join(f"'{s}'" for s in sd)
             mv = self.begin("AssembleBeamWithScrewdrivers", f"Place {blabel} to final location with screwdrivers [{names}]")
-            self.run(mv, "linear", f"Linear advance to bring screwdriver tips to the predrilled holes of {blabel}", path[: k + 1], "approach")
+            self.run(mv, "linear", f"Linear advance to bring screwdriver tips to the predrilled holes of {blabel}", path[: k + 1], "approach", source=self.source(traj))
             start = tuple(IOEvent("set", f"doSd_{s}_Run", 1.0) for s in sd)
             done = tuple(e for s in sd for e in (IOEvent("wait_input", f"diSd_{s}_Done", 1.0), IOEvent("set", f"doSd_{s}_Run", 0.0)))
             self.run(mv, "screwdriver_sync_linear", f"Robot and screwdrivers [{names}] move synchronously to screw {blabel}", path[k:], "precise",
@@ -541,12 +567,14 @@ class _Expander:
             mv = self.begin("RetractGripperFromBeam", f"Retract {glabel} from {blabel}")
         else:
             mv = self.begin("BeamPlacementWithoutClamps", f"Place {blabel} to final location without clamps")
-            self.run(mv, "linear", f"Linear advance to final frame of {blabel}", path, "precise" if beam.method == "ground_connection" else "approach")
+            self.run(mv, "linear", f"Linear advance to final frame of {blabel}", path, "precise" if beam.method == "ground_connection" else "approach", source=self.source(traj))
         mv.append(self.step_mv("digital_output", f"Open {glabel} and let go of {blabel}", io=tool_gripper(False)))
         self.held, self.grasp = None, None
         self.assembled.append(beam_id)
         mv.append(self.step_mv("set_payload", "Set workpiece weight to zero", payload=0.0))
-        self.run(mv, "linear", f"Linear retract after placing {blabel}", path[::-1], "approach")
+        tag = f"Linear retract after placing {blabel}"
+        back = self.clear_retract(path[::-1], released=beam_id, what=f"'{tag}'")
+        self.run(mv, "linear", tag, back, "approach", source=self.source(traj, backwards=True))
         for s, j in drivers:
             mv = self.begin("OperatorRemoveScrewdriver", f"Operator remove {self.tool_label(s)} from Joint ({j.earlier}-{j.later})")
             mv.append(self.step_mv("operator", f"Operator remove {self.tool_label(s)} from Joint ({j.earlier}-{j.later})",
@@ -568,6 +596,7 @@ class _Expander:
         beam_of_step: list[tuple[int, str]] = []
         for i, a in enumerate(plan.actions):
             self.step, self.step_text = i, str(a)
+            self.traj_name = a.args[-1] if trajs[i] is not None and a.args else ""
             self.pending = []
             self.dispatch(a, trajs[i])
             for name, tag, mvs in self.pending:

@@ -57,9 +57,9 @@ PNGS_ANYTIME_MAX = 1_048_576
 #: anytime restarts: lazy weighted A* weights, one per round (the last repeats),
 #: and the state budget of the first round (doubled every round)
 ANYTIME_WEIGHTS = (5.0, 3.0, 2.0, 1.5)
-ANYTIME_STATES = 20_000
+ANYTIME_STATES = 10_000
 #: anytime window re-plans per round, and the first rounds' state budget per window
-ANYTIME_WINDOWS = 40
+ANYTIME_WINDOWS = 60
 ANYTIME_WINDOW_STATES = 5_000
 
 __all__ = [

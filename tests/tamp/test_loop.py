@@ -151,7 +151,7 @@ def test_e06_is_deterministic_under_the_seed(trapped_design):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("box,free", [("CantiBoxLeft", False), ("CantiBoxMid", False), ("CantiBoxRight", False),
-                                      ("CantiBoxRight", True)])
+                                      ("CantiBoxMid", True)])
 def test_cantibox_e06_is_certified_with_the_minimum_clamp_actions(box, free):
     design = load_design(Path(__file__).resolve().parents[2] / "fixtures" / "designs" / f"{box}.json")
     res = plan_tamp(design, "E06", rng=np.random.default_rng(0), free_order=free, timeout=300)

@@ -1,0 +1,95 @@
+import random
+from pathlib import Path
+
+import pytest
+
+from robarch.pddl import ground, parse_domain_file, parse_problem_file
+from robarch.plans import Action, Plan
+from robarch.search import Status, solve, validate_plan
+from robarch.search.compiled import Compiled
+from robarch.search.engine import Budget, plan_cost, replay
+from robarch.search.heuristics import RedBlack
+from robarch.search.invariants import black_variable
+from robarch.search.symmetry import find_symmetries
+from robarch.search.windows import OperatorImages, improve_windows, regress
+
+DATA = Path(__file__).parent / "data"
+
+
+@pytest.fixture(scope="module")
+def gripper():
+    d = parse_domain_file(DATA / "gripper_domain.pddl")
+    p = parse_problem_file(DATA / "gripper_problem.pddl", domain=d)
+    return d, p, ground(d, p)
+
+
+def _op(t, text):
+    return next(o for o, op in enumerate(t.operators) if str(op) == text)
+
+
+def _one_ball_at_a_time(t):
+    """A valid but wasteful plan: each ball carried alone, in the left hand."""
+    ops = []
+    for b in ("b1", "b2", "b3", "b4"):
+        ops += [_op(t, f"(pick {b} rooma left)"), _op(t, "(move rooma roomb)"), _op(t, f"(drop {b} roomb left)")]
+        if b != "b4":
+            ops.append(_op(t, "(move roomb rooma)"))
+    return ops
+
+
+def test_regression_of_a_whole_plan_holds_initially_and_of_nothing_is_the_goal(gripper):
+    _, _, t = gripper
+    c = Compiled(t)
+    ops = _one_ball_at_a_time(t)
+    assert replay(c, ops)[0]
+    pos, neg = regress(c, ops)
+    assert c.init & pos == pos and not c.init & neg
+    assert regress(c, []) == (c.goal_mask, c.goal_neg_mask)
+    # the regression of a suffix holds in the state the plan reaches before it
+    s = c.init
+    for o in ops[:5]:
+        s = c.apply(s, o)
+    pos, neg = regress(c, ops[5:])
+    assert s & pos == pos and not s & neg
+    assert pos != c.goal_mask
+
+
+@pytest.mark.parametrize("use_symmetry", [False, True])
+def test_window_replanning_returns_a_cheaper_valid_plan(gripper, use_symmetry):
+    d, p, t = gripper
+    c = Compiled(t)
+    var = black_variable(c)
+    sym = find_symmetries(t, c) if use_symmetry else None
+    ops = _one_ball_at_a_time(t)
+    new = improve_windows(c, ops, lambda sub: RedBlack(sub, variable=var), var=var, budget=Budget(None, None),
+                          rng=random.Random(3), attempts=30, sym=sym, images=OperatorImages(c, sym) if sym else None)
+    assert replay(c, new)[0]
+    assert plan_cost(c, new) < plan_cost(c, ops)
+    plan = Plan(tuple(Action(t.operators[o].name, t.operators[o].args) for o in new), plan_cost(c, new))
+    assert validate_plan((d, p), plan).valid
+
+
+def test_operator_images_follow_the_object_permutation(gripper):
+    _, _, t = gripper
+    c = Compiled(t)
+    sym = find_symmetries(t, c)
+    images = OperatorImages(c, sym)
+    o = _op(t, "(pick b1 rooma left)")
+    names = {str(t.operators[images.image(p, o)]) for p in sym.elements}
+    assert "(pick b2 rooma right)" in names and "(pick b4 rooma left)" in names
+    assert all(n.startswith("(pick ") and " rooma " in n for n in names)
+
+
+def test_anytime_improves_monotonically_and_validates(gripper):
+    d, p, t = gripper
+    r = solve(t, anytime=True, timeout=3)
+    assert r.status.solved
+    assert validate_plan((d, p), r.plan).valid
+    costs = [cost for _, cost, _ in r.statistics.improvements]
+    assert costs == sorted(costs, reverse=True) and len(set(costs)) == len(costs)
+    assert r.plan.cost == costs[-1]
+    assert "windows" in r.configuration
+    optimum = solve(t, optimal=True).plan.cost
+    assert r.plan.cost >= optimum
+    if r.status is Status.SOLVED_OPTIMALLY:
+        assert r.plan.cost == optimum

@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -81,10 +82,16 @@ def summarise(plan_text: str | None, costs) -> dict:
 
 
 def run(cmd: list[str], timeout: float, cwd: Path) -> tuple[float, int | None]:
+    """Wall time and exit code (None: timed out). On a timeout the whole
+    process group is killed: FD's driver would otherwise leave its search
+    binary running, loading the machine for every later measurement."""
     t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
-        rc = subprocess.run(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=timeout).returncode
+        rc = proc.wait(timeout=timeout)
     except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
         rc = None
     return time.perf_counter() - t0, rc
 

@@ -38,6 +38,8 @@ SYNC_DISTANCE = 100.0
 GRIPPER_WAIT = 1.0
 #: a retract cut short where it would bring the robot into what it just released keeps at least this (mm)
 MIN_RETRACT = 50.0
+#: gantry lifts (mm above the higher end; None: the top of travel) tried for a free move before RRT-Connect
+LIFTS = (0.0, 500.0, 1000.0, None)
 
 ASSEMBLE = ("assemble_beam", "assemble_beam_by_clamping_method", "assemble_beam_by_screwing_method",
             "assemble_beam_by_ground_connection")
@@ -196,7 +198,8 @@ class _Expander:
 
     def free_to(self, mv: list[Movement], q_goal: np.ndarray, tag: str) -> None:
         """Append a free move from the current configuration to ``q_goal``: the straight joint-space
-        line where it is collision-free (checked at the transit planner's resolution), else RRT-Connect."""
+        line where it is collision-free (checked at the transit planner's resolution), else up, across
+        and down with the gantry at the top of its travel, else RRT-Connect."""
         from robarch.geometry.motions import transit_motion
 
         q_goal = np.asarray(q_goal, dtype=float)
@@ -206,6 +209,8 @@ class _Expander:
             self.q = self.home
         if np.max(np.abs(q_goal - self.q)) < 1e-9 or self.straight_free(self.q, q_goal, checker):
             path = np.stack([self.q, q_goal])
+        elif (via := self.via_top(self.q, q_goal, checker)) is not None:
+            path = via
         else:
             last = None
             for k in range(self.opt.transit_retries):
@@ -236,6 +241,24 @@ class _Expander:
         k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)))))
         t = np.linspace(0.0, 1.0, k + 1)[:, None]
         return not checker.colliding(a[None] + t * (b - a)[None]).any()
+
+    def via_top(self, a: np.ndarray, b: np.ndarray, checker) -> np.ndarray | None:
+        """Up, across, down: the gantry raised above both ends (by 0, 500, 1000 mm, then to the top of
+        its travel, the home height), moved there and lowered: three straight joint-space segments,
+        the lowest lift whose segments are all free; ``None`` if none is."""
+        gz = [j for j in self.kin.gantry_joints if self.model.joint_names[j].endswith("z")]
+        if not gz:
+            return None
+        top = {j: self.model.upper[j] - 1.0 for j in gz}
+        for lift in LIFTS:
+            a1, b1 = a.copy(), b.copy()
+            for j in gz:
+                a1[j] = b1[j] = top[j] if lift is None else min(top[j], max(a[j], b[j]) + lift)
+            path = np.stack([a, a1, b1, b])
+            if all(self.straight_free(p, q, checker) for p, q in zip(path[:-1], path[1:])):
+                keep = [0] + [i for i in (1, 2) if np.max(np.abs(path[i] - path[i - 1])) > 1e-9] + [3]
+                return path[keep]
+        return None
 
     def simplify(self, path: np.ndarray, checker) -> np.ndarray:
         """Keep the fewest waypoints whose straight joint-space segments stay collision-free."""

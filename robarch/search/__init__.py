@@ -52,7 +52,7 @@ DEFAULT_HEURISTIC = "rb"
 #: plan neighbourhood graph search: first neighbourhood size, and the largest
 #: one tried without --anytime (deterministic); anytime doubles up to the cap
 PNGS_START = 1000
-PNGS_DEFAULT_MAX = 4000
+PNGS_DEFAULT_MAX = 1000
 PNGS_ANYTIME_MAX = 1_048_576
 #: anytime restarts: lazy weighted A* weights, one per round (the last repeats),
 #: and the state budget of the first round (doubled every round)
@@ -86,7 +86,7 @@ def _to_plan(task: Task, c: Compiled, ops: list[int], unit: bool) -> Plan:
     return Plan(actions, None if unit else plan_cost(c, ops))
 
 
-def _anytime_rounds(c: Compiled, best, record, h, make_h, bound: float, *, var, deadline, sym, counters: Counters,
+def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, deadline, sym, counters: Counters,
                     note, seed: int) -> bool:
     """Improve the incumbent (``best()``, updated by ``record``) until the
     deadline; True when it is proven optimal.
@@ -101,6 +101,12 @@ def _anytime_rounds(c: Compiled, best, record, h, make_h, bound: float, *, var, 
     incumbent, windows re-route stretches of it, the neighbourhood search
     polishes near it. A restart that exhausts its bounded space proves the
     incumbent optimal.
+
+    ``views`` are ``(compiled, h, make_h)`` triples used in turn, one per
+    round: the task with its own costs, and under action costs also the task
+    with unit costs (plan length is a proxy that guides well where most cost
+    is in how many actions there are). Plans from any view are kept only when
+    they are cheaper under the task's own costs (``record``).
     """
     from robarch.search.windows import OperatorImages, improve_windows
 
@@ -108,17 +114,18 @@ def _anytime_rounds(c: Compiled, best, record, h, make_h, bound: float, *, var, 
     images = OperatorImages(c, sym) if sym else None
     r = 0
     while True:
-        cost = plan_cost(c, best())
-        if cost <= bound + 1e-9:
+        if plan_cost(c, best()) <= bound + 1e-9:
             return True
+        cv, h, make_h = views[r % len(views)]
+        cost = plan_cost(cv, best())
         w = ANYTIME_WEIGHTS[min(r, len(ANYTIME_WEIGHTS) - 1)]
         states = ANYTIME_STATES << r
         note(f"anytime: restart lazy-wastar(w={w:g}) below cost {cost:g}, up to {states} states")
         try:
-            out = lazy_greedy(c, h, budget=Budget(deadline, states), counters=counters, weight=w, bound=cost, sym=sym)
+            out = lazy_greedy(cv, h, budget=Budget(deadline, states), counters=counters, weight=w, bound=cost, sym=sym)
             if out.ops is not None:
                 record(out.ops)
-            elif out.exhausted:
+            elif out.exhausted and cv is c:
                 return True
         except Limit as exc:
             if exc.kind == "time":
@@ -126,7 +133,7 @@ def _anytime_rounds(c: Compiled, best, record, h, make_h, bound: float, *, var, 
         size = ANYTIME_WINDOW_STATES << (r // 2)
         note(f"anytime: {ANYTIME_WINDOWS} windows re-planned within {size} states each, plan of cost {plan_cost(c, best()):g}")
         for _ in range(ANYTIME_WINDOWS):
-            new = improve_windows(c, best(), make_h, var=var, budget=Budget(deadline, None), rng=rng, attempts=1,
+            new = improve_windows(cv, best(), make_h, var=var, budget=Budget(deadline, None), rng=rng, attempts=1,
                                   max_states=size, sym=sym, images=images, counters=counters)
             record(new)
         size = min(PNGS_START << r, PNGS_ANYTIME_MAX)
@@ -260,14 +267,19 @@ def solve(
                     sym = find_symmetries(task, c) or None if symmetry else None
                     if sym is not None:
                         note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
-                    hc = make(c) if not unit else greedy_h
-                    if heuristic == "rb" and var is not None:
-                        from robarch.search.heuristics import RedBlack
+                    # weighted searches add g: each view's heuristic counts its own costs
+                    def sub_h(u: bool):
+                        if heuristic == "rb" and var is not None:
+                            from robarch.search.heuristics import RedBlack
 
-                        make_h = lambda sub: RedBlack(sub, unit=unit, variable=var)  # noqa: E731
-                    else:
-                        make_h = lambda sub: make(sub, unit=unit)  # noqa: E731
-                    if _anytime_rounds(c, lambda: best, record, hc, make_h, bound, var=var, deadline=deadline, sym=sym,
+                            return lambda sub: RedBlack(sub, unit=u, variable=var)
+                        return lambda sub: make(sub, unit=u)
+
+                    views = [(c, greedy_h if unit else make(c), sub_h(unit))]
+                    if not unit:
+                        cu = Compiled(task, [0.0 if op.artificial else 1.0 for op in task.operators])
+                        views.append((cu, greedy_h, sub_h(True)))
+                    if _anytime_rounds(c, lambda: best, record, views, bound, var=var, deadline=deadline, sym=sym,
                                        counters=counters, note=note, seed=seed):
                         status = Status.SOLVED_OPTIMALLY
                 else:

@@ -116,12 +116,13 @@ def _signature(task: Task, obj: str, static_atoms) -> tuple:
     return tuple(sorted(sig))
 
 
-def find_symmetries(task: Task, c: Compiled | None = None, *, max_group: int = 5040) -> Symmetries:
+def find_symmetries(task: Task, c: Compiled | None = None, *, max_group: int = 5040, max_checks: int = 2000) -> Symmetries:
     """The interchangeable objects of ``task`` and its canonicalising group.
 
     Returns an empty :class:`Symmetries` (falsy) when there are none, when the
     task has artificial operators or no atom table, or when the group would
-    have more than ``max_group`` elements.
+    have more than ``max_group`` elements. At most ``max_checks`` candidate
+    swaps are tested in full (each costs one pass over facts and operators).
     """
     if not task.atoms or any(op.artificial for op in task.operators):
         return Symmetries((), ())
@@ -144,12 +145,16 @@ def find_symmetries(task: Task, c: Compiled | None = None, *, max_group: int = 5
             x = parent[x]
         return x
 
+    checks = 0
     for cands in groups.values():
         if len(cands) < 2:
             continue
         for a, b in itertools.combinations(cands, 2):
             if find(a) == find(b):
                 continue
+            checks += 1
+            if checks > max_checks:
+                break  # sound: fewer symmetries found, never a wrong one
             if _swap_map(task, a, b, fact_index, op_index, c) is not None:
                 parent[find(b)] = find(a)
     members: dict[str, list[str]] = {}

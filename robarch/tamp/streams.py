@@ -14,7 +14,11 @@ Two kinds of callables:
   or stops when the sampler has no more solutions. Samplers check the robot
   against itself, the tool it carries, the static cell (platform, rack,
   pickup table) and the tools in storage only; movable objects are the
-  business of the tests, as in the paper (section 4.3).
+  business of the tests, as in the paper (section 4.3). A clamp try is the
+  geometry's own :func:`~robarch.geometry.motions.clamp_attach` /
+  :func:`~robarch.geometry.motions.clamp_detach` on the joint's one placement
+  (two-leg retreat, no contact allowed, strict free end); an approach try
+  checks its start with no contact allowed, as ``assembly_approach`` does.
 * **tests** (streams without outputs) answer whether a motion collides with
   one movable object: an assembled beam or a clamp sitting on a joint.
 

@@ -93,3 +93,21 @@ def test_anytime_improves_monotonically_and_validates(gripper):
     assert r.plan.cost >= optimum
     if r.status is Status.SOLVED_OPTIMALLY:
         assert r.plan.cost == optimum
+
+
+@pytest.mark.parametrize("costs", [None, {"pick_gripper_from_storage": 115.7, "place_gripper_to_storage": 184.6,
+                                          "attach_clamp_to_joint": 185.5, "detach_clamp_from_joint": 276.8}])
+def test_anytime_rounds_on_the_clamp_domain_never_return_worse_than_the_default(costs):
+    pddl = Path(__file__).parents[1] / "pddl" / "data"
+    d = parse_domain_file(pddl / "clamps_domain.pddl")
+    p = parse_problem_file(pddl / "cantibox_mid_e05.pddl", domain=d)
+    t = ground(d, p)
+    default = solve(t, costs=costs)
+    r = solve(t, anytime=True, timeout=2.5, costs=costs)
+    assert r.status.solved
+    check = validate_plan((d, p), r.plan)
+    assert check.valid
+    cost = r.plan.cost if r.plan.cost is not None else len(r.plan)
+    base = default.plan.cost if default.plan.cost is not None else len(default.plan)
+    assert cost <= base + 1e-6
+    assert r.statistics.improvements[-1][1] == pytest.approx(cost)

@@ -38,6 +38,8 @@ SYNC_DISTANCE = 100.0
 GRIPPER_WAIT = 1.0
 #: a retract cut short where it would bring the robot into what it just released keeps at least this (mm)
 MIN_RETRACT = 50.0
+#: extensions (mm) of the previous motion's end and the next motion's start, with the gantry, for a free move
+EXTEND = (300.0, 600.0, 1000.0, 2000.0, 3000.0)
 #: gantry lifts (mm above the higher end; None: the top of travel) tried for a free move before RRT-Connect
 LIFTS = (0.0, 500.0, 1000.0, None)
 
@@ -106,6 +108,8 @@ class _Expander:
         self.q: np.ndarray | None = None
         self.goal_from = ""  # what starts at the goal of the next free move
         self.q_from = ""  # what ended at self.q (named in free-move failures)
+        self.q_dir: np.ndarray | None = None  # unit direction (world) the tool interface moved in at the end of the last motion
+        self._gantry_map = None
         self.home: np.ndarray | None = None
         # output
         self.actions: list[RobotAction] = []
@@ -196,7 +200,7 @@ class _Expander:
         G = self.kin.sample_gantry(on_flange, self.rng, self.opt.n_gantry)
         return self.linear(linear_motion(self.kin, checker, start, d, distance, gantry=G, label=what), what)
 
-    def free_to(self, mv: list[Movement], q_goal: np.ndarray, tag: str) -> None:
+    def free_to(self, mv: list[Movement], q_goal: np.ndarray, tag: str, *, goal_dir: np.ndarray | None = None) -> None:
         """Append a free move from the current configuration to ``q_goal``: the straight joint-space
         line where it is collision-free (checked at the transit planner's resolution), else up, across
         and down with the gantry at the top of its travel, else RRT-Connect."""
@@ -209,7 +213,7 @@ class _Expander:
             self.q = self.home
         if np.max(np.abs(q_goal - self.q)) < 1e-9 or self.straight_free(self.q, q_goal, checker):
             path = np.stack([self.q, q_goal])
-        elif (via := self.via_top(self.q, q_goal, checker)) is not None:
+        elif (via := self.via_gantry(self.q, q_goal, checker, self.q_dir, goal_dir)) is not None:
             path = via
         else:
             last = None
@@ -233,6 +237,7 @@ class _Expander:
         mv.append(self.motion("free", tag, path, "transit"))
         self.q = q_goal
         self.q_from = f"free move '{tag}'"
+        self.q_dir = None
 
     def straight_free(self, a: np.ndarray, b: np.ndarray, checker) -> bool:
         """Whether the straight joint-space segment a→b is collision-free at the transit planner's
@@ -241,6 +246,46 @@ class _Expander:
         k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)))))
         t = np.linspace(0.0, 1.0, k + 1)[:, None]
         return not checker.colliding(a[None] + t * (b - a)[None]).any()
+
+    def gantry_shift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray | None:
+        """``q`` with the gantry moved so that the whole arm translates by ``v`` (mm, world); ``None``
+        outside the gantry's travel or without three gantry axes."""
+        if self._gantry_map is None:
+            gj = list(self.kin.gantry_joints)
+            if len(gj) != 3:
+                self._gantry_map = ((), None)
+            else:
+                q0 = np.clip(np.zeros(self.model.dof), self.model.lower, self.model.upper)
+                p0 = self.target(q0)[:3, 3]
+                A = np.stack([self.target(q0 + np.eye(self.model.dof)[j])[:3, 3] - p0 for j in gj], axis=1)
+                self._gantry_map = (tuple(gj), np.linalg.inv(A) if abs(np.linalg.det(A)) > 1e-9 else None)
+        gj, Ainv = self._gantry_map
+        if Ainv is None:
+            return None
+        out = np.asarray(q, float).copy()
+        out[list(gj)] += Ainv @ np.asarray(v, float)
+        return out if self.model.within_limits(out) else None
+
+    def via_gantry(self, a: np.ndarray, b: np.ndarray, checker, a_dir, b_dir) -> np.ndarray | None:
+        """A free move of straight joint-space segments: first, with the gantry alone, on along the
+        direction the previous motion ended in (``a_dir``) and back along the one the next motion starts
+        in (``b_dir``) by 0 to 3000 mm (:data:`EXTEND`), the approach and retreat lines extended; between
+        those, straight or up-across-down (:meth:`via_top`). The shortest extensions that work."""
+        starts, goals = [(0.0, a)], [(0.0, b)]
+        for L in EXTEND:
+            if a_dir is not None and (s := self.gantry_shift(a, L * a_dir)) is not None and self.straight_free(a, s, checker):
+                starts.append((L, s))
+            if b_dir is not None and (g := self.gantry_shift(b, -L * b_dir)) is not None and self.straight_free(g, b, checker):
+                goals.append((L, g))
+        for _, s, g in sorted(((ls + lg, s, g) for ls, s in starts for lg, g in goals), key=lambda x: x[0]):
+            mid = np.stack([s, g]) if self.straight_free(s, g, checker) else self.via_top(s, g, checker)
+            if mid is not None:
+                path = np.concatenate([a[None], mid, b[None]])
+                keep = [0] + [i for i in range(1, len(path)) if np.max(np.abs(path[i] - path[i - 1])) > 1e-9]
+                if keep[-1] != len(path) - 1:
+                    keep[-1] = len(path) - 1  # the goal itself, exactly
+                return path[keep]
+        return None
 
     def via_top(self, a: np.ndarray, b: np.ndarray, checker) -> np.ndarray | None:
         """Up, across, down: the gantry raised above both ends (by 0, 500, 1000 mm, then to the top of
@@ -296,10 +341,17 @@ class _Expander:
         what = f"'{tag}'" + (f" ({source})" if source else "")
         if self.q is None or np.max(np.abs(path[0] - self.q)) > 1e-6:
             self.goal_from = what
-            self.free_to(mv, path[0], f"Free move before: {tag}")
+            self.free_to(mv, path[0], f"Free move before: {tag}", goal_dir=self.direction(path[0], path[1]))
         mv.append(self.motion(kind, tag, path, speed, **kw))
         self.q = path[-1]
         self.q_from = what
+        self.q_dir = self.direction(path[-2], path[-1])
+
+    def direction(self, q0: np.ndarray, q1: np.ndarray) -> np.ndarray | None:
+        """Unit direction (world) the tool interface moves in from ``q0`` to ``q1``; ``None`` if it stays."""
+        d = self.target(q1)[:3, 3] - self.target(q0)[:3, 3]
+        n = float(np.linalg.norm(d))
+        return d / n if n > 1e-6 else None
 
     def clear_retract(self, path: np.ndarray, *, released: str, what: str) -> np.ndarray:
         """A retract (an advance run backwards) up to the last waypoint before it would bring the robot
@@ -547,7 +599,8 @@ class _Expander:
                                prompt=f"Load beam {beam_id} at the pickup station, face {face} up; press PLAY when done"))
         mv = self.begin("PickBeamWithGripper", f"Pick {blabel} from pickup station using {glabel}")
         if self.q is None or np.max(np.abs(pick_path[0] - self.q)) > 1e-6:
-            self.free_to(mv, pick_path[0], f"Free move to reach pickup approach frame of {blabel}")
+            self.free_to(mv, pick_path[0], f"Free move to reach pickup approach frame of {blabel}",
+                         goal_dir=self.direction(pick_path[0], pick_path[1]))
         mv.append(self.step_mv("digital_output", f"{glabel} open gripper before gripping {blabel}", io=tool_gripper(False)))
         self.run(mv, "linear", f"Linear advance to pickup frame of {blabel}", pick_path, "approach")
         mv.append(self.step_mv("digital_output", f"{glabel} close gripper to grip {blabel}", io=tool_gripper(True)))

@@ -19,7 +19,7 @@ from __future__ import annotations
 import random
 
 from robarch.search.compiled import Compiled, bits
-from robarch.search.engine import Budget, Counters, Limit, lazy_greedy, plan_cost
+from robarch.search.engine import Budget, Counters, Limit, lazy_greedy, plan_cost, replay
 
 
 def regress(c: Compiled, suffix: list[int]) -> tuple[int, int]:
@@ -92,13 +92,10 @@ def improve_windows(
     sym=None,
     images: OperatorImages | None = None,
     counters: Counters | None = None,
-    sideways: bool = False,
 ) -> list[int]:
-    """Up to ``attempts`` window re-plans on ``ops``; returns the last plan
-    accepted: a strictly cheaper one, or with ``sideways`` also one of equal
-    cost (a plateau move that lets later windows find what this plan's
-    neighbourhood lacks). Raises :class:`Limit` only for the deadline of
-    ``budget``."""
+    """Up to ``attempts`` window re-plans on ``ops``; returns the cheapest valid
+    plan found (``ops`` itself when none is cheaper). Raises :class:`Limit`
+    only for the deadline of ``budget``."""
     counters = counters if counters is not None else Counters()
     keep, addm = c.keep_mask, c.add_mask
     home = next((f for f in var.facts if (c.init >> f) & 1), None) if var is not None else None
@@ -130,7 +127,7 @@ def improve_windows(
         h = make_h(sub)
         try:
             out = lazy_greedy(sub, h, budget=Budget(budget.deadline, max_states), counters=counters, weight=weight,
-                              bound=window_cost + (1e-6 if sideways else 0.0), sym=sym)
+                              bound=window_cost, sym=sym)
         except Limit as exc:
             if exc.kind == "time":
                 raise
@@ -144,6 +141,8 @@ def improve_windows(
                 continue
             suffix = renamed
         new = ops[:i] + out.ops + suffix
-        if plan_cost(c, new) < plan_cost(c, ops) - 1e-9 or (sideways and new != ops and plan_cost(c, new) <= plan_cost(c, ops) + 1e-9):
+        if not replay(c, new)[0]:
+            raise AssertionError("a re-planned window broke the plan")  # a bug, never bad input
+        if plan_cost(c, new) < plan_cost(c, ops) - 1e-9:
             ops = new
     return ops

@@ -116,7 +116,6 @@ MODULE Mini_main
     CONST jointtarget jA6_M4_12 := [[123.7646,116.8733,-131.9724,-180.0000,74.9010,56.2354],[3296.261,4538.922,1904.817,9E9,9E9,9E9]];
     CONST jointtarget jA7_M0_1 := [[123.7646,116.8733,-131.9724,-180.0000,74.9010,56.2354],[3296.261,4538.922,2959.212,9E9,9E9,9E9]];
     CONST jointtarget jA7_M0_2 := [[99.9159,-44.4473,36.5657,-180.0000,82.1184,80.0841],[410.593,-867.364,2959.212,9E9,9E9,9E9]];
-    CONST jointtarget jA7_M0_3 := [[99.9159,-44.4473,36.5657,-180.0000,82.1184,80.0841],[410.593,-867.364,2959.212,9E9,9E9,9E9]];
     CONST jointtarget jA7_M1_1 := [[99.9159,-44.0342,35.2455,-180.0000,81.2113,80.0841],[410.593,-867.364,2959.212,9E9,9E9,9E9]];
     CONST jointtarget jA7_M1_2 := [[99.9159,-43.6038,33.9125,-180.0000,80.3087,80.0841],[410.593,-867.364,2959.212,9E9,9E9,9E9]];
     CONST jointtarget jA7_M1_3 := [[99.9159,-43.1567,32.5664,-180.0000,79.4097,80.0841],[410.593,-867.364,2959.212,9E9,9E9,9E9]];
@@ -233,7 +232,6 @@ MODULE Mini_main
     CONST jointtarget jA11_M4_14 := [[2.3884,-28.0983,-144.7096,89.7008,92.3696,-7.1982],[3871.238,3259.378,1864.319,9E9,9E9,9E9]];
     CONST jointtarget jA12_M0_1 := [[2.3884,-28.0983,-144.7096,89.7008,92.3696,-7.1982],[3871.238,3259.378,3455.308,9E9,9E9,9E9]];
     CONST jointtarget jA12_M0_2 := [[-47.9696,71.2881,-159.8382,-180.0000,1.4499,-132.0304],[-415.931,-2294.274,3455.308,9E9,9E9,9E9]];
-    CONST jointtarget jA12_M0_3 := [[-47.9696,71.2881,-159.8382,-180.0000,1.4499,-132.0304],[-415.931,-2294.274,3455.308,9E9,9E9,9E9]];
     CONST jointtarget jA12_M1_1 := [[-47.9696,69.9525,-158.1218,-180.0000,1.8306,-132.0304],[-415.931,-2294.274,3455.308,9E9,9E9,9E9]];
     CONST jointtarget jA12_M1_2 := [[-47.9696,68.6057,-156.3659,-180.0000,2.2397,-132.0304],[-415.931,-2294.274,3455.308,9E9,9E9,9E9]];
     CONST jointtarget jA12_M1_3 := [[-47.9696,67.2460,-154.5679,-180.0000,2.6781,-132.0304],[-415.931,-2294.274,3455.308,9E9,9E9,9E9]];
@@ -398,7 +396,6 @@ MODULE Mini_main
     CONST jointtarget jA20_M5_14 := [[87.8122,-20.0163,31.1404,168.8000,11.3345,100.9869],[2208.768,4406.310,1868.542,9E9,9E9,9E9]];
     CONST jointtarget jA21_M0_1 := [[87.8122,-20.0163,31.1404,168.8000,11.3345,100.9869],[2208.768,4406.310,2958.450,9E9,9E9,9E9]];
     CONST jointtarget jA21_M0_2 := [[55.0545,-35.4820,32.6836,-180.0000,87.2017,124.9455],[2242.133,-844.773,2958.450,9E9,9E9,9E9]];
-    CONST jointtarget jA21_M0_3 := [[55.0545,-35.4820,32.6836,-180.0000,87.2017,124.9455],[2242.133,-844.773,2958.450,9E9,9E9,9E9]];
     CONST jointtarget jA21_M1_1 := [[55.0545,-35.2048,31.4072,-180.0000,86.2025,124.9455],[2242.133,-844.773,2958.450,9E9,9E9,9E9]];
     CONST jointtarget jA21_M1_2 := [[55.0545,-34.9061,30.1156,-180.0000,85.2095,124.9455],[2242.133,-844.773,2958.450,9E9,9E9,9E9]];
     CONST jointtarget jA21_M1_3 := [[55.0545,-34.5865,28.8084,-180.0000,84.2219,124.9455],[2242.133,-844.773,2958.450,9E9,9E9,9E9]];
@@ -642,8 +639,7 @@ MODULE Mini_main
         ! plan step 4: (place_gripper_to_storage g3)
         ! A7_M0 free: Free move before: Linear advance to storage frame of PG1500 ('g3')
         MoveAbsJ jA7_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA7_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA7_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA7_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A7_M1 linear: Linear advance to storage frame of PG1500 ('g3')
         MoveAbsJ jA7_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA7_M1_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -826,8 +822,7 @@ MODULE Mini_main
         ! plan step 9: (pick_gripper_from_storage g3)
         ! A12_M0 free: Free move before: Linear advance to storage frame of PG1500 ('g3')
         MoveAbsJ jA12_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA12_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA12_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA12_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A12_M1 linear: Linear advance to storage frame of PG1500 ('g3')
         MoveAbsJ jA12_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA12_M1_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -1115,8 +1110,7 @@ MODULE Mini_main
         ! plan step 15: (place_clamp_to_storage c2)
         ! A21_M0 free: Free move before: Linear advance to storage frame of CL3 ('c2')
         MoveAbsJ jA21_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA21_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA21_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA21_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A21_M1 linear: Linear advance to storage frame of CL3 ('c2')
         MoveAbsJ jA21_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA21_M1_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;

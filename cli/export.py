@@ -43,6 +43,10 @@ def command(term: Terminal, plan, fmt, out, design, seed, render, as_json) -> in
     for w in d.warnings:
         term.warning(str(w))
     cell = Workcell.from_design(d)
+    if fmt == "urscript":  # refused for the robot alone: say so before minutes of motion planning
+        from robarch.export.urscript import check_robot
+
+        check_robot(cell.model, cell.kin)
     program = expand(cell, plan_input, options=ExpandOptions(seed=seed))
     files = WRITERS[fmt](program)
     pictures = _render(program, cell) if render else {}

@@ -52,7 +52,7 @@ class ExpandOptions:
     seed: int = 0
     n_gantry: int = 12
     transit_iterations: int = 1500
-    transit_retries: int = 2
+    transit_retries: int = 4
     return_home: bool = True
 
 
@@ -217,10 +217,19 @@ class _Expander:
             path = via
         else:
             last = None
+            # RRT-Connect between the farthest free extensions of the retreat and the approach (out of
+            # the structure: an easier search), alternating with the plain ends
+            s_far, g_far = self.extensions(self.q, q_goal, checker, self.q_dir, goal_dir)
+            far = [self.q, s_far[-1][1], g_far[-1][1], q_goal] if len(s_far) + len(g_far) > 2 else None
             for k in range(self.opt.transit_retries):
-                r = transit_motion(self.kin, checker, self.q, q_goal, self.rng,
-                                   max_iterations=self.opt.transit_iterations * (4 ** k), label=tag)
+                a, b = (far[1], far[2]) if far is not None and k % 2 == 0 else (self.q, q_goal)
+                # fresh searches of the same size: a failed RRT-Connect costs the square of its
+                # iterations (the nearest-node search is linear in the tree), a restart only their number
+                r = transit_motion(self.kin, checker, a, b, self.rng, max_iterations=self.opt.transit_iterations, label=tag)
                 if r.ok:
+                    found = np.asarray(r.q, dtype=float)
+                    if far is not None and k % 2 == 0:  # the straight extensions at both ends
+                        found = np.concatenate([self.q[None], found, q_goal[None]])
                     break
                 last = r
             else:
@@ -231,7 +240,7 @@ class _Expander:
                 elif "goal in collision" in last.message and self.goal_from:
                     cause = f"; the goal is the start of {self.goal_from}"
                 raise self.fail(f"free move '{tag}': {last.reason.value}: {last.message}{where}{cause}")
-            path = np.asarray(r.q, dtype=float)
+            path = found
             path[0], path[-1] = self.q, q_goal
             path = self.simplify(path, checker)
         mv.append(self.motion("free", tag, path, "transit"))
@@ -266,17 +275,24 @@ class _Expander:
         out[list(gj)] += Ainv @ np.asarray(v, float)
         return out if self.model.within_limits(out) else None
 
-    def via_gantry(self, a: np.ndarray, b: np.ndarray, checker, a_dir, b_dir) -> np.ndarray | None:
-        """A free move of straight joint-space segments: first, with the gantry alone, on along the
-        direction the previous motion ended in (``a_dir``) and back along the one the next motion starts
-        in (``b_dir``) by 0 to 3000 mm (:data:`EXTEND`), the approach and retreat lines extended; between
-        those, straight or up-across-down (:meth:`via_top`). The shortest extensions that work."""
+    def extensions(self, a: np.ndarray, b: np.ndarray, checker, a_dir, b_dir):
+        """``(starts, goals)``: ``(mm, q)`` of ``a`` moved on along ``a_dir`` and of ``b`` moved back
+        along ``b_dir`` by the gantry alone, each reached from its end in a straight free line;
+        ``(0, a)`` and ``(0, b)`` first."""
         starts, goals = [(0.0, a)], [(0.0, b)]
         for L in EXTEND:
             if a_dir is not None and (s := self.gantry_shift(a, L * a_dir)) is not None and self.straight_free(a, s, checker):
                 starts.append((L, s))
             if b_dir is not None and (g := self.gantry_shift(b, -L * b_dir)) is not None and self.straight_free(g, b, checker):
                 goals.append((L, g))
+        return starts, goals
+
+    def via_gantry(self, a: np.ndarray, b: np.ndarray, checker, a_dir, b_dir) -> np.ndarray | None:
+        """A free move of straight joint-space segments: first, with the gantry alone, on along the
+        direction the previous motion ended in (``a_dir``) and back along the one the next motion starts
+        in (``b_dir``) by 0 to 3000 mm (:data:`EXTEND`), the approach and retreat lines extended; between
+        those, straight or up-across-down (:meth:`via_top`). The shortest extensions that work."""
+        starts, goals = self.extensions(a, b, checker, a_dir, b_dir)
         for _, s, g in sorted(((ls + lg, s, g) for ls, s in starts for lg, g in goals), key=lambda x: x[0]):
             mid = np.stack([s, g]) if self.straight_free(s, g, checker) else self.via_top(s, g, checker)
             if mid is not None:
@@ -289,20 +305,25 @@ class _Expander:
 
     def via_top(self, a: np.ndarray, b: np.ndarray, checker) -> np.ndarray | None:
         """Up, across, down: the gantry raised above both ends (by 0, 500, 1000 mm, then to the top of
-        its travel, the home height), moved there and lowered: three straight joint-space segments,
-        the lowest lift whose segments are all free; ``None`` if none is."""
+        its travel, the home height), moved across (all joints together, else the gantry before the arm,
+        else the arm before the gantry) and lowered: straight joint-space segments, the lowest lift
+        whose segments are all free; ``None`` if none is."""
         gz = [j for j in self.kin.gantry_joints if self.model.joint_names[j].endswith("z")]
         if not gz:
             return None
         top = {j: self.model.upper[j] - 1.0 for j in gz}
+        gantry = np.zeros(self.model.dof, dtype=bool)
+        gantry[list(self.kin.gantry_joints)] = True
         for lift in LIFTS:
             a1, b1 = a.copy(), b.copy()
             for j in gz:
                 a1[j] = b1[j] = top[j] if lift is None else min(top[j], max(a[j], b[j]) + lift)
-            path = np.stack([a, a1, b1, b])
-            if all(self.straight_free(p, q, checker) for p, q in zip(path[:-1], path[1:])):
-                keep = [0] + [i for i in (1, 2) if np.max(np.abs(path[i] - path[i - 1])) > 1e-9] + [3]
-                return path[keep]
+            # across: all joints at once, or the gantry first and the arm at the far end, or the arm first
+            for across in ([], [np.where(gantry, b1, a1)], [np.where(gantry, a1, b1)]):
+                path = np.stack([a, a1, *across, b1, b])
+                if all(self.straight_free(p, q, checker) for p, q in zip(path[:-1], path[1:])):
+                    keep = [0] + [i for i in range(1, len(path) - 1) if np.max(np.abs(path[i] - path[i - 1])) > 1e-9] + [len(path) - 1]
+                    return path[keep]
         return None
 
     def simplify(self, path: np.ndarray, checker) -> np.ndarray:
@@ -354,31 +375,70 @@ class _Expander:
         return d / n if n > 1e-6 else None
 
     def clear_retract(self, path: np.ndarray, *, released: str, what: str) -> np.ndarray:
-        """A retract (an advance run backwards) up to the last waypoint before it would bring the robot
-        into ``released``, the object it has just let go of (the robot may touch it where it let go).
+        """The retract after letting go of ``released``: the advance run backwards, up to the farthest
+        waypoint that is clear of everything (where the free move starts) with no collision before it
+        other than the tool touching the object it let go of (open fingers sliding off a beam); where
+        less than :data:`MIN_RETRACT` mm of that is left, straight back off the object along the tool
+        interface's -z with the gantry still (:meth:`axis_retract`), under the same rule.
 
-        The advance was checked with the object carried; run backwards without it, a robot link can
-        sweep through the place the object now occupies. The free move that follows starts where the
-        retract stops. Raises when less than :data:`MIN_RETRACT` mm would be left.
+        The advance was checked with the object carried; run backwards without it, a robot link or the
+        tool can sweep through the place the object now occupies (a beam slid along its axis into a
+        notch leaves the gripper body around it). The free move that follows starts where this stops.
         """
         # where it let go: the gripper on the beam, or the tool changer on the clamp it unlocked
         touching = [self.tool] if self.tool is not None else ["tool_changer", "tool_interface"]
-        checker = self.checker(allowed=[(t, released) for t in touching])
-        hit = checker.colliding(path)
-        if not hit.any():
+        keep, i = self.usable_prefix(path, released, touching)
+        if keep is not None:
+            return keep
+        back, _ = self.usable_prefix(self.axis_retract(), released, touching)
+        if back is not None:
+            return back
+        hits = self.checker().check(path[i])
+        h = str(hits[0]) if hits else "collision"
+        raise self.fail(f"{what}: waypoint {i + 1} of {len(path)} in collision: {h}; the retract is the reverse of "
+                        f"the plan's motion, which was checked with {released} carried, not in place, and no straight "
+                        f"retract along the tool axis is free either")
+
+    def usable_prefix(self, path: np.ndarray | None, released: str, touching: Sequence[str]) -> tuple[np.ndarray | None, int]:
+        """``(path[:k+1], k)`` for the farthest ``k`` whose waypoint is clear of everything and before which only
+        ``touching`` × ``released`` contacts occur, if it is at least :data:`MIN_RETRACT` mm from the start;
+        else ``(None, index of the first waypoint that is not clear)``."""
+        if path is None or len(path) < 2:
+            return None, 0
+        loose = self.checker(allowed=[(t, released) for t in touching]).colliding(path)
+        strict = self.checker().colliding(path)
+        stop = int(np.flatnonzero(loose)[0]) if loose.any() else len(path)
+        clear = [k for k in range(1, stop) if not strict[k]]
+        first_bad = int(np.flatnonzero(strict)[0]) if strict.any() else len(path) - 1
+        if not clear:
+            return None, first_bad
+        k = clear[-1]
+        if float(np.linalg.norm(self.target(path[k])[:3, 3] - self.target(path[0])[:3, 3])) < MIN_RETRACT - 1e-6:
+            return None, first_bad
+        return path[: k + 1], k
+
+    def axis_retract(self) -> np.ndarray | None:
+        """Straight back along the tool interface's -z by :data:`PICKUP_DISTANCE` from the current
+        configuration, gantry still, the same IK branch; ``None`` unless reachable and continuous
+        (collisions are for :meth:`usable_prefix`)."""
+        from robarch.geometry.motions import flange_for_interface, polyline_waypoints
+
+        arm = list(self.kin.arm_joints)
+        I = self.target(self.q)
+        poses = polyline_waypoints(flange_for_interface(self.kin, I), ((-I[:3, 2], PICKUP_DISTANCE),))
+        n = poses.shape[0]
+        base = self.kin.base_pose(self.q[list(self.kin.gantry_joints)][None]) if self.kin.gantry_joints else self.kin.base_pose(np.zeros((1, 0)))
+        q6, ok = self.kin.ik_arm(poses, np.repeat(base, n, axis=0), seed=np.tile(self.q[arm], (n, 1)))
+        for b in range(q6.shape[1]):
+            if not ok[:, b].all() or np.max(np.abs(q6[0, b] - self.q[arm])) > 1e-3:
+                continue
+            path = np.tile(self.q, (n, 1))
+            path[:, arm] = q6[:, b]
+            path[0] = self.q
+            if np.max(np.abs(np.diff(path, axis=0))) > 0.15 or not all(self.model.within_limits(q) for q in path):
+                continue
             return path
-        i = int(np.flatnonzero(hit)[0])
-        keep = path[:i]
-        length = 0.0
-        if len(keep) >= 2:
-            P = np.stack([self.target(q)[:3, 3] for q in (keep[0], keep[-1])])
-            length = float(np.linalg.norm(P[1] - P[0]))
-        if len(keep) < 2 or length < MIN_RETRACT - 1e-6:
-            hits = checker.check(path[i])
-            h = str(hits[0]) if hits else "collision"
-            raise self.fail(f"{what}: waypoint {i + 1} of {len(path)} in collision: {h}; the retract is the reverse of "
-                            f"the plan's motion, which was checked with {released} carried, not in place")
-        return keep
+        return None
 
     # ---------------------------------------------------------------- tool rack
     def storage_segment(self, tool_id: str, *, with_tool: bool) -> np.ndarray:

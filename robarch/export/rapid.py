@@ -51,8 +51,13 @@ def point_name(m: Movement, k: int) -> str:
     return f"j{m.id}_{k}"
 
 
+#: RAPID's identifier length
+RAPID_ID_MAX = 32
+
+
 def proc_name(action) -> str:
-    return f"{action.id}_{action.name}"
+    """``A{n}_{RobotAction name}``, cut to RAPID's 32 characters (the id in front keeps it unique)."""
+    return f"{action.id}_{action.name}"[:RAPID_ID_MAX]
 
 
 def load_name(beam: str) -> str:

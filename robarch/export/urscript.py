@@ -27,14 +27,20 @@ def _text(s: str) -> str:
     return s.replace("\\", "\\\\").replace('"', "'")
 
 
-def write_urscript(program: Program, *, name: str | None = None) -> dict[str, str]:
-    if program.gantry_joints:
-        axes = ", ".join(program.model.joint_names[j] for j in program.gantry_joints)
+def check_robot(model, kin) -> None:
+    """Raise :class:`UnsupportedRobot` unless the robot is a six-axis arm without external axes
+    (callable before the expansion: the answer depends on the robot only)."""
+    if kin.gantry_joints:
+        axes = ", ".join(model.joint_names[j] for j in kin.gantry_joints)
         raise UnsupportedRobot(
-            f"URScript drives a six-axis arm only; robot {program.robot} has {len(program.gantry_joints)} external axes ({axes}): "
+            f"URScript drives a six-axis arm only; robot {model.name} has {len(kin.gantry_joints)} external axes ({axes}): "
             "export --format rapid or krl instead")
-    if len(program.arm_joints) != 6 or program.model.dof != 6:
-        raise UnsupportedRobot(f"URScript drives a six-axis arm only; robot {program.robot} has {program.model.dof} joints")
+    if len(kin.arm_joints) != 6 or model.dof != 6:
+        raise UnsupportedRobot(f"URScript drives a six-axis arm only; robot {model.name} has {model.dof} joints")
+
+
+def write_urscript(program: Program, *, name: str | None = None) -> dict[str, str]:
+    check_robot(program.model, program.kin)
     stem = name or f"robarch_{program.design}"
     signals = program.signals()
     outs = [s for s in signals if not s.startswith("di")]

@@ -106,3 +106,13 @@ def test_writers_are_deterministic(mini_cell, mini_program):
     again = expand(mini_cell, PlanInput(read_sas_plan(PLAN, "mini.plan"), source={"plan": "mini.plan"}))
     for fmt in ("json", "rapid", "krl"):
         assert WRITERS[fmt](again) == WRITERS[fmt](mini_program)
+
+
+def test_rapid_procedure_names_fit_32_characters_and_stay_unique():
+    from robarch.export.model import RobotAction
+    from robarch.export.rapid import proc_name
+
+    acts = [RobotAction(i, "AssembleBeamWithScrewdrivers", "", "b", 0, "", ()) for i in (114, 1140, 11400)]
+    names = [proc_name(a) for a in acts]
+    assert names[0] == "A114_AssembleBeamWithScrewdriver"
+    assert all(len(n) <= 32 for n in names) and len(set(names)) == 3

@@ -28,6 +28,8 @@ demo: $(STAMP)
 	$(RB) plan $(DESIGN) --experiment E05 --costs $(DURATIONS) --out $(OUT)/E05.plan
 	$(RB) plan $(DESIGN) --experiment E06 --costs $(DURATIONS) --out $(OUT)/E06.json
 	$(RB) compare $(DESIGN) --durations $(DURATIONS) --plan $(OUT)/E05.plan --plan $(OUT)/E06.json
+	$(RB) export $(OUT)/E06.json --format report --out $(OUT)/report
+	$(RB) export $(OUT)/E06.json --format rapid --out $(OUT)/rapid
 
 test: $(STAMP)
 	$(PY) -m pytest -q

@@ -21,21 +21,13 @@ from pathlib import Path
 from typing import Any
 
 from robarch.errors import InputError, Problem, located
+from robarch.plans import ACTION_GROUPS
 
 FORMAT = "robarch.action-map/1"
 
 #: the priced kinds: the paper's Table 2 actions, in its order, with their Table 3 group
-PRIMITIVES: dict[str, str] = {
-    "assemble_beam_by_clamping_method": "assemble",
-    "assemble_beam_by_screwing_method": "assemble",
-    "assemble_beam_by_ground_connection": "assemble",
-    "pick_gripper_from_storage": "gripper",
-    "place_gripper_to_storage": "gripper",
-    "pick_clamp_from_storage": "clamp",
-    "place_clamp_to_storage": "clamp",
-    "attach_clamp_to_joint": "clamp",
-    "detach_clamp_from_joint": "clamp",
-}
+#: (the generic ``assemble_beam`` of E01-E04 is priced by the beam's method, see BY_METHOD)
+PRIMITIVES: dict[str, str] = {name: group for name, group in ACTION_GROUPS.items() if name != "assemble_beam"}
 
 #: a map target meaning "the assemble action of the beam's method" (first argument names the beam)
 BY_METHOD = "assemble_beam"

@@ -11,8 +11,16 @@ generated PDDL to a temporary folder and runs, end to end as subprocesses
 It prints wall time, plan length, gripper and clamp action counts, the cost
 in minutes under the box's measured durations, and robarch/FD time ratios.
 
+Before timing it byte-compiles robarch's own modules (``robarch/``, ``cli/``)
+into their ``__pycache__`` folders, as ``pip install`` does for an installed
+package and did for FD's Python translator: in an editable checkout under
+``PYTHONDONTWRITEBYTECODE=1`` Python would otherwise compile robarch's
+sources again on every run (about 45 ms of each run here).
+``--no-precompile`` measures without it.
+
     .venv/bin/python bench/symbolic.py [--boxes Left,Mid,Right] [--experiments E01,E02,E03,E05]
-        [--fd-timeout 120] [--anytime 30] [--markdown]
+        [--fd-timeout 120] [--anytime 30] [--markdown] [--no-precompile]
+        [--repeat N] [--skip-wastar]
 """
 
 from __future__ import annotations
@@ -24,6 +32,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -87,13 +96,21 @@ def run(cmd: list[str], timeout: float, cwd: Path) -> tuple[float, int | None]:
     binary running, loading the machine for every later measurement."""
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    try:
-        rc = proc.wait(timeout=timeout)
-    except subprocess.TimeoutExpired:
+    # a blocking wait with a timer that kills the group: Popen.wait(timeout=...)
+    # polls with sleeps of up to 50 ms, which rounded every wall time up to
+    # the next poll (0.11, 0.16, 0.21 s ...)
+    fired = threading.Event()
+
+    def kill() -> None:
+        fired.set()
         os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-        rc = None
-    return time.perf_counter() - t0, rc
+
+    timer = threading.Timer(timeout, kill)
+    timer.start()
+    rc = proc.wait()
+    wall = time.perf_counter() - t0
+    timer.cancel()
+    return wall, (None if fired.is_set() else rc)
 
 
 def robarch(d: Path, p: Path, work: Path, extra: list[str], timeout: float) -> tuple[float, str | None]:
@@ -117,6 +134,14 @@ def fast_downward(d: Path, p: Path, work: Path, config: str, timeout: float) -> 
     return wall, (plan.read_text() if rc == 0 and plan.exists() else None)
 
 
+def precompile() -> None:
+    """Write the byte code of robarch's modules (what ``pip install`` does)."""
+    import compileall
+
+    for folder in ("robarch", "cli"):
+        compileall.compile_dir(str(ROOT / folder), quiet=1)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--boxes", default="Left,Mid,Right")
@@ -124,7 +149,14 @@ def main(argv=None) -> int:
     ap.add_argument("--fd-timeout", type=float, default=120.0)
     ap.add_argument("--anytime", type=float, default=30.0, help="anytime budget in seconds (0: skip)")
     ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run robarch default and FD lama-first this many times, alternating; report the fastest")
+    ap.add_argument("--skip-wastar", action="store_true", help="do not run FD wA*(2, FF)")
+    ap.add_argument("--no-precompile", action="store_true",
+                    help="do not byte-compile robarch first (each run then compiles its sources)")
     args = ap.parse_args(argv)
+    if not args.no_precompile:
+        precompile()
     if fd_driver() is None:
         print("Fast Downward (up-fast-downward) is not installed", file=sys.stderr)
     rows = []
@@ -139,8 +171,15 @@ def main(argv=None) -> int:
                     continue
                 d, p, origin = files
                 results = []
-                wall, text = robarch(d, p, work, [], args.fd_timeout)
-                results.append(("robarch default", wall, text))
+                # the quick configurations run --repeat times, alternating, and
+                # keep the fastest run (the plans are deterministic)
+                walls = {"robarch": [], "lama": []}
+                for _ in range(args.repeat):
+                    wall, text = robarch(d, p, work, [], args.fd_timeout)
+                    walls["robarch"].append(wall)
+                    if fd_driver() is not None and args.repeat > 1:
+                        walls["lama"].append(fast_downward(d, p, work, "lama-first", args.fd_timeout))
+                results.append(("robarch default", min(walls["robarch"]), text))
                 if exp == "E05" and args.anytime > 0:
                     wall, text = robarch(d, p, work, ["--anytime", "--timeout", str(args.anytime)], args.anytime + 30)
                     results.append((f"robarch anytime {args.anytime:g}s", wall, text))
@@ -151,6 +190,13 @@ def main(argv=None) -> int:
                         results.append((f"robarch anytime {args.anytime:g}s, durations", wall, text))
                 if fd_driver() is not None:
                     for cfg in ("lama-first", "wastar2-ff"):
+                        if cfg == "lama-first" and walls["lama"]:
+                            solved = [w for w, t in walls["lama"] if t is not None]
+                            text = walls["lama"][-1][1]
+                            results.append((f"FD {cfg}", min(solved) if solved else walls["lama"][-1][0], text))
+                            continue
+                        if cfg == "wastar2-ff" and args.skip_wastar:
+                            continue
                         wall, text = fast_downward(d, p, work, cfg, args.fd_timeout)
                         results.append((f"FD {cfg}", wall, text))
                 fd_lama = next((w for n, w, t in results if n == "FD lama-first" and t is not None), None)

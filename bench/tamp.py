@@ -1,10 +1,14 @@
 """Benchmark of the TAMP loop on the CantiBox boxes (not a test).
 
-    .venv/bin/python bench/tamp.py [--boxes Left,Mid,Right] [--timeout 60] [--json]
+    .venv/bin/python bench/tamp.py [--boxes Left,Mid,Right] [--timeout 60] [--json] [--no-reuse]
 
 Per box and configuration (E04; E06 fixed order; E06 free order with the
-box's measured durations as costs): wall time of plan_tamp (robot model
-loaded once per box, outside the timing), levels, sampler calls, collision
+box's measured durations as costs): wall time of plan_tamp and the CPU time
+of the process over it (less affected by other jobs on the shared cores) (robot model
+loaded once per box, outside the timing; the free-order run takes the
+fixed-order run's motions and test results, ``plan_tamp(reuse=...)``: same
+seed and sampler scenes, so the same motions; ``--no-reuse`` samples them
+again), levels, sampler calls, collision
 tests, searches, improved plans accepted, seconds per phase, plan counts
 (assemble / gripper / clamp) and robot minutes priced with
 fixtures/durations/<box>.json, next to the paper's Table 3 and its E06
@@ -48,6 +52,8 @@ def main() -> int:
     ap.add_argument("--timeout", type=float, default=60.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--no-reuse", action="store_true",
+                    help="free order samples and tests anew instead of taking the fixed-order run's motions")
     args = ap.parse_args()
     rows = []
     for box in args.boxes.split(","):
@@ -56,16 +62,17 @@ def main() -> int:
         durations = load_costs(ROOT / "fixtures" / "durations" / f"{name}.json")
         cell = Workcell.from_design(design)
         flow = minutes(flowchart_plan(design), durations)
+        reuse: dict | None = None if args.no_reuse else {}
         for label, exp, free, costs in (("E04", "E04", False, None), ("E06 fixed", "E06", False, None),
                                         ("E06 free+dur", "E06", True, durations)):
-            t = time.perf_counter()
+            t, cpu = time.perf_counter(), time.process_time()
             r = plan_tamp(design, exp, rng=np.random.default_rng(args.seed), free_order=free, costs=costs,
-                          timeout=args.timeout, cell=cell)
-            wall = time.perf_counter() - t
+                          timeout=args.timeout, cell=cell, reuse=reuse)
+            wall, cpu = time.perf_counter() - t, time.process_time() - cpu
             s = r.statistics
             c = r.plan.counts() if r.plan else {}
             rows.append({
-                "box": name, "config": label, "status": r.status.value, "time_s": round(wall, 2), "levels": s.levels,
+                "box": name, "config": label, "status": r.status.value, "time_s": round(wall, 2), "cpu_s": round(cpu, 2), "levels": s.levels,
                 "sampler_calls": s.sampler_calls, "collision_tests": s.collision_tests, "collisions": s.collisions_found,
                 "searches": s.searches, "assemble": c.get("assemble"), "gripper": c.get("gripper"), "clamp": c.get("clamp"),
                 "paper_gripper_clamp": PAPER[exp][name],
@@ -75,7 +82,7 @@ def main() -> int:
                 "phases_s": {k: round(v, 2) for k, v in s.times},
                 "diagnosis": r.diagnosis.text if r.diagnosis else None,
             })
-            print(f"{name:14s} {label:13s} {r.status.value:33s} {wall:7.2f} s  levels {s.levels}  sampler calls {s.sampler_calls:4d}  "
+            print(f"{name:14s} {label:13s} {r.status.value:33s} {wall:7.2f} s (cpu {cpu:6.2f} s)  levels {s.levels}  sampler calls {s.sampler_calls:4d}  "
                   f"tests {s.collision_tests:4d} ({s.collisions_found} hits)  searches {s.searches:3d}  "
                   f"counts {c.get('assemble')}/{c.get('gripper')}/{c.get('clamp')} (paper g/c {PAPER[exp][name]})  "
                   f"minutes {rows[-1]['minutes']}"

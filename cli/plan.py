@@ -152,9 +152,11 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
                f"(assemble {counts['assemble']}, gripper {counts['gripper']}, clamp {counts['clamp']}"
                + (f", other {counts['other']}" if counts.get("other") else "")
                + f"); {result.configuration}; {times['total']:.2f} s")
+    # plain text (no markup): click.echo, not the rich consoles, whose import
+    # (~20 ms) would be most of the start-up cost left on a fast run
     if out:
-        term.out.print(summary, markup=False, highlight=False)
+        click.echo(summary)
     else:
         click.echo(write_sas_plan(plan), nl=False)
-        term.err.print(summary, markup=False, highlight=False)
+        click.echo(summary, err=True)
     return code

@@ -42,6 +42,8 @@ MIN_RETRACT = 50.0
 EXTEND = (300.0, 600.0, 1000.0, 2000.0, 3000.0)
 #: gantry lifts (mm above the higher end; None: the top of travel) tried for a free move before RRT-Connect
 LIFTS = (0.0, 500.0, 1000.0, None)
+#: a straight free-move segment is checked at every COARSE-th point first, then at the others
+COARSE = 8
 
 ASSEMBLE = ("assemble_beam", "assemble_beam_by_clamping_method", "assemble_beam_by_screwing_method",
             "assemble_beam_by_ground_connection")
@@ -54,6 +56,8 @@ class ExpandOptions:
     transit_iterations: int = 1500
     transit_retries: int = 4
     return_home: bool = True
+    #: clamp detaches computed here (plans without trajectories) get the geometry's way out, as the TAMP streams'
+    escape: bool = True
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -110,6 +114,8 @@ class _Expander:
         self.q_from = ""  # what ended at self.q (named in free-move failures)
         self.q_dir: np.ndarray | None = None  # unit direction (world) the tool interface moved in at the end of the last motion
         self._gantry_map = None
+        self._seg_checker = None  # the checker self._seg_cache holds straight_free results for
+        self._seg_cache: dict = {}
         self.home: np.ndarray | None = None
         # output
         self.actions: list[RobotAction] = []
@@ -250,11 +256,29 @@ class _Expander:
 
     def straight_free(self, a: np.ndarray, b: np.ndarray, checker) -> bool:
         """Whether the straight joint-space segment a→b is collision-free at the transit planner's
-        resolution (40 mm, 0.05 rad), both ends included."""
+        resolution (40 mm, 0.05 rad), both ends included. Remembered per checker (a free move's
+        staged candidates share most of their segments)."""
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        if self._seg_checker is not checker:
+            self._seg_checker, self._seg_cache = checker, {}
+        key = (a.tobytes(), b.tobytes())
+        hit = self._seg_cache.get(key)
+        if hit is not None:
+            return hit
         res = np.where(self.model.joint_prismatic, 1.0 / 40.0, 1.0 / 0.05)
         k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)))))
         t = np.linspace(0.0, 1.0, k + 1)[:, None]
-        return not checker.colliding(a[None] + t * (b - a)[None]).any()
+        Q = a[None] + t * (b - a)[None]
+        # every 8th point first: most candidate segments of a staged free move collide, and a coarse
+        # pass finds that at an eighth of the cost; a free segment has all its points checked either way
+        coarse = np.zeros(len(Q), dtype=bool)
+        coarse[::COARSE] = True
+        coarse[-1] = True
+        free = not checker.colliding(Q[coarse]).any()
+        if free and not coarse.all():
+            free = not checker.colliding(Q[~coarse]).any()
+        self._seg_cache[key] = free
+        return free
 
     def gantry_shift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray | None:
         """``q`` with the gantry moved so that the whole arm translates by ``v`` (mm, world); ``None``
@@ -535,17 +559,28 @@ class _Expander:
                 f"on {placement.joint[0]}-{placement.joint[1]}" if placement is not None else "not on any joint"))
         if traj is not None:
             path = self.plan_trajectory(traj)
-            side = (traj.get("details") or {}).get("side")
+            details = traj.get("details") or {}
+            side = details.get("side")
             if side is not None and side != placement.side:
                 raise self.fail(f"expected a detach motion for the side clamp '{clamp}' was attached on ({placement.side:+d}), "
                                 f"found one for side {side}")
         else:
             others = {c: p for c, p in self.clamps.items() if c != clamp}
-            r = clamp_detach(self.cell, key, self.rng, clamp_id=clamp, placement=placement, assembled=list(self.assembled),
-                             other_clamps=others, n_gantry=self.opt.n_gantry)
+            r = None
+            # with its way out (the geometry's escape, in this very scene), else the retreat alone
+            for escape in ((True, False) if self.opt.escape else (False,)):
+                r = clamp_detach(self.cell, key, self.rng, clamp_id=clamp, placement=placement, assembled=list(self.assembled),
+                                 other_clamps=others, n_gantry=self.opt.n_gantry, escape=escape)
+                if r.ok:
+                    break
             path = self.linear(r, f"detach clamp {clamp} from {key[0]}-{key[1]}")
+            details = r.details
+        path, escape_path = self.split_escape(path, details)
         label = self.tool_label(clamp)
         mv = self.begin("PickClampFromStructure", f"Pick {label} from Joint ('{key[0]}-{key[1]}')")
+        if escape_path is not None:  # the way in is the way out run backwards (without the clamp: a subset of the robot)
+            self.run(mv, "linear", f"Linear move down from safe height to dock tool changer of {label}", escape_path[::-1], "transit",
+                     source=self.source(traj, backwards=True))
         self.run(mv, "linear", f"Linear advance to dock tool changer of {label}", path[::-1], "approach",
                  source=self.source(traj, backwards=True))
         mv.append(self.step_mv("digital_output", f"Tool changer lock {label}", io=tc_lock(True)))
@@ -555,6 +590,32 @@ class _Expander:
                                io=(IOEvent("set", clamp_signal(clamp, "Open"), 1.0), IOEvent("wait_input", clamp_done(clamp), 1.0))))
         mv.append(self.step_mv("digital_output", f"{label} open gripper to be released from structure", io=tool_gripper(False)))
         self.run(mv, "linear", f"Linear retract after picking up {label} from structure", path, "approach", source=self.source(traj))
+        if escape_path is not None:
+            self.run(mv, "linear", f"Linear retract to safe height with {label}", escape_path, "transit", source=self.source(traj))
+
+    @staticmethod
+    def split_escape(path: np.ndarray, details) -> tuple[np.ndarray, np.ndarray | None]:
+        """``(motion, escape)`` of a plan trajectory with the geometry's escape (``details["escape_waypoints"]``
+        waypoints after a detach's retreat, ``escape_at`` "end"; before an approach, "start"), the escape in
+        the trajectory's direction and reduced to its corners; both include the waypoint they share.
+        ``(path, None)`` without one."""
+        d = details or {}
+        n = int(d.get("escape_waypoints") or 0)
+        if n <= 0 or n >= len(path) - 1:
+            return path, None
+        at_start = d.get("escape_at") == "start"
+        esc = path[: n + 1] if at_start else path[len(path) - n - 1:]
+        main = path[n:] if at_start else path[: len(path) - n]
+        # straight gantry legs (the arm still): a joint-space line is the same straight line, so only the
+        # corners are program points (the plan checked the waypoints in between)
+        keep = [0]
+        for i in range(1, len(esc) - 1):
+            a, b = esc[i] - esc[keep[-1]], esc[i + 1] - esc[i]
+            na, nb = float(np.linalg.norm(a)), float(np.linalg.norm(b))
+            if na < 1e-9 or nb < 1e-9 or float(np.dot(a, b)) < na * nb * (1.0 - 1e-9):
+                keep.append(i)
+        keep.append(len(esc) - 1)
+        return main, esc[keep]
 
     # ---------------------------------------------------------------- beams
     def source(self, traj: Mapping | None, *, backwards: bool = False) -> str:
@@ -623,9 +684,11 @@ class _Expander:
                                 f"({', '.join(f'{j.earlier}-{j.later}' for j in needed)}), found none")
         g = self.ensure_gripper(beam_id, gripper)
         gm = self.cell.tool_model(g)
+        entry = None
         if traj is not None:
             path = self.plan_trajectory(traj)
             gname = traj.get("details", {}).get("grasp")
+            path, entry = self.split_escape(path, traj.get("details"))  # the way in, down from safe height
         else:
             r = assembly_approach(self.cell, beam_id, self.rng, assembled=list(self.assembled), clamps=clamps_here,
                                   gripper_id=g, n_gantry=self.opt.n_gantry)
@@ -677,10 +740,13 @@ class _Expander:
         # placement
         n_sync = max(1, int(round(SYNC_DISTANCE / max(1e-9, self.step_length(path)))))
         k = max(1, len(path) - 1 - n_sync)
+        down = f"Linear move down from safe height with {blabel}"
         if clamps_here:
             cl = sorted(clamps_here)
             names = ", ".join(f"'{c}'" for c in cl)
             mv = self.begin("BeamPlacementWithClamps", f"Place {blabel} to final location with clamps [{names}]")
+            if entry is not None:
+                self.run(mv, "linear", down, entry, "transit", source=self.source(traj))
             self.run(mv, "linear", f"Linear advance to bring {blabel} into clamp jaws", path[: k + 1], "approach", source=self.source(traj))
             touch = tuple(e for c in cl for e in (IOEvent("set", clamp_signal(c, "Touch"), 1.0), IOEvent("wait_input", clamp_done(c), 1.0)))
             mv.append(self.step_mv("clamp_jaw", f"Clamps [{names}] close slightly to touch {blabel}", io=touch))
@@ -693,6 +759,8 @@ class _Expander:
             sd = [s for s, _ in drivers]
             names = ", ".join(f"'{s}'" for s in sd)
             mv = self.begin("AssembleBeamWithScrewdrivers", f"Place {blabel} to final location with screwdrivers [{names}]")
+            if entry is not None:
+                self.run(mv, "linear", down, entry, "transit", source=self.source(traj))
             self.run(mv, "linear", f"Linear advance to bring screwdriver tips to the predrilled holes of {blabel}", path[: k + 1], "approach", source=self.source(traj))
             start = tuple(IOEvent("set", f"doSd_{s}_Run", 1.0) for s in sd)
             done = tuple(e for s in sd for e in (IOEvent("wait_input", f"diSd_{s}_Done", 1.0), IOEvent("set", f"doSd_{s}_Run", 0.0)))
@@ -703,6 +771,8 @@ class _Expander:
             mv = self.begin("RetractGripperFromBeam", f"Retract {glabel} from {blabel}")
         else:
             mv = self.begin("BeamPlacementWithoutClamps", f"Place {blabel} to final location without clamps")
+            if entry is not None:
+                self.run(mv, "linear", down, entry, "transit", source=self.source(traj))
             self.run(mv, "linear", f"Linear advance to final frame of {blabel}", path, "precise" if beam.method == "ground_connection" else "approach", source=self.source(traj))
         mv.append(self.step_mv("digital_output", f"Open {glabel} and let go of {blabel}", io=tool_gripper(False)))
         self.held, self.grasp = None, None
@@ -711,6 +781,13 @@ class _Expander:
         tag = f"Linear retract after placing {blabel}"
         back = self.clear_retract(path[::-1], released=beam_id, what=f"'{tag}'")
         self.run(mv, "linear", tag, back, "approach", source=self.source(traj, backwards=True))
+        # back up the way in where the whole approach was retracted and that way is clear with the beam in place
+        if entry is not None and len(back) == len(path):
+            up = entry[::-1]
+            checker = self.checker()
+            if all(self.straight_free(a, b, checker) for a, b in zip(up[:-1], up[1:])):
+                self.run(mv, "linear", f"Linear retract to safe height after placing {blabel}", up, "transit",
+                         source=self.source(traj, backwards=True))
         for s, j in drivers:
             mv = self.begin("OperatorRemoveScrewdriver", f"Operator remove {self.tool_label(s)} from Joint ({j.earlier}-{j.later})")
             mv.append(self.step_mv("operator", f"Operator remove {self.tool_label(s)} from Joint ({j.earlier}-{j.later})",

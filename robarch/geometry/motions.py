@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import enum
 from collections import Counter
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -125,6 +125,7 @@ def linear_motion(
     step: float = 25.0,
     max_joint_step: float = 0.15,
     label: str = "",
+    accept: Callable[[np.ndarray], MotionResult] | None = None,
 ) -> MotionResult:
     """Move the flange in a straight line ``distance`` mm along ``direction`` from ``start_flange``.
 
@@ -132,7 +133,7 @@ def linear_motion(
     still during the segment); for each, all eight IK branches are tried. The
     first continuous, in-limits, collision-free branch wins.
     """
-    return polyline_motion(kin, checker, start_flange, ((direction, distance),), gantry=gantry, step=step, max_joint_step=max_joint_step, label=label)
+    return polyline_motion(kin, checker, start_flange, ((direction, distance),), gantry=gantry, step=step, max_joint_step=max_joint_step, label=label, accept=accept)
 
 
 def polyline_waypoints(start_flange: np.ndarray, segments, *, step: float = 25.0) -> np.ndarray:
@@ -165,11 +166,16 @@ def polyline_motion(
     step: float = 25.0,
     max_joint_step: float = 0.15,
     label: str = "",
+    accept: Callable[[np.ndarray], MotionResult] | None = None,
 ) -> MotionResult:
     """Like :func:`linear_motion` through consecutive straight ``segments`` ``(direction, mm)``.
 
     One gantry position and one IK branch for the whole path (no branch flip at
-    a corner); the result's kind is ``linear``.
+    a corner); the result's kind is ``linear``. ``accept(Q)``, if given, is asked
+    about each collision-free path in turn: a :class:`Trajectory` (its ``q`` and
+    ``details`` replace the path's) takes it, a :class:`MotionFailure` rejects it
+    and the search goes on; when every free path is rejected, the most
+    informative rejection is returned.
     """
     poses = polyline_waypoints(start_flange, segments, step=step)
     n = poses.shape[0]
@@ -188,6 +194,8 @@ def polyline_motion(
     hits: Counter = Counter()
     first_hit_at: dict = {}
     checks = 0
+    rejected: MotionFailure | None = None
+    n_rejected = 0
     for k in range(K):
         for b in range(8):
             if not (ok[k, 0, b] and ok[k, -1, b]):
@@ -209,13 +217,25 @@ def polyline_motion(
             checks += n
             c = checker.colliding(Q)
             if not c.any():
-                return Trajectory("linear", label, kin.model.joint_names, Q, b, tuple(a.id for a in checker.attached), {"gantry": G[k].copy()}, checks)
+                att = tuple(a.id for a in checker.attached)
+                if accept is None:
+                    return Trajectory("linear", label, kin.model.joint_names, Q, b, att, {"gantry": G[k].copy()}, checks)
+                a = accept(Q)
+                checks += getattr(a, "checks", 0) or 0
+                if a.ok:
+                    return Trajectory("linear", label, kin.model.joint_names, np.asarray(a.q, float), b, att, {"gantry": G[k].copy(), **a.details}, checks)
+                rejected = _worse(rejected, a)
+                n_rejected += 1
+                continue
             i = int(np.flatnonzero(c)[0])
             for h in checker.check(Q[i])[:1]:
                 key = (h.robot, h.obstacle, h.self_collision)
                 hits[key] += 1
                 first_hit_at.setdefault(key, i / (n - 1))
     tried = f"{K} gantry positions × 8 branches"
+    if rejected is not None:
+        return MotionFailure(rejected.reason, f"{rejected.message} (all {n_rejected} collision-free branch(es) of {tried})",
+                             label, rejected.robot_part, rejected.obstacle, n_rejected)
     if ends_reachable == 0:
         return MotionFailure(FailureReason.UNREACHABLE, f"no IK solution at both ends of the segment ({tried})", label, attempts=K * 8)
     if continuous == 0:
@@ -248,11 +268,158 @@ def _worse(a: MotionFailure | None, b: MotionFailure) -> MotionFailure:
     """
     if a is None:
         return b
-    rb, ra = (_RANK[b.reason], _FREE_END in b.message), (_RANK[a.reason], _FREE_END in a.message)
+    rb, ra = (_RANK[b.reason], _stage(b.message)), (_RANK[a.reason], _stage(a.message))
     return b if rb > ra else a
 
 
 _FREE_END = "still in collision"
+#: a free path and a free end with no way out of it got further still
+_NO_WAY_OUT = "no way out"
+
+
+def _stage(message: str) -> int:
+    return 2 if _NO_WAY_OUT in message else 1 if _FREE_END in message else 0
+
+
+# ---------------------------------------------------------------------------------------------
+# ways out of a free end
+
+#: lengths (mm) of the sideways leg of an escape, shortest first (0: straight up)
+ESCAPE_SIDEWAYS = (0.0, 300.0, 600.0, 1000.0, 1500.0)
+#: waypoint spacing of an escape (mm of gantry travel); checked at ESCAPE_DENSITY points per step
+ESCAPE_STEP = 100.0
+#: an escape rises until the robot and what it carries are this far (mm) above the highest beam of the design
+ESCAPE_CLEARANCE = 100.0
+#: the escape that wins is checked once more at this many points per waypoint step (the TAMP certificate's
+#: default density: the certificate checks the same points)
+ESCAPE_DENSITY = 5
+
+
+def gantry_translation(kin: Kinematics) -> np.ndarray | None:
+    """(G, 3): gantry joint change per mm of world translation of the arm base (None without a gantry)."""
+    if not kin.gantry_joints:
+        return None
+    J = np.asarray(kin.base_jacobian, float)  # (3, G): base position change per gantry unit
+    if J.shape != (3, len(kin.gantry_joints)) or abs(np.linalg.det(J)) < 1e-9:
+        return None
+    return np.linalg.inv(J)
+
+
+def escape_top(kin: Kinematics) -> float | None:
+    """World z of the arm base at the top of the gantry's travel less 1 mm (the export's home height), or None."""
+    Ginv = gantry_translation(kin)
+    if Ginv is None:
+        return None
+    m = kin.model
+    g = np.array([m.upper[j] - 1.0 if Ginv[k, 2] > 0 else m.lower[j] + 1.0 for k, j in enumerate(kin.gantry_joints)])
+    return float(kin.base_pose(g[None])[0, 2, 3])
+
+
+def structure_top(cell: Workcell, beams: Iterable[str] | None = None) -> float:
+    """World z of the highest corner of ``beams`` (default: every beam of the design, its finished structure)."""
+    ids = [b.id for b in cell.design.beams] if beams is None else list(beams)
+    zs = [_box_corners(cell.beam_pose(i), np.asarray(cell.design.beam(i).extents, float))[:, 2].max() for i in ids]
+    return float(max(zs)) if zs else 0.0
+
+
+def escape_motion(
+    kin: Kinematics,
+    checker: CollisionChecker,
+    q: np.ndarray,
+    *,
+    clear_z: float | None = None,
+    prefer: Iterable[CollisionChecker] = (),
+    directions: Iterable[np.ndarray] = (),
+    lengths: Iterable[float] = ESCAPE_SIDEWAYS,
+    step: float = ESCAPE_STEP,
+    density: int = ESCAPE_DENSITY,
+    label: str = "escape",
+) -> MotionResult:
+    """A way out of ``q`` with the gantry alone, the arm still: by L mm along one of ``directions`` (world),
+    then straight up until every robot and attached box is above ``clear_z`` (safe height: above the
+    structure, where free moves between motions cross over it), at most to the top of the gantry's
+    vertical travel (the export's home height; the top itself when ``clear_z`` is None).
+
+    Candidates in order of sideways length (``lengths``; 0 = straight up), for each length the
+    ``directions`` in order; the first whose waypoints (every ``step`` mm, ``q`` first) are all clear with
+    ``checker`` wins; the winner is checked once more at ``density`` points per step (the TAMP certificate
+    checks the same points), and a candidate that fails there is passed over. With ``prefer`` (checkers of larger scenes, supersets of ``checker``'s: e.g. the beams
+    that may be built when the motion runs), the first candidate clear with one of those, in order, comes
+    before any that is only clear with ``checker``. Kind ``linear``; ``details["escape_mm"]`` = [sideways, up].
+    """
+    q = np.asarray(q, float)
+    m = kin.model
+    Ginv = gantry_translation(kin)
+    if Ginv is None:
+        return MotionFailure(FailureReason.INVALID, "no three-axis gantry to escape with", label)
+    gj = list(kin.gantry_joints)
+    top = escape_top(kin)
+    z0 = float(kin.base_pose(q[gj][None])[0, 2, 3])
+    up = max(0.0, top - z0)
+    if clear_z is not None:
+        low = min(float(_box_corners(T, ext)[:, 2].min()) for _, _, ext, T in checker.robot_world_boxes(q))
+        up = min(up, max(0.0, clear_z - low))
+    dirs: list[np.ndarray] = []
+    for d in directions:
+        h = np.asarray(d, float).copy()
+        n = float(np.linalg.norm(h))
+        if n < 1e-6:
+            continue
+        h /= n
+        if not any(np.allclose(h, e, atol=1e-6) for e in dirs):
+            dirs.append(h)
+    worst: tuple[Hit, float, float] | None = None
+
+    def leg(start: np.ndarray, v: np.ndarray) -> np.ndarray:
+        L = float(np.linalg.norm(v))
+        k = max(1, int(np.ceil(L / step))) if L > 1e-9 else 0
+        if k == 0:
+            return np.zeros((0, q.shape[0]))
+        t = np.linspace(0.0, 1.0, k + 1)[1:, None]
+        out = np.repeat(start[None], k, axis=0)
+        out[:, gj] = start[gj][None] + t * (Ginv @ v)[None]
+        return out
+
+    cands = []
+    for L in lengths:
+        for h in ([np.zeros(3)] if L <= 0 else dirs):
+            side = leg(q, L * h)
+            mid = side[-1] if len(side) else q
+            rise = leg(mid, np.array([0.0, 0.0, up]))
+            Q = np.concatenate([q[None], side, rise])
+            if all(m.within_limits(x) for x in (Q[-1], mid)):
+                cands.append((L, Q))
+    checks = 0
+    for chk in (*prefer, checker):
+        for L, Q in cands:
+            c = chk.colliding(Q)
+            checks += len(Q)
+            free = not c.any()
+            if free and density > 1:
+                t = np.linspace(0.0, 1.0, density, endpoint=False)[None, 1:, None]
+                fine = (Q[:-1, None, :] + t * (Q[1:] - Q[:-1])[:, None, :]).reshape(-1, Q.shape[1])
+                checks += len(fine)
+                cf = chk.colliding(fine)
+                free = not cf.any()
+                if not free and worst is None and chk is checker:
+                    i = int(np.flatnonzero(cf)[0])
+                    hs = checker.check(fine[i])
+                    if hs:
+                        worst = (hs[0], L, i / max(1, len(fine) - 1))
+            if free:
+                return Trajectory("linear", label, m.joint_names, Q, -1, tuple(a.id for a in checker.attached),
+                                  {"escape_mm": [round(float(L), 1), round(up, 1)]}, checks)
+            if worst is None and chk is checker and c.any():
+                i = int(np.flatnonzero(c)[0])
+                hs = checker.check(Q[i])
+                if hs:
+                    worst = (hs[0], L, i / max(1, len(Q) - 1))
+    what = f"no straight way up from it, nor {len(dirs)} sideways direction(s) by up to {max(lengths):g} mm then up"
+    if worst is None:
+        return MotionFailure(FailureReason.NO_PATH, f"{what} within the gantry's limits", label)
+    h, L, where = worst
+    first = "straight up" if L <= 0 else f"{L:g} mm sideways then up"
+    return MotionFailure(FailureReason.NO_PATH, f"{what}; {first}: {h} at {where:.0%}", label, h.robot, h.obstacle)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -366,7 +533,7 @@ def _with(scene: Scene, obstacles: Iterable[SceneObject]) -> Scene:
     return scene
 
 
-def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assembled, other_clamps, distance, step, n_gantry, obstacles, extra_gantry) -> MotionResult:
+def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assembled, other_clamps, distance, step, n_gantry, obstacles, extra_gantry, escape=False, escape_prefer=None) -> MotionResult:
     joint = cell.joint(tuple(joint_key))
     verb = "detach" if detach else "attach"
     label = f"{verb} clamp {joint.earlier}-{joint.later}"
@@ -386,6 +553,13 @@ def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assemble
     # The clamp model fits a finished joint without penetrating its beams, and the
     # retreat leaves both, so no contact is allowed anywhere along the path.
     checker = CollisionChecker(cell.model, scene, attached=[attach_tool(cid, tm)])
+    escape = escape and gantry_translation(cell.kin) is not None  # the escape moves the gantry
+    prefer = ()
+    clear_z = structure_top(cell) + ESCAPE_CLEARANCE if escape else None
+    if escape and escape_prefer is not None:
+        more = sorted(set(escape_prefer) | set(assembled))
+        prefer = (CollisionChecker(cell.model, _with(cell.scene(assembled=more, clamps=others, on_robot=[cid]), obstacles),
+                                   attached=[attach_tool(cid, tm)]),)
     worst: MotionFailure | None = None
     for n in _rounds(n_gantry, extra_gantry):
         for pl in placements:
@@ -393,7 +567,8 @@ def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assemble
             on = flange_for_interface(cell.kin, A)
             retreat = cell.clamp_retreat(pl, tool_model=tm, distance=distance)
             G = cell.kin.sample_gantry(on, rng, n)
-            r = polyline_motion(cell.kin, checker, on, retreat, gantry=G, step=step, label=label)
+            way_out = _way_out(cell.kin, checker, prefer, [d for d, _ in retreat], label, clear_z) if escape else None
+            r = polyline_motion(cell.kin, checker, on, retreat, gantry=G, step=step, label=label, accept=way_out)
             if r.ok:
                 q = r.q if detach else r.q[::-1].copy()
                 free_end = q[-1] if detach else q[0]
@@ -401,12 +576,66 @@ def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assemble
                 if not hits:
                     legs = [round(float(d), 1) for _, d in retreat]
                     details = {**r.details, "clamp": cid, "side": pl.side, "joint": list(joint.key), "retreat_mm": legs}
+                    if escape:  # the escape is the last waypoints of a detach, the first of an attach
+                        details["escape_at"] = "end" if detach else "start"
                     return Trajectory(r.kind, label, r.joint_names, q, r.branch, r.attached, details, r.checks)
                 h = hits[0]
                 r = MotionFailure(FailureReason.COLLISION, f"free end of the clamp's retreat still in collision: {h}", label, h.robot, h.obstacle)
             worst = _worse(worst, _tagged(r, f"side {pl.side:+d}"))
     assert worst is not None
     return MotionFailure(worst.reason, worst.message, label, worst.robot_part, worst.obstacle, worst.attempts)
+
+
+def _way_out(kin: Kinematics, checker: CollisionChecker, prefer, retreat_dirs, label: str, clear_z: float | None = None) -> Callable[[np.ndarray], MotionResult]:
+    """``accept`` for a clamp's retreat: the retreat (on-joint pose first) with :func:`escape_motion` from its
+    free end appended, checked like the retreat; the sideways legs go on along the retreat's legs (last
+    first), then along world ±x, ±y."""
+    dirs = [_horizontal(d) for d in retreat_dirs[::-1]] + list(_SIDEWAYS)
+
+    def accept(Q: np.ndarray) -> MotionResult:
+        e = escape_motion(kin, checker, Q[-1], clear_z=clear_z, prefer=prefer, directions=dirs, label=label)
+        if not e.ok:
+            return MotionFailure(e.reason, f"{_NO_WAY_OUT} of the free end of the clamp's retreat: {e.message}", label, e.robot_part, e.obstacle)
+        return Trajectory("linear", label, kin.model.joint_names, np.concatenate([Q, e.q[1:]]), -1, (),
+                          {"escape_mm": e.details["escape_mm"], "escape_waypoints": len(e.q) - 1}, e.checks)
+
+    return accept
+
+
+_SIDEWAYS = tuple(np.array(v, float) for v in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0)))
+
+
+def _horizontal(d) -> np.ndarray:
+    h = np.asarray(d, float).copy()
+    h[2] = 0.0
+    return h
+
+
+def approach_way_in(cell: Workcell, strict: CollisionChecker, direction: np.ndarray, label: str,
+                    distance: float = 300.0, built: Iterable[str] | None = None) -> Callable[[np.ndarray], MotionResult]:
+    """``accept`` for an assembly approach (start first) along ``direction``: its start clear with no contact
+    allowed (``strict``), and a way in to it: :func:`escape_motion` from the start, back along the approach
+    line, its horizontal part, or world ±x, ±y, then up to safe height over the beams ``built`` when it runs
+    (default: the whole design), reversed and put in front of the approach."""
+    d = np.asarray(direction, float)
+    dirs = [-d, _horizontal(-d), *_SIDEWAYS]
+    kin, clear_z = cell.kin, structure_top(cell, built) + ESCAPE_CLEARANCE
+    gantry = gantry_translation(kin) is not None  # without a gantry: the strict start only
+
+    def accept(Q: np.ndarray) -> MotionResult:
+        hits = strict.check(Q[0]) if strict.colliding(Q[:1])[0] else ()
+        if hits:
+            h = hits[0]
+            return MotionFailure(FailureReason.COLLISION, f"start of the {distance:g} mm approach {_FREE_END}: {h}", label, h.robot, h.obstacle)
+        if not gantry:
+            return Trajectory("linear", label, kin.model.joint_names, Q, -1, (), {}, 0)
+        e = escape_motion(kin, strict, Q[0], clear_z=clear_z, directions=dirs, label=label)
+        if not e.ok:
+            return MotionFailure(e.reason, f"{_NO_WAY_OUT} of the start of the approach: {e.message}", label, e.robot_part, e.obstacle)
+        return Trajectory("linear", label, kin.model.joint_names, np.concatenate([e.q[::-1][:-1], Q]), -1, (),
+                          {"escape_mm": e.details["escape_mm"], "escape_waypoints": len(e.q) - 1, "escape_at": "start"}, e.checks)
+
+    return accept
 
 
 def _strict_hits(cell: Workcell, scene: Scene, attached, q: np.ndarray) -> tuple[Hit, ...]:
@@ -428,6 +657,8 @@ def clamp_attach(
     n_gantry: int = 12,
     obstacles: Iterable[SceneObject] = (),
     extra_gantry: int = 36,
+    escape: bool = False,
+    escape_prefer: Iterable[str] | None = None,
 ) -> MotionResult:
     """Bring a clamp onto a joint's earlier beam: the reverse of :func:`clamp_detach`'s retreat.
 
@@ -436,8 +667,11 @@ def clamp_attach(
     Both placements are tried (in the order of :meth:`Workcell.clamp_placements`)
     unless ``placement`` is given, ``n_gantry`` gantry samples each; when all
     fail, each once more with ``extra_gantry`` fresh samples (0: no second round).
+    With ``escape`` (robots on a gantry), the trajectory starts with the way in: :func:`escape_motion`
+    reversed (down from safe height, the gantry alone) to the retreat's free end; a retreat whose free end
+    has no such way in is rejected and the next branch or gantry position tried.
     """
-    return _clamp_motion(cell, joint_key, rng, detach=False, clamp_id=clamp_id, placement=placement, assembled=tuple(assembled) if assembled is not None else None, other_clamps=other_clamps, distance=distance, step=step, n_gantry=n_gantry, obstacles=obstacles, extra_gantry=extra_gantry)
+    return _clamp_motion(cell, joint_key, rng, detach=False, clamp_id=clamp_id, placement=placement, assembled=tuple(assembled) if assembled is not None else None, other_clamps=other_clamps, distance=distance, step=step, n_gantry=n_gantry, obstacles=obstacles, extra_gantry=extra_gantry, escape=escape, escape_prefer=escape_prefer)
 
 
 def clamp_detach(
@@ -454,6 +688,8 @@ def clamp_detach(
     n_gantry: int = 12,
     obstacles: Iterable[SceneObject] = (),
     extra_gantry: int = 36,
+    escape: bool = False,
+    escape_prefer: Iterable[str] | None = None,
 ) -> MotionResult:
     """Take a clamp off a finished joint: the path of :meth:`Workcell.clamp_retreat`.
 
@@ -462,9 +698,14 @@ def clamp_detach(
     the clamp is below it. The clamp touches neither beam on the way (no
     allowed contacts); the last waypoint, where the free move starts, is
     checked again on its own. Default scene: the beams up to and including the
-    joint's later beam.
+    joint's later beam. With ``escape`` (robots on a gantry), the trajectory goes on
+    from there with :func:`escape_motion` (the gantry alone: sideways if needed, then
+    up to safe height above the structure), so a free end boxed in under the structure is never returned;
+    ``details["escape_waypoints"]`` counts its waypoints after the retreat's end.
+    ``escape_prefer``: beams that may stand when the clamp comes off (e.g. the whole
+    design); an escape clear of them too is taken first.
     """
-    return _clamp_motion(cell, joint_key, rng, detach=True, clamp_id=clamp_id, placement=placement, assembled=tuple(assembled) if assembled is not None else None, other_clamps=other_clamps, distance=distance, step=step, n_gantry=n_gantry, obstacles=obstacles, extra_gantry=extra_gantry)
+    return _clamp_motion(cell, joint_key, rng, detach=True, clamp_id=clamp_id, placement=placement, assembled=tuple(assembled) if assembled is not None else None, other_clamps=other_clamps, distance=distance, step=step, n_gantry=n_gantry, obstacles=obstacles, extra_gantry=extra_gantry, escape=escape, escape_prefer=escape_prefer)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -503,6 +744,9 @@ def transit_motion(
     def distance_fn(a, b):
         return float(np.max(np.abs((b - a) * scale)))
 
+    def distances_fn(N, b):  # distance_fn from every row of N, vectorised (the same values)
+        return np.max(np.abs((b - N) * scale), axis=1)
+
     def sample_fn():
         return rng.uniform(lo, hi)
 
@@ -516,7 +760,7 @@ def transit_motion(
 
     if not (m.within_limits(q_start) and m.within_limits(q_goal)):
         return MotionFailure(FailureReason.INVALID, "start or goal outside the joint limits", label)
-    res = rrt_connect(q_start, q_goal, distance_fn=distance_fn, sample_fn=sample_fn, extend_fn=extend_fn, collision_fn=collision_fn, max_iterations=max_iterations)
+    res = rrt_connect(q_start, q_goal, distance_fn=distance_fn, sample_fn=sample_fn, extend_fn=extend_fn, collision_fn=collision_fn, max_iterations=max_iterations, distances_fn=distances_fn)
     if res.status is not PlanStatus.SOLVED:
         if res.status in (PlanStatus.START_IN_COLLISION, PlanStatus.GOAL_IN_COLLISION):
             q = q_start if res.status is PlanStatus.START_IN_COLLISION else q_goal

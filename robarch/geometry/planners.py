@@ -9,6 +9,9 @@ the caller supplies
   excluding ``a`` and ending at ``b``
 * ``collision_fn(Q) -> bool array``: which of the configurations ``Q`` (K, d)
   collide (batched so a robot checker tests a whole edge at once)
+* optionally ``distances_fn(N, q) -> float array``: ``distance_fn`` from every
+  row of ``N`` (n, d) to ``q`` at once, the same values; RRT-Connect's
+  nearest-node search then is one array operation instead of a Python loop
 
 so they are tested on 2-D toys as well as on the gantry robot.
 """
@@ -25,6 +28,7 @@ DistanceFn = Callable[[np.ndarray, np.ndarray], float]
 SampleFn = Callable[[], np.ndarray]
 ExtendFn = Callable[[np.ndarray, np.ndarray], Sequence[np.ndarray]]
 CollisionFn = Callable[[np.ndarray], np.ndarray]
+DistancesFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
 class PlanStatus(enum.Enum):
@@ -47,25 +51,60 @@ class PlannerResult:
 
 
 class _Tree:
-    __slots__ = ("nodes", "parents")
+    """Nodes in one (capacity, d) array grown by doubling; the nearest-node search is one
+    vectorised distance over the filled rows (``distances_fn``), else a loop over ``distance_fn``."""
 
-    def __init__(self, root: np.ndarray) -> None:
-        self.nodes = [root]
-        self.parents = [-1]
+    __slots__ = ("_nodes", "_parents", "n")
 
-    def nearest(self, q: np.ndarray, distance_fn: DistanceFn) -> int:
-        return int(np.argmin([distance_fn(n, q) for n in self.nodes]))
+    def __init__(self, root: np.ndarray, capacity: int = 64) -> None:
+        root = np.asarray(root, float)
+        self._nodes = np.empty((max(1, capacity), root.shape[0]), dtype=float)
+        self._parents = np.empty(max(1, capacity), dtype=np.int64)
+        self._nodes[0] = root
+        self._parents[0] = -1
+        self.n = 1
+
+    @property
+    def nodes(self) -> np.ndarray:
+        """The filled rows (a view)."""
+        return self._nodes[: self.n]
+
+    def node(self, i: int) -> np.ndarray:
+        return self._nodes[i]
+
+    def nearest(self, q: np.ndarray, distance_fn: DistanceFn, distances_fn: DistancesFn | None = None) -> int:
+        if distances_fn is not None:
+            return int(np.argmin(distances_fn(self._nodes[: self.n], q)))
+        return int(np.argmin([distance_fn(self._nodes[i], q) for i in range(self.n)]))
 
     def add(self, q: np.ndarray, parent: int) -> int:
-        self.nodes.append(q)
-        self.parents.append(parent)
-        return len(self.nodes) - 1
+        if self.n == self._nodes.shape[0]:
+            self._nodes = np.concatenate([self._nodes, np.empty_like(self._nodes)])
+            self._parents = np.concatenate([self._parents, np.empty_like(self._parents)])
+        self._nodes[self.n] = q
+        self._parents[self.n] = parent
+        self.n += 1
+        return self.n - 1
+
+    def add_chain(self, Q: np.ndarray, parent: int) -> int:
+        """Append the rows of ``Q`` as a chain below ``parent``; the index of the last one."""
+        k = len(Q)
+        if k == 0:
+            return parent
+        while self.n + k > self._nodes.shape[0]:
+            self._nodes = np.concatenate([self._nodes, np.empty_like(self._nodes)])
+            self._parents = np.concatenate([self._parents, np.empty_like(self._parents)])
+        self._nodes[self.n: self.n + k] = Q
+        self._parents[self.n] = parent
+        self._parents[self.n + 1: self.n + k] = np.arange(self.n, self.n + k - 1)
+        self.n += k
+        return self.n - 1
 
     def path_to(self, i: int) -> list[np.ndarray]:
         out = []
         while i >= 0:
-            out.append(self.nodes[i])
-            i = self.parents[i]
+            out.append(self._nodes[i].copy())
+            i = int(self._parents[i])
         return out[::-1]
 
 
@@ -86,8 +125,13 @@ def rrt_connect(
     extend_fn: ExtendFn,
     collision_fn: CollisionFn,
     max_iterations: int = 2000,
+    distances_fn: DistancesFn | None = None,
 ) -> PlannerResult:
-    """Bidirectional RRT: grow one tree towards a sample, connect the other greedily, swap."""
+    """Bidirectional RRT: grow one tree towards a sample, connect the other greedily, swap.
+
+    The trees keep their nodes in arrays; with ``distances_fn`` the nearest-node
+    search is vectorised (same result as with ``distance_fn``, faster).
+    """
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     ends = collision_fn(np.stack([start, goal]))
     if ends[0]:
@@ -103,23 +147,21 @@ def rrt_connect(
     for it in range(1, max_iterations + 1):
         s = sample_fn()
         # extend tree a one edge towards the sample (as far as free)
-        i = ta.nearest(s, distance_fn)
-        steps = list(extend_fn(ta.nodes[i], s))
+        i = ta.nearest(s, distance_fn, distances_fn)
+        steps = list(extend_fn(ta.node(i).copy(), s))
         k = _free_prefix(steps, collision_fn)
         checks += min(k + 1, len(steps))
         if k == 0:
             ta, tb = tb, ta
             continue
-        for q in steps[:k]:
-            i = ta.add(q, i)
-        qn = ta.nodes[i]
+        i = ta.add_chain(np.asarray(steps[:k], float), i)
+        qn = ta.node(i).copy()
         # connect tree b towards the new node
-        j = tb.nearest(qn, distance_fn)
-        steps = list(extend_fn(tb.nodes[j], qn))
+        j = tb.nearest(qn, distance_fn, distances_fn)
+        steps = list(extend_fn(tb.node(j).copy(), qn))
         k = _free_prefix(steps, collision_fn)
         checks += min(k + 1, len(steps))
-        for q in steps[:k]:
-            j = tb.add(q, j)
+        j = tb.add_chain(np.asarray(steps[:k], float), j) if k else j
         if k == len(steps):
             pa, pb = ta.path_to(i), tb.path_to(j)
             path = pa + pb[::-1][1:]

@@ -20,7 +20,17 @@ from robarch.pddl.reader import (
     parse_stream_file,
     parse_stream_path,
 )
-from robarch.pddl.writer import write_domain, write_problem, write_stream_file
+
+_WRITER = ("write_domain", "write_problem", "write_stream_file")
+
+
+def __getattr__(name: str):
+    # the writer is imported on first use: planning never needs it
+    if name in _WRITER:
+        from robarch.pddl import writer
+
+        return getattr(writer, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
     "ActionDef",

@@ -25,12 +25,16 @@ class TypedName:
 
 @dataclass(frozen=True, slots=True)
 class TypeDef:
+    """A declared type and its parent type(s)."""
+
     name: str
     parents: tuple[str, ...] = (OBJECT,)
 
 
 @dataclass(frozen=True, slots=True)
 class PredicateDef:
+    """A declared predicate with its typed parameters."""
+
     name: str
     params: tuple[TypedName, ...] = ()
 
@@ -44,6 +48,8 @@ class PredicateDef:
 
 @dataclass(frozen=True, slots=True)
 class Atom:
+    """An atom ``(predicate arg ...)``; ``=`` is an atom too."""
+
     predicate: str
     args: tuple[str, ...] = ()
 
@@ -53,33 +59,45 @@ class Atom:
 
 @dataclass(frozen=True, slots=True)
 class Not:
+    """Negation of a formula."""
+
     part: "Formula"
 
 
 @dataclass(frozen=True, slots=True)
 class And:
+    """Conjunction (``TRUE`` when empty)."""
+
     parts: tuple["Formula", ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
 class Or:
+    """Disjunction (``FALSE`` when empty)."""
+
     parts: tuple["Formula", ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
 class Imply:
+    """``(imply condition consequence)``."""
+
     condition: "Formula"
     consequence: "Formula"
 
 
 @dataclass(frozen=True, slots=True)
 class Exists:
+    """Existential quantification over typed variables."""
+
     variables: tuple[TypedName, ...]
     part: "Formula"
 
 
 @dataclass(frozen=True, slots=True)
 class Forall:
+    """Universal quantification over typed variables."""
+
     variables: tuple[TypedName, ...]
     part: "Formula"
 
@@ -93,6 +111,8 @@ FALSE = Or(())
 
 @dataclass(frozen=True, slots=True)
 class FunctionTerm:
+    """A numeric function term ``(name arg ...)`` (``total-cost``, action costs)."""
+
     name: str
     args: tuple[str, ...] = ()
 
@@ -107,27 +127,37 @@ class Increase:
 
 @dataclass(frozen=True, slots=True)
 class AddEffect:
+    """An atom made true."""
+
     atom: Atom
 
 
 @dataclass(frozen=True, slots=True)
 class DelEffect:
+    """An atom made false."""
+
     atom: Atom
 
 
 @dataclass(frozen=True, slots=True)
 class AndEffect:
+    """Several effects at once."""
+
     parts: tuple["Effect", ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
 class ForallEffect:
+    """An effect for every binding of typed variables."""
+
     variables: tuple[TypedName, ...]
     part: "Effect"
 
 
 @dataclass(frozen=True, slots=True)
 class When:
+    """A conditional effect ``(when condition effect)``."""
+
     condition: Formula
     part: "Effect"
 
@@ -139,6 +169,8 @@ Effect = AddEffect | DelEffect | AndEffect | ForallEffect | When | Increase
 
 @dataclass(frozen=True, slots=True)
 class ActionDef:
+    """An action schema: parameters, precondition, effect; ``where`` is its location."""
+
     name: str
     parameters: tuple[TypedName, ...]
     precondition: Formula
@@ -148,6 +180,8 @@ class ActionDef:
 
 @dataclass(frozen=True, slots=True)
 class Domain:
+    """A PDDL domain as read, with its source and located warnings."""
+
     name: str
     requirements: tuple[str, ...]
     types: tuple[TypeDef, ...]
@@ -168,12 +202,16 @@ class Domain:
 
 @dataclass(frozen=True, slots=True)
 class NumericFact:
+    """An initial numeric value ``(= (f args) n)``."""
+
     function: FunctionTerm
     value: float
 
 
 @dataclass(frozen=True, slots=True)
 class PddlProblem:
+    """A PDDL problem as read, with its source and located warnings."""
+
     name: str
     domain_name: str
     requirements: tuple[str, ...]
@@ -201,6 +239,8 @@ class StreamDef:
 
 @dataclass(frozen=True, slots=True)
 class StreamFile:
+    """A PDDLStream stream file: its stream declarations."""
+
     name: str
     streams: tuple[StreamDef, ...]
     source: str = field(default="stream.pddl", compare=False)

@@ -124,6 +124,8 @@ _Key = tuple  # (predicate, args)
 
 @dataclass(slots=True)
 class _EffectEntry:
+    """One flattened effect of a schema: atom, add or delete, quantified variables, condition."""
+
     variables: tuple[TypedName, ...]
     condition: object  # NNF formula or None
     atom: Atom
@@ -132,6 +134,8 @@ class _EffectEntry:
 
 @dataclass(slots=True)
 class _Schema:
+    """An action schema normalised for grounding."""
+
     name: str
     params: tuple[TypedName, ...]
     n_own: int  # the action's own parameters (the rest are lifted exists)
@@ -221,6 +225,7 @@ class Grounder:
                 self.type_objects.setdefault(t, []).append(o.name)
         self.type_objects.setdefault(OBJECT, list(self.objects))
         self.type_sets = {t: frozenset(v) for t, v in self.type_objects.items()}
+        self._guards: dict[int, tuple] = {}  # id(Forall) -> (Forall, guard or None), see _guard
 
         self.predicates = {p.name: p.arity for p in domain.predicates}
         problems = []
@@ -296,6 +301,9 @@ class Grounder:
                 pred, args = a
                 init_keys.append((pred, tuple(args)))
         static = frozenset(k for k in init_keys if k[0] not in self.fluent)
+        static_args: dict[str, list] = {}
+        for pred, args in sorted(static):
+            static_args.setdefault(pred, []).append(args)
         reach: set[_Key] = set()
         index: dict[tuple, list] = {}
         by_pred: dict[str, list] = {}
@@ -346,6 +354,9 @@ class Grounder:
             if isinstance(f, Or):
                 return any(holds(p, b, optimistic) for p in f.parts)
             if isinstance(f, (Forall, Exists)):
+                guard = self._guard(f) if isinstance(f, Forall) else None
+                if guard is not None:
+                    return all(holds(guard[1], nb, optimistic) for nb in self._guarded(f, guard[0], b, static_args))
                 quant = all if isinstance(f, Forall) else any
                 return quant(holds(f.part, nb, optimistic) for nb in self._bindings(f.variables, b))
             raise TypeError(f)
@@ -409,7 +420,20 @@ class Grounder:
             if not s.join:
                 for b in self._bindings(s.params, {}):
                     process(si, b)
-        while queue:
+        # bindings waiting on residual conditions are re-checked once the
+        # queue runs dry, not after every new atom: the conditions are
+        # monotone in the reached atoms, so the fixpoint is the same
+        dirty: set[int] = set()
+        while queue or dirty:
+            if not queue:
+                for si in sorted(dirty):
+                    for key, b in list(pending[si].items()):
+                        if all(holds(f, b, False) for f in self.schemas[si].residual):
+                            del pending[si][key]
+                            decided[si].add(key)
+                            fire(si, b)
+                dirty.clear()
+                continue
             k = queue.popleft()
             pred, args = k
             for si, li in triggers.get(pred, ()):
@@ -422,13 +446,57 @@ class Grounder:
                     process(si, b)
             for si in residual_triggers.get(pred, ()):
                 if pending[si]:
-                    for key, b in list(pending[si].items()):
-                        if all(holds(f, b, False) for f in self.schemas[si].residual):
-                            del pending[si][key]
-                            decided[si].add(key)
-                            fire(si, b)
+                    dirty.add(si)
 
-        return self._instantiate(reached, reach, static, init_keys)
+        return self._instantiate(reached, reach, static, init_keys, static_args)
+
+    def _guard(self, f: Forall):
+        """``(atom, rest)`` when ``f`` is ``forall v: (not atom) or rest`` with
+        ``atom`` static and mentioning every quantified variable (an ``imply``
+        with a static antecedent): then only the variables' values that make
+        ``atom`` true need ``rest`` checked. ``None`` otherwise."""
+        key = id(f)
+        hit = self._guards.get(key)
+        if hit is None:
+            hit = (f, None)
+            part = f.part
+            if isinstance(part, Or):
+                names = {v.name for v in f.variables}
+                for k, p in enumerate(part.parts):
+                    if (isinstance(p, Not) and isinstance(p.part, Atom) and p.part.predicate != "="
+                            and p.part.predicate not in self.fluent and names <= set(p.part.args)):
+                        others = part.parts[:k] + part.parts[k + 1 :]
+                        rest = others[0] if len(others) == 1 else Or(others)
+                        hit = (f, (p.part, rest))
+                        break
+            self._guards[key] = hit  # f is kept alive with its entry, so its id stays unique
+        return hit[1]
+
+    def _guarded(self, f: Forall, atom: Atom, b: dict, static_args: dict):
+        """Bindings of ``f``'s variables (of their types) under which the static
+        ``atom`` holds, extending ``b``, in the order of the static facts."""
+        names = {v.name: v.types for v in f.variables}
+        for args in static_args.get(atom.predicate, ()):
+            nb = dict(b)
+            for name in names:
+                nb.pop(name, None)
+            ok = True
+            for a, v in zip(atom.args, args):
+                if a in names:
+                    cur = nb.get(a)
+                    if cur is None:
+                        if not self._has_type(v, names[a]):
+                            ok = False
+                            break
+                        nb[a] = v
+                    elif cur != v:
+                        ok = False
+                        break
+                elif nb.get(a, a) != v:
+                    ok = False
+                    break
+            if ok:
+                yield nb
 
     def _candidates(self, lit: Atom, b: dict, by_pred, index) -> list:
         best = None
@@ -454,7 +522,7 @@ class Grounder:
             yield nb
 
     # ------------------------------------------------------------------ exact pass
-    def _instantiate(self, reached, reach: set, static: frozenset, init_keys: list) -> Task:
+    def _instantiate(self, reached, reach: set, static: frozenset, init_keys: list, static_args: dict) -> Task:
         fluent_atoms = sorted(k for k in reach if k[0] in self.fluent)
         fid = {k: i for i, k in enumerate(fluent_atoms)}
 
@@ -476,7 +544,12 @@ class Grounder:
                 return ("l", g[1], False)
             if isinstance(f, (And, Forall)):
                 parts = f.parts if isinstance(f, And) else None
-                items = [ground_f(p, b) for p in parts] if parts is not None else (ground_f(f.part, nb) for nb in self._bindings(f.variables, b))
+                guard = self._guard(f) if parts is None else None
+                if guard is not None:
+                    # values that make the static antecedent false fold to True
+                    items = (ground_f(guard[1], nb) for nb in self._guarded(f, guard[0], b, static_args))
+                else:
+                    items = [ground_f(p, b) for p in parts] if parts is not None else (ground_f(f.part, nb) for nb in self._bindings(f.variables, b))
                 out = []
                 for g in items:
                     if g is False:

@@ -4,8 +4,9 @@ Configurations (``search`` × ``heuristic``):
 
 * ``lazy-gbfs`` — lazy greedy best-first with preferred operators (default,
   with ``rb``, the red-black heuristic over the task's exactly-one invariant;
-  ``ff`` when there is none): fast first plans, then greedy action
-  elimination and block relocation along that invariant;
+  ``ff`` when there is none) and YAHSP-style lookahead along the heuristic's
+  plan: fast first plans, then greedy action elimination and block
+  relocation along that invariant;
 * ``gbfs`` — eager greedy best-first;
 * ``wastar`` / ``lazy-wastar`` — weighted A* (``weight``, default 2);
 * ``astar`` — A*; optimal with an admissible heuristic (``max``, ``lmcut``,
@@ -43,7 +44,6 @@ from robarch.search.engine import (
 )
 from robarch.search.heuristics import HEURISTICS
 from robarch.search.result import SearchResult, Statistics, Status
-from robarch.search.symmetry import find_symmetries
 from robarch.search.validate import ValidationResult, validate_plan
 
 SEARCHES = ("lazy-gbfs", "gbfs", "wastar", "lazy-wastar", "astar")
@@ -53,6 +53,10 @@ DEFAULT_HEURISTIC = "rb"
 #: one tried without --anytime (deterministic); anytime doubles up to the cap
 PNGS_START = 1000
 PNGS_DEFAULT_MAX = 1000
+#: the same for unit-cost tasks, where action elimination and block relocation
+#: have already shortened the plan (1000 states never shortened a plan of the
+#: E01-E05 problems or of the unit-cost test tasks; 250 cost 5-8 ms on E05)
+PNGS_UNIT = 250
 PNGS_ANYTIME_MAX = 1_048_576
 #: anytime restarts: lazy weighted A* weights, one per round (the last repeats),
 #: and the state budget of the first round (doubled every round)
@@ -158,6 +162,7 @@ def solve(
     max_states: int | None = 5_000_000,
     progress: Callable[[str], None] | None = None,
     symmetry: bool = True,
+    lookahead: bool = True,
 ) -> SearchResult:
     """Search ``task`` for a plan; the result always carries a :class:`Status`.
 
@@ -165,7 +170,9 @@ def solve(
     seconds), overriding the task's own. ``seed`` 0 keeps the operator
     order; other seeds shuffle successors reproducibly. ``symmetry`` lets
     optimal A* expand each orbit of interchangeable objects once (see
-    :mod:`robarch.search.symmetry`).
+    :mod:`robarch.search.symmetry`). ``lookahead`` lets ``lazy-gbfs`` follow
+    the heuristic's red-black or relaxed plan from every evaluated state
+    (:func:`robarch.search.engine.lookahead`).
     """
     start = time.perf_counter()
     deadline = start + timeout if timeout is not None else None
@@ -229,7 +236,12 @@ def solve(
     else:
         try:
             if search == "lazy-gbfs":
-                out = lazy_greedy(c, h, budget=budget, counters=counters, rng=rng, preferred=preferred)
+                # --anytime starts from the plain search's plan (LAMA's boost,
+                # no lookahead: 0.1-0.5 s on E05), from which its improvement
+                # loop got further within 30 s (20 gripper actions per E05 box
+                # in two runs, against 22 from the lookahead plan)
+                out = lazy_greedy(c, h, budget=budget, counters=counters, rng=rng, preferred=preferred,
+                                  look=lookahead and not anytime, strict_pref=not anytime)
             elif search == "lazy-wastar":
                 out = lazy_greedy(c, h, budget=budget, counters=counters, rng=rng, preferred=preferred, weight=weight)
             elif search == "gbfs":
@@ -237,6 +249,8 @@ def solve(
             else:
                 sym = None
                 if proven_optimal and symmetry:
+                    from robarch.search.symmetry import find_symmetries
+
                     sym = find_symmetries(task, c) or None
                     if sym is not None:
                         note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
@@ -258,12 +272,25 @@ def solve(
             lower_bound = exc.lower_bound
         if status is Status.SOLVED and (improve or anytime):
             # an admissible bound at the initial state: a plan that meets it is optimal
-            from robarch.search.heuristics import LMCut
+            from robarch.search.heuristics import LMCut, Relaxed
 
-            bound, _ = LMCut(c)(c.init)
+            if anytime:
+                bound, _ = LMCut(c)(c.init)
+            else:
+                # LM-cut is at most h+, which is at most the cost of h_FF's
+                # relaxed plan: when that is already below the plan's cost,
+                # LM-cut cannot prove the plan optimal and h_max (one cheap
+                # exploration) is reported as the bound instead
+                ff, _ = Relaxed(c, "ff")(c.init)
+                if plan_cost(c, best) > ff + 1e-9:
+                    bound, _ = Relaxed(c, "max")(c.init)
+                else:
+                    bound, _ = LMCut(c)(c.init)
             lower_bound = bound
             try:
                 if anytime:
+                    from robarch.search.symmetry import find_symmetries
+
                     sym = find_symmetries(task, c) or None if symmetry else None
                     if sym is not None:
                         note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
@@ -283,8 +310,8 @@ def solve(
                                        counters=counters, note=note, seed=seed):
                         status = Status.SOLVED_OPTIMALLY
                 else:
-                    size = PNGS_START
-                    while size <= PNGS_DEFAULT_MAX:
+                    size = PNGS_START if not unit else PNGS_UNIT
+                    while 0 < size <= (PNGS_DEFAULT_MAX if not unit else PNGS_UNIT):
                         if plan_cost(c, best) <= bound + 1e-9:
                             status = Status.SOLVED_OPTIMALLY
                             break
@@ -309,5 +336,5 @@ def solve(
     if anytime:
         config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+windows+pngs+ae+reloc]"
     elif improve and search != "astar":
-        config = f"{config}+ae+reloc+pngs({PNGS_DEFAULT_MAX})"
+        config = f"{config}+ae+reloc+pngs({PNGS_UNIT if unit else PNGS_DEFAULT_MAX})"
     return SearchResult(status, plan, stats, config)

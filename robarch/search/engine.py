@@ -33,6 +33,8 @@ class Limit(Exception):
 
 @dataclass(slots=True)
 class Counters:
+    """Expanded, generated and evaluated states of a search."""
+
     expanded: int = 0
     generated: int = 0
     evaluated: int = 0
@@ -40,6 +42,8 @@ class Counters:
 
 @dataclass(slots=True)
 class Outcome:
+    """What a search loop returns: operators (or None), whether the space was exhausted, a bound."""
+
     ops: list[int] | None  # None: the open list ran empty (no plan within the bound)
     exhausted: bool  # True when the whole (bounded) space was searched
     lower_bound: float | None = None
@@ -179,6 +183,44 @@ def eager(
     return Outcome(None, True, lower_bound=None)
 
 
+def lookahead(c: Compiled, s: int, plan: list[int], changes=None) -> tuple[int, list[int]]:
+    """YAHSP-style lookahead (Vidal 2004): from ``s``, repeatedly apply the
+    first operator of ``plan`` (a relaxed or red-black plan, in its order)
+    that is applicable in the current state, dropping it from the plan, until
+    none is. With ``changes`` (a per-operator flag: the operator changes the
+    value of the red-black heuristic's black variable, e.g. picks or puts
+    down a tool) those operators keep the plan's order: only the first of
+    them still pending may be applied, so the tool changes happen in the
+    order the plan counted them (other operators may run out of order).
+    Returns the state reached and the operators applied, a real path from
+    ``s``; empty when no operator of the plan is applicable."""
+    pm, nm, keep, addm = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask
+    todo = list(plan)
+    path: list[int] = []
+    i = 0
+    blocked = False
+    while i < len(todo):
+        o = todo[i]
+        ch = changes is not None and changes[o]
+        if ch and blocked:
+            i += 1
+            continue
+        p = pm[o]
+        if s & p == p and not s & nm[o]:
+            t = (s & keep[o]) | addm[o]
+            del todo[i]
+            if t != s:
+                s = t
+                path.append(o)
+                i = 0
+                blocked = False
+            continue
+        if ch:
+            blocked = True
+        i += 1
+    return s, path
+
+
 def lazy_greedy(
     c: Compiled,
     h,
@@ -191,15 +233,28 @@ def lazy_greedy(
     weight: float | None = None,
     bound: float = INF,
     sym=None,
+    look: bool = False,
+    strict_pref: bool = True,
 ) -> Outcome:
     """Lazy greedy best-first search (or lazy weighted A* with ``weight``).
 
     Successors enter the open lists with their parent's heuristic value and
     are evaluated only when popped; those reached by a preferred operator
     also enter a second list that is preferred ``boost`` times after every
-    heuristic improvement. Paths with ``g >= bound`` are pruned. With
-    ``sym`` duplicates are detected on canonical
-    states (each orbit is expanded once); paths stay in real states.
+    heuristic improvement (and every other turn otherwise), but only while
+    its best entry is no worse than the first list's: a boost does not make
+    the search expand preferred successors of worse states first. Paths
+    with ``g >= bound`` are pruned. With ``sym`` duplicates are detected on
+    canonical states (each orbit is expanded once); paths stay in real
+    states.
+
+    ``strict_pref=False`` restores LAMA's unconditional boost.
+
+    With ``look`` and a heuristic that leaves its plan in ``h.last_plan``
+    (``rb``, ``ff``), every evaluated state also gets a :func:`lookahead`
+    along that plan; the state it reaches (with the path's states in the
+    search tree) goes to the front of both open lists, so one evaluation can
+    advance many steps.
     """
     cost = c.cost
     canon = sym.canon if sym else None
@@ -218,8 +273,18 @@ def lazy_greedy(
     push, pop = heapq.heappush, heapq.heappop
     keep, addm = c.keep_mask, c.add_mask
     ordered = getattr(h, "ordered", False) and rng is None
+    look = look and hasattr(h, "last_plan")
+    changes = None
+    if look and getattr(h, "var", None) is not None:
+        changes = [False] * c.n_ops
+        for o, _, _ in h.var.transitions:
+            changes[o] = True
     while open_all or open_pref:
-        if open_pref and (prio > 0 or turn % 2 == 1 or not open_all):
+        # the preferred list goes first when boosted, else every other turn,
+        # but never while its best entry is worse than the other list's
+        if open_pref and (not open_all or ((prio > 0 or turn % 2 == 1)
+                                          and (weight is not None or not strict_pref
+                                               or open_pref[0][0] <= open_all[0][0]))):
             _, _, sid = pop(open_pref)
             if prio > 0:
                 prio -= 1
@@ -253,6 +318,26 @@ def lazy_greedy(
                 succ = list(pref) + [o for o in succ if o not in pref_set]
             else:
                 succ = [o for o in succ if o in pref_set] + [o for o in succ if o not in pref_set]
+        if look and h.last_plan:
+            t, path = lookahead(c, s, h.last_plan, changes)
+            if len(path) > 1:
+                g2 = gs + sum(cost[o] for o in path)
+                kt = canon(t) if canon else t
+                if g2 < bound and not (kt in seen and (weight is None or seen[kt] <= g2)):
+                    # the path's states join the search tree; the state reached
+                    # goes first (lowest key, before every sibling)
+                    prev, r, g3 = sid, s, gs
+                    for o in path:
+                        r = (r & keep[o]) | addm[o]
+                        g3 += cost[o]
+                        states.append(r)
+                        g.append(g3)
+                        parent.append(prev)
+                        via.append(o)
+                        prev = len(states) - 1
+                    push(open_all, (-INF, -tick, prev))
+                    push(open_pref, (-INF, -tick, prev))
+                    tick += 1
         for o in succ:
             t = (s & keep[o]) | addm[o]
             g2 = gs + cost[o]
@@ -299,11 +384,9 @@ def eliminate_actions(c: Compiled, ops: list[int]) -> list[int]:
     while changed:
         changed = False
         i = 0
-        # states before each step
+        before = c.init  # the state before step i (the prefix never changes)
         while i < len(ops):
-            s = c.init
-            for o in ops[:i]:
-                s = (s & keep[o]) | addm[o]
+            s = before
             kept = []
             removed_cost = cost[ops[i]]
             for o in ops[i + 1 :]:
@@ -317,6 +400,7 @@ def eliminate_actions(c: Compiled, ops: list[int]) -> list[int]:
                 ops = ops[:i] + kept
                 changed = True
             else:
+                before = (before & keep[ops[i]]) | addm[ops[i]]
                 i += 1
     return ops
 
@@ -516,14 +600,34 @@ def _swap_and_trim(c, ops, states, x, b, y, bpre, bpost):
     the variable at a seam removed; None unless valid and cheaper."""
     if x >= b or b >= y:
         return None
-    new = ops[:x] + ops[b:y] + ops[x:b] + ops[y:]
-    for seam in (x + (y - b) - 1, x - 1, y - 1):
-        if seam < 0 or seam + 1 >= len(new):
+    n = len(ops)
+    # the seams of the swapped plan and the operator pairs that meet there,
+    # read off ``ops`` (the swapped list is built only for a round trip)
+    for seam, o1, o2 in ((x + (y - b) - 1, ops[y - 1], ops[x]),
+                         (x - 1, ops[x - 1] if x >= 1 else None, ops[b]),
+                         (y - 1, ops[b - 1], ops[y] if y < n else None)):
+        if seam < 0 or seam + 1 >= n:
             continue
-        o1, o2 = new[seam], new[seam + 1]
         if o1 in bpost and o2 in bpost and bpost[o1] == bpre[o2] and bpost[o2] == bpre[o1]:
-            trimmed = new[:seam] + new[seam + 2 :]
             start = min(x, seam)
-            if _valid_from(c, trimmed, start, states[start]):
-                return trimmed
+            end = max(y, seam + 2)  # from here on the new plan is ops[end:]
+            mid = ops[start:x] + ops[b:y] + ops[x:b] + ops[y:end]  # new[start:end]
+            k = seam - start
+            del mid[k : k + 2]
+            r = _run(c, mid, states[start])
+            if r is None:
+                continue
+            # the old suffix runs from the old state; otherwise check it
+            if r == states[end] or _valid_from(c, ops, end, r):
+                return ops[:start] + mid + ops[end:]
     return None
+
+
+def _run(c: Compiled, ops: list[int], s: int) -> int | None:
+    pm, nm, keep, addm = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask
+    for o in ops:
+        p = pm[o]
+        if s & p != p or s & nm[o]:
+            return None
+        s = (s & keep[o]) | addm[o]
+    return s

@@ -106,9 +106,13 @@ class Relaxed:
                                 push(heap, (v, e))
         return cost, supp
 
+    #: the last evaluation's relaxed plan in relaxed-cost order (FF only), for lookahead
+    last_plan: list[int] = []
+
     def __call__(self, s: int):
         cost, supp = self.explore(s)
         goal = self.c.goal
+        self.last_plan = []
         if self.mode == "max":
             h = max((cost[g] for g in goal), default=0)
             return h, []
@@ -136,6 +140,7 @@ class Relaxed:
                     seen.add(p)
                     todo.append(p)
         h = sum(self.cost[o] for o in marked)
+        self.last_plan = sorted(marked, key=lambda o: (max((cost[p] for p in pre[o]), default=0), o))
         pm, nm = self.pre_mask, self.neg_mask
         preferred = [o for o in marked if s & pm[o] == pm[o] and not s & nm[o]]
         preferred.sort()
@@ -287,6 +292,8 @@ class RedBlack:
     name = "rb"
     #: preferred operators come in a meaningful order (successors follow it)
     ordered = True
+    #: the last evaluation's red-black sequence (operator ids), for lookahead
+    last_plan: list[int] = []
 
     def __init__(self, c: Compiled, *, unit: bool = False, variable=None):
         from robarch.search.invariants import black_variable
@@ -318,15 +325,50 @@ class RedBlack:
         for o, f, t in self.var.transitions:
             edges[f].setdefault(t, []).append((self.cost[o], o, self.red_pre[o]))
         self.out = {f: [(t, sorted(lst)) for t, lst in sorted(d.items())] for f, d in edges.items()}
+        tcosts = {self.cost[o] for o, _, _ in self.var.transitions}
+        #: the cost every transition has, when they all cost the same (> 0)
+        self.uniform = tcosts.pop() if len(tcosts) == 1 and min(tcosts) > 0 else 0
         self.black_goal = [g for g in c.goal if (self.black_mask >> g) & 1]
 
     def _path(self, R: int, b: int, targets):
         """Cheapest transition sequence from value ``b`` to one of ``targets``
         using transitions whose red preconditions hold in ``R``."""
+        out = self.out
+        if self.uniform:
+            # all transitions cost the same: breadth-first by layers, nodes in
+            # ascending order (the same path Dijkstra's (cost, value) order finds)
+            if b in targets:
+                return 0, []
+            back = {b: None}
+            layer = [b]
+            d = 0
+            while layer:
+                d += self.uniform
+                nxt = []
+                for v in layer:
+                    for t, lst in out[v]:
+                        if t in back:
+                            continue
+                        for _, o, rp in lst:
+                            if R & rp == rp:
+                                back[t] = (o, v)
+                                nxt.append(t)
+                                break
+                hits = [t for t in nxt if t in targets]
+                if hits:
+                    v = min(hits)
+                    path = []
+                    while v != b:
+                        o, v = back[v]
+                        path.append(o)
+                    path.reverse()
+                    return d, path
+                nxt.sort()
+                layer = nxt
+            return INF, None
         dist = {b: 0}
         back = {}
         heap = [(0, b)]
-        out = self.out
         pop, push = heapq.heappop, heapq.heappush
         while heap:
             d, v = pop(heap)
@@ -352,8 +394,11 @@ class RedBlack:
 
     def __call__(self, s: int):
         if self.var is None:
-            return self.ff(s)
+            out = self.ff(s)
+            self.last_plan = self.ff.last_plan
+            return out
         c = self.c
+        self.last_plan = []
         fcost, supp = self.ff.explore(s)
         goal = c.goal
         for g in goal:
@@ -455,7 +500,12 @@ class RedBlack:
                 break
             d, path = self._path(R, b, targets)
             if path is None:
+                # no transition sequence whose red preconditions hold yet:
+                # count what is left as h_FF would, the relaxed plan's
+                # operators not run yet and those it chose only to reach a
+                # black value (without them h drops below its neighbours')
                 h += sum(cost[o] for o in keep if o not in seq)
+                h += sum(cost[o] for o, red in marked.items() if not red)
                 break
             for o in path:
                 run(o)
@@ -467,6 +517,7 @@ class RedBlack:
             if path is not None:
                 h += d
                 seq.extend(path)
+        self.last_plan = seq
         pm, nm = c.pre_mask, c.neg_mask
         # in the order the sequence uses them: work at the current value first;
         # operators needing the black variable only up to its first change

@@ -22,6 +22,8 @@ class Status(enum.Enum):
 
 @dataclass(frozen=True, slots=True)
 class Statistics:
+    """Search statistics: state counts, seconds per phase, improvements, lower bound."""
+
     expanded: int = 0
     generated: int = 0
     evaluated: int = 0
@@ -45,6 +47,8 @@ class Statistics:
 
 @dataclass(frozen=True, slots=True)
 class SearchResult:
+    """Status, plan, statistics and configuration of one ``solve`` call."""
+
     status: Status
     plan: Plan | None
     statistics: Statistics = field(default_factory=Statistics)

@@ -34,12 +34,13 @@ from robarch.pddl.ast import (
 )
 from robarch.pddl.ground import Task
 from robarch.pddl.normalize import substitute
-from robarch.pddl.writer import write_formula
 from robarch.plans import Action, Plan
 
 
 @dataclass(frozen=True, slots=True)
 class ValidationResult:
+    """Outcome of replaying a plan: valid, or the first failing step and why."""
+
     valid: bool
     #: 0-based index of the first failing step, or None (plan valid, or only the goal unmet)
     step: int | None = None
@@ -196,6 +197,8 @@ class _World:
 
 
 def _ground_text(f, b) -> str:
+    from robarch.pddl.writer import write_formula  # only for messages about failures
+
     return write_formula(substitute(f, b))
 
 

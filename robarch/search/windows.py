@@ -10,7 +10,8 @@ clamp 1) runs is as good, and the suffix is renamed accordingly.
 
 Windows start and end where the black variable (the robot's hand) has its
 initial value, and are chosen by a seeded generator; the sub-search is lazy
-weighted A* with the given heuristic, pruned at the window's cost and limited
+weighted A* with the given heuristic (and lookahead along its plans, see
+:func:`robarch.search.engine.lookahead`), pruned at the window's cost and limited
 to a state budget, so one attempt is cheap and the result is reproducible.
 """
 
@@ -127,7 +128,7 @@ def improve_windows(
         h = make_h(sub)
         try:
             out = lazy_greedy(sub, h, budget=Budget(budget.deadline, max_states), counters=counters, weight=weight,
-                              bound=window_cost, sym=sym)
+                              bound=window_cost, sym=sym, look=True)
         except Limit as exc:
             if exc.kind == "time":
                 raise

@@ -112,7 +112,64 @@ def _robot_boxes(model, attached: tuple[Attached, ...], Q: np.ndarray):
 
 def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
     """Lower bound of the clearance to each scene object over the configurations ``Q``
-    (robot boxes allowed to touch an object are left out for that object)."""
+    (robot boxes allowed to touch an object are left out for that object).
+
+    Per object: the smallest separating-axis gap (:func:`obb_penetration`) over every
+    (configuration, robot box, object box) pair, clipped at 0. Computed with exact pruning:
+    the separation of the robot box's world bounding box along the object box's face
+    axis ``i`` bounds the pair's separation along that axis, hence its gap, from below; the pair with the smallest bound gives an upper bound of the
+    object's minimum, and only pairs whose bound is below it are evaluated in full.
+    The values are those of evaluating every pair (:func:`_clearance_reference`).
+    """
+    allowed_set = {frozenset(p) for p in allowed}
+    parts, half, W = _robot_boxes(model, attached, Q)
+    wb = scene.world_boxes()
+    if not wb:
+        return {}
+    objs = [o for o, _, _, _ in wb]
+    uniq = list(dict.fromkeys(objs))
+    obj_of = np.array([uniq.index(o) for o in objs])
+    N, M = W.shape[:2]
+    S = len(wb)
+    sc = np.asarray([T[:3, 3] for *_, T in wb])
+    sr = np.asarray([T[:3, :3] for *_, T in wb])
+    sh = np.asarray([e / 2 for _, _, e, _ in wb])
+    mask = np.array([[frozenset((p, o)) in allowed_set for o in objs] for p in parts])  # (M, S)
+    Wf = W.reshape(-1, 4, 4)  # pair index k = n * M + m
+    c = Wf[:, :3, 3]
+    haw = np.einsum("kij,kj->ki", np.abs(Wf[:, :3, :3]), np.tile(half, (N, 1)))  # world AABB half extents (N*M, 3)
+    t = np.matmul(c[None] - sc[:, None], sr)  # (S, N*M, 3): robot box centres in each object box's frame
+    reach = np.matmul(haw[None], np.abs(sr))  # (S, N*M, 3): that AABB's half extent along each object box axis
+    lb = (np.abs(t) - sh[:, None] - reach).max(axis=2)  # (S, N*M)
+    lb = np.where(np.tile(mask.T, (1, N)), np.inf, lb)  # allowed contacts: not a pair
+    hm = np.tile(half, (N, 1))
+
+    def gaps(si, ki):
+        return -obb_penetration(c[ki], Wf[ki, :3, :3], hm[ki], sc[si], sr[si], sh[si])
+
+    # per object: the pair with the smallest bound, evaluated in full, bounds its minimum from above
+    U = len(uniq)
+    lb_box = lb.min(axis=1)  # (S,)
+    k_box = lb.argmin(axis=1)
+    live = np.isfinite(lb_box)
+    first = np.full(U, -1)
+    for s_ in np.flatnonzero(live):  # S is small
+        u = obj_of[s_]
+        if first[u] < 0 or lb_box[s_] < lb_box[first[u]]:
+            first[u] = s_
+    has = first >= 0
+    ub = np.full(U, np.inf)
+    fs = first[has]
+    ub[has] = gaps(fs, k_box[fs])
+    si, ki = np.nonzero(lb < ub[obj_of][:, None])
+    best = ub.copy()
+    if si.size:
+        np.minimum.at(best, obj_of[si], gaps(si, ki))
+    return {o: max(float(best[u]), 0.0) for u, o in enumerate(uniq) if has[u]}
+
+
+def _clearance_reference(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
+    """Every pair over all 15 axes (the definition :func:`_clearance` computes faster; kept for tests)."""
     allowed_set = {frozenset(p) for p in allowed}
     parts, half, W = _robot_boxes(model, attached, Q)
     wb = scene.world_boxes()

@@ -30,6 +30,7 @@
 from __future__ import annotations
 
 import enum
+import json
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
@@ -48,6 +49,7 @@ from robarch.search import Status, solve, validate_plan
 from robarch.search.compiled import Compiled
 from robarch.search.engine import Budget, Limit, eliminate_actions, neighbourhood_search, plan_cost, relocate_blocks
 from robarch.search.invariants import black_variable
+from robarch.search.symmetry import find_symmetries
 from robarch.tamp.certify import Certificate, Collision, certify, replay
 from robarch.tamp.compile import CollisionFolder, Guard, guards_of, strip_guards
 from robarch.tamp.diagnose import Diagnosis, diagnose
@@ -55,7 +57,13 @@ from robarch.tamp.streams import SAMPLER, Binding, GeometryStreams, Motion, buil
 
 
 #: plan improvement after the first certified plan: first and largest neighbourhood (states)
-IMPROVE_STATES: dict[str, tuple[int, int]] = {"fixed": (1000, 16384), "free": (1000, 262144)}
+#: (fixed order: one size; the neighbourhoods are nested, so the smaller rounds found nothing the 16384-state one misses
+#: on CantiBox, and cost 0.1–0.25 s; free order climbs from small rounds, where each accepted candidate moves the plan)
+IMPROVE_STATES: dict[str, tuple[int, int]] = {"fixed": (16384, 16384), "free": (1000, 262144)}
+#: free order: the neighbourhood search identifies states up to interchangeable objects (the clamps of a type)
+PNGS_SYMMETRY = True
+#: a search on from the prefix of a rejected plan gives up after this many states (then: a full search)
+REPAIR_STATES = 2000
 
 
 class TampStatus(enum.Enum):
@@ -253,6 +261,7 @@ def plan_tamp(
     necessary_streams: bool = True,
     improve_states: tuple[int, int] | None = None,
     warm_start: bool = True,
+    reuse: dict | None = None,
 ) -> TampResult:
     """Plan ``experiment`` (E04 or E06) for ``design`` with geometry in the loop.
 
@@ -265,10 +274,15 @@ def plan_tamp(
     ``improve_states``: the first and the largest neighbourhood (states) of the
     plan improvement after the first certified plan (doubling when a round finds
     nothing better; a count, not a time, so runs are deterministic); ``(1, 0)``
-    turns improvement off. Default: up to 16384 states with a fixed order, 262144
+    turns improvement off. Default: 16384 states with a fixed order, 1000 up to 262144
     with free order (:data:`IMPROVE_STATES`). ``warm_start`` (free order only, designs with an
     ``assembly_order``): find the first certified plan with the design's order as
     an extra constraint, then improve it over free orders (see docs/tamp.md).
+    ``reuse``: a dict the caller keeps between runs on one ``cell``; a run whose samplers
+    would see the same scenes with the same options and generator state (E06 with a fixed
+    order, then free order with the warm start, same seed) takes the earlier run's sampled
+    motions, test results and dense checks instead of computing them again; the motions
+    are the same, so is the plan. Its statistics count only what the run itself computed.
     """
     t0 = time.perf_counter()
     deadline = None if timeout is None else t0 + timeout
@@ -295,8 +309,13 @@ def plan_tamp(
         first_problem = parse_problem(generate(design, experiment, free_order=False).problem, f"{src}-problem.pddl", domain=domain)
     lap("parse", ts)
     cell = cell or Workcell.from_design(design)
-    geo = GeometryStreams(cell, rng, required=required_before(design, fixed_order=experiment == "E06" and (warm or not free_order)),
-                          **dict(stream_options or {}))
+    required = required_before(design, fixed_order=experiment == "E06" and (warm or not free_order))
+    memo_key = None
+    if reuse is not None:  # same cell, samplers' scenes, options and generator state: the same motions
+        memo_key = (id(cell), design.name, tuple(sorted((b, tuple(sorted(v))) for b, v in required.items())),
+                    repr(sorted((stream_options or {}).items())), json.dumps(rng.bit_generator.state, sort_keys=True, default=str))
+    memo = reuse.get(memo_key) if reuse is not None else None
+    geo = memo[0] if memo else GeometryStreams(cell, rng, required=required, **dict(stream_options or {}))
     registry = build_registry(sfile, geo)
     test_of_pred: dict[str, Binding] = {}
     for s in sfile.streams:
@@ -315,9 +334,22 @@ def plan_tamp(
                 insts.append(_Instance(s.name, inp, registry[s.name]))
     sdefs = {s.name: s for s in sfile.streams}
     certified: dict[str, list] = {}  # motion name -> its certified facts
+    if memo and [(i.stream, i.inputs) for i in memo[1]] == [(i.stream, i.inputs) for i in insts]:
+        insts = memo[1]  # an earlier run's instances: their motions, generators and the geometry's caches
+        for inst in insts:
+            for name in inst.outputs:
+                certified[name] = certified_facts(sdefs[inst.stream], inst.inputs, (name,))
+    elif memo:
+        geo = GeometryStreams(cell, rng, required=required, **dict(stream_options or {}))
+        registry = build_registry(sfile, geo)
+        test_of_pred = {p: registry[b.name] for p, b in test_of_pred.items()}
+        insts = [_Instance(i.stream, i.inputs, registry[i.stream]) for i in insts]
+    if reuse is not None:
+        reuse[memo_key] = (geo, insts)
     collision_facts: set = set()
     blocked: list = []
     counters = geo.counters
+    base = replace(counters)  # this run's counts are the differences (a reused geometry has counted before)
     searches = 0
     expanded = 0
     dense = 0
@@ -325,13 +357,16 @@ def plan_tamp(
     level = 0
     last_task: Task | None = None
 
+    def count(name: str) -> int:
+        return getattr(counters, name) - getattr(base, name)
+
     def report(phase: str, message: str = "") -> None:
         if progress is not None:
-            progress(Progress(phase, level, counters.samples, counters.collision_tests, searches, time.perf_counter() - t0, message))
+            progress(Progress(phase, level, count("samples"), count("collision_tests"), searches, time.perf_counter() - t0, message))
 
     def stats() -> TampStatistics:
-        return TampStatistics(level, searches, counters.sampler_calls, counters.samples, counters.sampler_failures,
-                              counters.collision_tests, counters.collisions_found, dense, dropped, counters.waypoint_checks,
+        return TampStatistics(level, searches, count("sampler_calls"), count("samples"), count("sampler_failures"),
+                              count("collision_tests"), count("collisions_found"), dense, dropped, count("waypoint_checks"),
                               len(last_task.facts) if last_task else 0, len(last_task.operators) if last_task else 0,
                               expanded, tuple(sorted(times.items())), improve_rounds)
 
@@ -358,6 +393,8 @@ def plan_tamp(
         collision_facts.add((pred, args))
         blocked.append((args[0], tuple(geo.did(x) for x in args[1:]), part))
 
+    #: the first plan step where the last checks found a collision (the plan before it still applies)
+    first_blocked = [1 << 30]
     stripped = strip_guards(domain, set(test_of_pred))
     folder: CollisionFolder | None = None
     improve_rounds = 0
@@ -374,7 +411,14 @@ def plan_tamp(
     def lazy_check(task: Task, plan: Plan) -> int:
         ts = time.perf_counter()
         new_coll = 0
-        for step, pred, args in _relied_pairs(domain, guards, task, plan):
+        pairs = _relied_pairs(domain, guards, task, plan)
+        by_traj: dict[str, list] = {}
+        for _, pred, args in pairs:
+            if (pred, args) not in collision_facts:
+                by_traj.setdefault(args[0], []).append(tuple(geo.did(x) for x in args[1:]))
+        for traj, keys in by_traj.items():  # one checker per motion for all its pairs (same answers)
+            geo.prefetch(traj, keys)
+        for step, pred, args in pairs:
             if (pred, args) in collision_facts:
                 continue
             test = test_of_pred[pred]
@@ -382,6 +426,7 @@ def plan_tamp(
                 key = tuple(geo.did(x) for x in args[1:])
                 add_collision(pred, args, geo.robot_part_of(args[0], key))
                 new_coll += 1
+                first_blocked[0] = min(first_blocked[0], step)
         lap("check", ts)
         return new_coll
 
@@ -394,6 +439,7 @@ def plan_tamp(
         lap("certify", ts)
         if isinstance(outcome, Collision):
             dense += 1
+            first_blocked[0] = min(first_blocked[0], outcome.step)
             if outcome.key is not None:
                 pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"
                 add_collision(pred, (outcome.trajectory, *(geo.pddl(x) for x in outcome.key)), outcome.robot_part)
@@ -404,47 +450,113 @@ def plan_tamp(
             report("certify", f"dense check: {outcome.trajectory} hits {outcome.obstacle} with {outcome.robot_part}")
         return outcome
 
+    def repair(task: Task, plan: Plan, cut: int) -> Plan | None:
+        """Keep the first ``cut`` steps of a plan the checks rejected at step ``cut`` (they still
+        apply: the collisions found concern later motions) and search on from the state they
+        reach, within :data:`REPAIR_STATES` states; None when that finds nothing."""
+        nonlocal searches, expanded
+        by: dict[tuple, list] = {}
+        for op in task.operators:
+            if not op.artificial:
+                by.setdefault((op.name, op.args), []).append(op)
+        priced = task.with_costs(costs) if costs else task
+        cost_of = {(op.name, op.args): op.cost for op in priced.operators}
+        state = set(task.init)
+        prefix_cost = 0.0
+        for a in plan.actions[:cut]:
+            for op in by.get((a.name, tuple(a.args)), ()):
+                if all(p in state for p in op.pre) and not any(p in state for p in op.pre_neg):
+                    state = (state - set(op.delete)) | set(op.add)
+                    prefix_cost += cost_of[(op.name, op.args)]
+                    break
+            else:
+                return None
+        ts = time.perf_counter()
+        remaining = None if deadline is None else max(1e-3, deadline - time.perf_counter())
+        res = solve(replace(task, init=frozenset(state)), search=search, heuristic=heuristic, costs=costs, timeout=remaining,
+                    seed=search_seed, improve=False, max_states=REPAIR_STATES)
+        searches += 1
+        expanded += res.statistics.expanded
+        lap("search", ts)
+        report("search", f"search {searches} (on from step {cut}): {res.status.value}" + (f", {cut} + {len(res.plan)} steps" if res.plan else ""))
+        if res.plan is None:
+            return None
+        unit = task.unit_cost and costs is None
+        return Plan(plan.actions[:cut] + res.plan.actions, None if unit else prefix_cost + (res.plan.cost or 0.0))
+
     def improve(task: Task, plan: Plan, cert: Certificate) -> tuple[Task, Plan, Certificate]:
-        """Plan neighbourhood graph search and action elimination around the certified plan,
-        on the motions sampled so far and the collisions known; every better candidate is
-        lazily checked and certified before it replaces the plan."""
-        nonlocal improve_rounds, expanded
+        """Improve the certified plan on the motions sampled so far and the collisions known:
+        action elimination, block relocation along what the robot holds and plan
+        neighbourhood graph search, the neighbourhood doubling from ``improve_states[0]``
+        whenever a round finds nothing better, up to ``improve_states[1]`` states (a count,
+        not a time: deterministic; the deadline cuts it short and keeps the last certified
+        plan). Every better candidate is lazily checked and densely certified before it
+        replaces the plan; a collision found adds its fact and the round is repeated (the
+        incumbent stays valid: the pairs it relies on are free)."""
+        nonlocal improve_rounds
+        unit = task.unit_cost and costs is None
+        cur = {"task": task, "plan": plan, "cert": cert}
+        cache: dict = {}
+
+        def views():
+            """(compiled task with the costs, black variable, the plan's operators) for the current task and plan."""
+            t = cur["task"]
+            if cache.get("task") is not t:
+                c = Compiled(t.with_costs(costs) if costs else t)
+                sym = (find_symmetries(t, c) or None) if free_order and PNGS_SYMMETRY else None
+                cache.update(task=t, c=c, var=black_variable(c), plan=None, sym=sym)
+            if cache["plan"] is not cur["plan"]:
+                cache.update(plan=cur["plan"], ops=_op_indices(cache["c"], t, cur["plan"]))
+            return cache["c"], cache["var"], cache["ops"], cache["sym"]
+
+        def offer(cand: list[int], what: str) -> str:
+            """'better' (certified, now the plan), 'worse', 'collision' (a fact added), or 'stop'."""
+            nonlocal improve_rounds
+            c, _, ops, _ = views()
+            if plan_cost(c, cand) >= plan_cost(c, ops) - 1e-9:
+                return "worse"
+            t = cur["task"]
+            acts = tuple(Action(t.operators[o].name, t.operators[o].args) for o in cand if not t.operators[o].artificial)
+            candidate = Plan(acts, None if unit else plan_cost(c, cand))
+            report("improve", f"{what}: candidate of cost {plan_cost(c, cand):g}, {len(acts)} steps")
+            if lazy_check(t, candidate):
+                cur["task"] = make_task(grounder)
+                return "collision"
+            outcome = dense_check(candidate, drop=False)
+            if isinstance(outcome, Collision):
+                if outcome.key is None:
+                    return "stop"  # the static cell (or a stored tool) in the way: keep the certified plan
+                cur["task"] = make_task(grounder)
+                return "collision"
+            cur["plan"], cur["cert"] = candidate, outcome
+            improve_rounds += 1
+            return "better"
+
+        def done():
+            return cur["task"], cur["plan"], cur["cert"]
+
         size = improve_states[0]
         while size <= improve_states[1] and not out_of_time():
             ts = time.perf_counter()
-            c = Compiled(task.with_costs(costs) if costs else task)
-            var = black_variable(c)  # what the robot holds: block relocation moves along it
-            ops = _op_indices(c, task, plan)
+            c, var, ops, sym = views()
             budget = Budget(deadline, None)
             try:
                 cand = eliminate_actions(c, ops)
                 cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
-                cand = neighbourhood_search(c, cand, max_states=size, budget=budget)
+                cand = neighbourhood_search(c, cand, max_states=size, budget=budget, sym=sym)
                 cand = eliminate_actions(c, cand)
                 cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
             except Limit:
                 lap("improve", ts)
-                break
+                return done()
             lap("improve", ts)
-            if plan_cost(c, cand) >= plan_cost(c, ops) - 1e-9:
+            res = offer(cand, f"neighbourhood {size}")
+            if res == "stop":
+                return done()
+            if res == "worse":
                 size *= 2
-                continue
-            unit = task.unit_cost and costs is None
-            acts = tuple(Action(task.operators[o].name, task.operators[o].args) for o in cand if not task.operators[o].artificial)
-            candidate = Plan(acts, None if unit else plan_cost(c, cand))
-            report("improve", f"neighbourhood {size}: candidate of cost {plan_cost(c, cand):g}, {len(acts)} steps")
-            if lazy_check(task, candidate):
-                task = make_task(grounder)
-                continue
-            outcome = dense_check(candidate, drop=False)
-            if isinstance(outcome, Collision):
-                if outcome.key is None:
-                    break  # the static cell (or a stored tool) in the way: keep the certified plan, which may use it
-                task = make_task(grounder)
-                continue
-            plan, cert = candidate, outcome
-            improve_rounds += 1
-        return task, plan, cert
+
+        return done()
 
     while True:
         level += 1
@@ -476,6 +588,7 @@ def plan_tamp(
         if new == 0 and level > 1:
             return finish(TampStatus.UNSOLVABLE)
         folder = None
+        rejected: Plan | None = None  # the last plan the checks rejected (see repair)
         while True:
             if out_of_time():
                 return finish(TampStatus.TIME_LIMIT)
@@ -486,19 +599,26 @@ def plan_tamp(
             task = make_task(grounder)
             last_task = task
             lap("ground", ts)
-            ts = time.perf_counter()
-            remaining = None if deadline is None else max(1e-3, deadline - time.perf_counter())
-            res = solve(task, search=search, heuristic=heuristic, costs=costs, timeout=remaining, seed=search_seed,
-                        improve=False)
-            searches += 1
-            expanded += res.statistics.expanded
-            lap("search", ts)
-            report("search", f"search {searches}: {res.status.value}" + (f", {len(res.plan)} steps" if res.plan else ""))
-            if res.status in (Status.TIME_LIMIT, Status.MEMORY_LIMIT):
-                return finish(TampStatus.TIME_LIMIT)
-            if res.plan is None:
-                break  # more samples
-            plan = res.plan
+            plan = None
+            if rejected is not None and 0 < first_blocked[0] < len(rejected.actions):  # on from the prefix that still applies
+                plan = repair(task, rejected, first_blocked[0])
+                if out_of_time():
+                    return finish(TampStatus.TIME_LIMIT)
+            if plan is None:
+                ts = time.perf_counter()
+                remaining = None if deadline is None else max(1e-3, deadline - time.perf_counter())
+                res = solve(task, search=search, heuristic=heuristic, costs=costs, timeout=remaining, seed=search_seed,
+                            improve=False)
+                searches += 1
+                expanded += res.statistics.expanded
+                lap("search", ts)
+                report("search", f"search {searches}: {res.status.value}" + (f", {len(res.plan)} steps" if res.plan else ""))
+                if res.status in (Status.TIME_LIMIT, Status.MEMORY_LIMIT):
+                    return finish(TampStatus.TIME_LIMIT)
+                if res.plan is None:
+                    break  # more samples
+                plan = res.plan
+            rejected, first_blocked[0] = plan, 1 << 30
             new_coll = lazy_check(task, plan)
             report("check", f"{new_coll} collision(s) found" if new_coll else "every relied-on pair is free")
             if new_coll:

@@ -17,8 +17,13 @@ Two kinds of callables:
   business of the tests, as in the paper (section 4.3). A clamp try is the
   geometry's own :func:`~robarch.geometry.motions.clamp_attach` /
   :func:`~robarch.geometry.motions.clamp_detach` on the joint's one placement
-  (two-leg retreat, no contact allowed, strict free end); an approach try
-  checks its start with no contact allowed, as ``assembly_approach`` does.
+  (two-leg retreat, no contact allowed, strict free end); a detach goes on
+  with its way out (``escape``: the gantry alone, sideways if needed, then up
+  to safe height above the structure, preferably clear of the finished structure; part
+  of the trajectory, so the tests and the certificate check it in the scene of
+  the plan step); an approach try
+  checks its start with no contact allowed, as ``assembly_approach`` does, and
+  starts with its way in (the escape from that start, reversed).
 * **tests** (streams without outputs) answer whether a motion collides with
   one movable object: an assembled beam or a clamp sitting on a joint.
 
@@ -38,7 +43,8 @@ from robarch.design.model import Design
 from robarch.errors import InputError, Problem
 from robarch.geometry import Attached, CollisionChecker, Scene, SceneObject, Workcell, attach_beam, attach_tool
 from robarch.geometry.motions import (
-    FailureReason, MotionFailure, MotionResult, Trajectory, clamp_attach, clamp_detach, flange_for_interface, linear_motion,
+    FailureReason, MotionFailure, MotionResult, Trajectory, approach_way_in, clamp_attach, clamp_detach, flange_for_interface,
+    linear_motion,
 )
 from robarch.geometry.scene import ClampPlacement, beam_box, beam_pose
 from robarch.geometry.transforms import inverse, translation
@@ -224,8 +230,13 @@ class GeometryStreams:
         extra_gantry: int = 36,
         grasp_offsets: tuple[float, ...] = (0.0, 250.0, -250.0, 500.0, -500.0),
         required: Mapping[str, frozenset[str]] | None = None,
+        escape: bool = True,
     ) -> None:
         self.grasp_offsets = grasp_offsets
+        #: a clamp detach carries its way out, an approach its way in: the geometry's escape (the gantry
+        #: alone, sideways if needed, up to safe height above the structure) after the retreat / before the approach,
+        #: tested and certified with the motion
+        self.escape = escape
         #: beam id -> beams assembled in every plan before it (joint partial order, fixed order);
         #: samplers reject motions that hit them, since such a motion can never be used
         self.required = dict(required or {})
@@ -375,8 +386,7 @@ class GeometryStreams:
             end = flange_for_interface(cell.kin, TB @ inverse(g.beam_in_tool))
             # the held beam may touch its neighbours (final pose); the approach's start, where the
             # free move ends, must be clear with no contact allowed (as in geometry's assembly_approach)
-            variants.append((CollisionChecker(cell.model, scene, attached=att, allowed=allowed),
-                             CollisionChecker(cell.model, scene, attached=att), end))
+            variants.append([att, end, None])  # its two checkers are built on the variant's first try
             attached.append(att)
             extra.append({"grasp": g.name, "gripper": gid, "beam": beam_id})
         if not variants:
@@ -384,10 +394,17 @@ class GeometryStreams:
         distance, kin, step = self.distance, cell.kin, self.step
 
         def attempt(v: int, rng: np.random.Generator, n: int) -> MotionResult:
-            checker, strict, end = variants[v]
+            var = variants[v]
+            att, end, checkers = var
+            if checkers is None:
+                checkers = var[2] = (CollisionChecker(cell.model, scene, attached=att, allowed=allowed),
+                                     CollisionChecker(cell.model, scene, attached=att))
+            checker, strict = checkers
             G = kin.sample_gantry(end, rng, n)
-            r = linear_motion(kin, checker, translation(-distance * d) @ end, d, distance, gantry=G, step=step, label=label)
-            if r.ok:
+            # with escape: the strict start and a way in to it (the geometry's escape, reversed, in front)
+            way_in = approach_way_in(cell, strict, d, label, distance) if self.escape else None
+            r = linear_motion(kin, checker, translation(-distance * d) @ end, d, distance, gantry=G, step=step, label=label, accept=way_in)
+            if r.ok and way_in is None:
                 hits = strict.check(r.q[0])
                 if hits:
                     h = hits[0]
@@ -411,10 +428,13 @@ class GeometryStreams:
         assembled = [k[0] for k in req]
         fn = clamp_detach if detach else clamp_attach
         key, distance, step = joint.key, self.clamp_distance, self.step
+        # a detach's way out, preferably one clear of the finished structure (a clamp may come off late)
+        escape = self.escape and detach
+        prefer = [b.id for b in cell.design.beams] if escape else None
 
         def attempt(v: int, rng: np.random.Generator, n: int) -> MotionResult:
             return fn(cell, key, rng, clamp_id=cid, placement=pl, assembled=assembled, other_clamps={},
-                      distance=distance, step=step, n_gantry=n, extra_gantry=0)
+                      distance=distance, step=step, n_gantry=n, extra_gantry=0, escape=escape, escape_prefer=prefer)
 
         return _SamplerPrep(label, verb, (), [att], attempt, None, joint.key,
                             [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}], req, -1 if detach else 0)
@@ -510,6 +530,53 @@ class GeometryStreams:
                 self._hits[cache_key] = hits[0].robot if hits else None
         self._tests[cache_key] = hit
         return hit
+
+    def prefetch(self, traj_name: str, keys) -> None:
+        """Decide the tests of one motion against several objects (design-id keys as in
+        :meth:`_collides`) with one checker over all of them instead of one per object, and
+        cache each answer and robot part exactly as :meth:`_collides` would: an object is
+        named at the first waypoint where any remaining object collides (its own first
+        colliding waypoint too), then left out and the rest checked again."""
+        m = self.motions[traj_name]
+        todo = [k for k in dict.fromkeys(tuple(k) for k in keys) if (traj_name, k) not in self._tests
+                and not ((len(k) == 1 and k[0] == m.beam) or (len(k) == 2 and k == m.joint))]
+        if len(todo) < 2:
+            return  # nothing to share: _collides does it
+        objs = {self.obstacle(k).id: k for k in todo}
+        model, q = self.cell.model, m.trajectory.q
+        hit: dict[tuple[str, ...], str | None] = {}
+        live = list(todo)
+        undecided = False
+        while live:
+            scene = Scene(tuple(self.obstacle(k) for k in live))
+            checker = CollisionChecker(model, scene, attached=m.attached, allowed=m.allowed, self_collision=False)
+            self.counters.waypoint_checks += len(q)
+            c = checker.colliding(q)
+            if not c.any():
+                break
+            named: dict[tuple[str, ...], str] = {}
+            for h in checker.check(q[int(np.flatnonzero(c)[0])]):
+                named.setdefault(objs[h.obstacle], h.robot)
+            if not named:  # the fast path and the named check disagree: the one-object tests decide
+                undecided = True
+                break
+            hit.update(named)
+            live = [k for k in live if k not in named]
+        if undecided:
+            for k in live:
+                self._collides(traj_name, k)
+        elif live and m.allowed:  # where the free move joins, no contact is allowed
+            scene = Scene(tuple(self.obstacle(k) for k in live))
+            for h in CollisionChecker(model, scene, attached=m.attached, self_collision=False).check(m.free_end_q):
+                hit.setdefault(objs[h.obstacle], h.robot)
+        for k in todo:
+            if (traj_name, k) in self._tests:
+                continue
+            self.counters.collision_tests += 1
+            if k in hit:
+                self.counters.collisions_found += 1
+                self._hits[(traj_name, k)] = hit[k]
+            self._tests[(traj_name, k)] = k in hit
 
     def test_beam(self, traj: str, other: str) -> bool:
         return self._collides(traj, (self.did(other),))

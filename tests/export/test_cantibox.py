@@ -1,9 +1,10 @@
-"""CantiBoxLeft's E06 plan, planned with geometry (seed 0), exports as JSON and RAPID.
+"""The three CantiBox E06 plans (fixed order, priced with the measured durations, seed 0, as in
+``make demo``) export in every format; URScript refuses the gantry.
 
-Slow: the plan and the expansion run the motion planners on the 20-beam box.
-The plan is made once per session with the CLI runner (``robarch plan …
---out L.json``, as a user would) and expanded once; both writers validate the
-program before they return text.
+Slow: the plan and the expansion run the motion planners on the 20-beam boxes.
+Each plan is made once per session with the CLI runner (``robarch plan …
+--costs … --out X.json``, as a user would) and expanded once; every writer
+validates the program before it returns text.
 """
 
 from __future__ import annotations
@@ -17,29 +18,33 @@ from click.testing import CliRunner
 from cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
-DESIGN = ROOT / "fixtures" / "designs" / "CantiBoxLeft.json"
+BOXES = ("CantiBoxLeft", "CantiBoxMid", "CantiBoxRight")
 
 pytestmark = pytest.mark.slow
 
 
-@pytest.fixture(scope="module")
-def left(tmp_path_factory):
-    """(plan document, program) of CantiBoxLeft E06, seed 0."""
+@pytest.fixture(scope="module", params=BOXES)
+def box(request, tmp_path_factory):
+    """(box, plan path, plan document, program) of one CantiBox E06 plan, seed 0."""
     from robarch.design import load_design
     from robarch.export import ExpandOptions, expand
     from robarch.export.planfile import read_plan_input
     from robarch.geometry import Workcell
 
-    out = tmp_path_factory.mktemp("cantibox") / "Left.json"
-    r = CliRunner().invoke(main, ["plan", str(DESIGN), "-e", "E06", "--seed", "0", "--out", str(out)], catch_exceptions=False)
+    name = request.param
+    design = ROOT / "fixtures" / "designs" / f"{name}.json"
+    costs = ROOT / "fixtures" / "durations" / f"{name}.json"
+    out = tmp_path_factory.mktemp(name) / f"{name}.E06.json"
+    r = CliRunner().invoke(main, ["plan", str(design), "-e", "E06", "--costs", str(costs), "--seed", "0", "--out", str(out)],
+                           catch_exceptions=False)
     assert r.exit_code == 0, r.output
     plan_input, doc = read_plan_input(str(out))
-    cell = Workcell.from_design(load_design(DESIGN))
-    return doc, expand(cell, plan_input, options=ExpandOptions(seed=0))
+    cell = Workcell.from_design(load_design(design))
+    return name, out, doc, expand(cell, plan_input, options=ExpandOptions(seed=0))
 
 
-def test_every_beam_of_the_plan_is_exported_with_movements(left):
-    doc, program = left
+def test_every_beam_of_the_plan_is_exported_with_movements(box):
+    _, _, doc, program = box
     placed = [a["args"][0] for a in doc["actions"] if a["name"].startswith("assemble_beam")]
     assert [b.lower() for b in program.beams] == placed
     assert len(program.beams) == 20
@@ -47,15 +52,16 @@ def test_every_beam_of_the_plan_is_exported_with_movements(left):
         assert sum(len(a.movements) for a in program.actions_of(b)) > 0, b
 
 
-def test_json_and_rapid_pass_validation_and_agree_with_the_report(left):
+def test_every_writer_passes_validation_and_agrees_with_the_report(box):
     from robarch.export.jsonfmt import write_json
+    from robarch.export.krl import write_krl
     from robarch.export.rapid import write_rapid
     from robarch.export.report import beam_rows, write_report
 
-    _, program = left
+    name, _, _, program = box
     rows = {r.beam: r for r in beam_rows(program)}
     files = write_json(program)  # validates first: raises ExportError on any problem
-    doc = json.loads(files["CantiBoxLeft.program.json"])
+    doc = json.loads(files[f"{name}.program.json"])
     per_beam = {b["beam"]: sum(len(a["movements"]) for a in b["actions"]) for b in doc["beams"]}
     assert per_beam == {b: r.movements for b, r in rows.items()}
     assert all(n > 0 for n in per_beam.values())
@@ -63,11 +69,32 @@ def test_json_and_rapid_pass_validation_and_agree_with_the_report(left):
         assert r.free + r.linear + r.io_steps + r.operator_stops == r.movements, b
         assert r.free > 0 and r.linear > 0 and r.operator_stops >= 1, b
     rapid = write_rapid(program)
-    main_mod = rapid["CantiBoxLeft_main.mod"]
-    assert main_mod.startswith("MODULE CantiBoxLeft_main")
+    main_mod = rapid[f"{name}_main.mod"]
+    assert main_mod.startswith(f"MODULE {name}_main")
     text = "".join(rapid.values())
     n_motion = sum(1 for _, m in program.movements() if m.is_motion)
     assert text.count("MoveAbsJ") >= n_motion
-    report = write_report(program)["CantiBoxLeft.report.csv"].splitlines()
+    krl = write_krl(program)
+    src = next(t for n, t in krl.items() if n.endswith(".src"))
+    assert src.count("PTP ") + src.count("LIN ") >= n_motion
+    report = write_report(program)[f"{name}.report.csv"].splitlines()
     total = report[-1].split(",")
     assert total[0] == "total" and int(total[2]) == sum(per_beam.values())
+
+
+def test_urscript_refuses_the_gantry_with_exit_2(box, tmp_path):
+    _, plan, _, _ = box
+    r = CliRunner().invoke(main, ["export", str(plan), "--format", "urscript", "--out", str(tmp_path / "ur")])
+    assert r.exit_code == 2, r.output
+    assert "URScript drives a six-axis arm only" in r.output and "3 external axes" in r.output
+    assert not (tmp_path / "ur").exists()
+
+
+def test_every_clamp_detach_and_placement_leaves_by_the_planned_way_out(box):
+    """The plans carry each detach's and approach's escape (TAMP streams); the export runs it as its own
+    linear movements, down before and up after, so no free move starts or ends boxed in."""
+    _, _, doc, program = box
+    detaches = sum(1 for a in doc["actions"] if a["name"].startswith("detach_clamp"))
+    tags = [m.tag for _, m in program.movements()]
+    assert sum(t.startswith("Linear retract to safe height with") for t in tags) == detaches
+    assert sum(t.startswith("Linear move down from safe height with Beam") for t in tags) == 20

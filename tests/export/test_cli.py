@@ -18,7 +18,7 @@ def test_export_rapid_writes_the_module(mini_files, tmp_path):
     out = tmp_path / "out"
     r = _run(plan, "--design", design, "--format", "rapid", "--out", out)
     assert r.exit_code == 0, r.output
-    assert "Mini: 3 beams, 23 robot actions, 97 movements; rapid written to" in r.output
+    assert "Mini: 3 beams, 23 robot actions, 101 movements; rapid written to" in r.output
     assert (out / "Mini_main.mod").read_text().startswith("MODULE Mini_main")
 
 
@@ -31,7 +31,7 @@ def test_export_json_finds_the_design_named_by_the_plan(mini_files, tmp_path):
     pj.write_text(json.dumps(doc))
     r = _run(pj, "--format", "json", "--out", tmp_path / "j", "--json")
     assert r.exit_code == 0, r.output
-    assert json.loads(r.output)["movements"] == 97
+    assert json.loads(r.output)["movements"] == 101
     prog = json.loads((tmp_path / "j" / "Mini.program.json").read_text())
     assert prog["plan"]["experiment"] == "E05"
 

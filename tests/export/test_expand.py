@@ -25,14 +25,15 @@ def test_robot_actions_follow_the_process(mini_program):
     assert set(_kinds(mini_program, "PickBeamWithGripper")) == {
         ("free", "digital_output", "linear", "digital_output", "set_payload", "linear")}
     assert _kinds(mini_program, "BeamPlacementWithClamps") == [("free", "linear", "clamp_jaw", "clamp_sync_linear")]
+    # with the geometry's way out: down from safe height, dock, ..., retreat, up to safe height
     assert _kinds(mini_program, "PickClampFromStructure")[0] == (
-        "free", "linear", "digital_output", "clamp_jaw", "digital_output", "linear")
+        "free", "linear", "linear", "digital_output", "clamp_jaw", "digital_output", "linear", "linear")
     assert [a.beam for a in mini_program.actions].count("c") == 16
 
 
 def test_movement_ids_and_payloads(mini_program):
     ids = [m.id for _, m in mini_program.movements()]
-    assert len(ids) == len(set(ids)) == 97
+    assert len(ids) == len(set(ids)) == 101
     assert all(re.fullmatch(r"A\d+_M\d+", i) for i in ids)
     pl = [m.payload_kg for _, m in mini_program.movements() if m.kind == "set_payload"]
     assert pl == [pytest.approx(9.2), 0.0] * 3  # 2000 × 100 × 100 mm at 460 kg/m³
@@ -101,3 +102,23 @@ def test_plan_trajectory_is_used_when_given(mini_cell, mini_program):
     bad[1] = {"joint_names": ["x"], "q": q.tolist()}
     with pytest.raises(ExportError, match="plan step 2 .*expected a trajectory over joints gantry_x"):
         expand(mini_cell, PlanInput(plan, tuple(bad)))
+
+
+def test_a_plan_trajectorys_way_in_or_out_is_split_off_and_reduced_to_its_corners():
+    from robarch.export.expand import _Expander
+
+    motion = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]])
+    # the escape of a detach: 2 steps sideways, then 3 up, after the motion's last waypoint
+    esc = np.array([[2.0, 1, 0], [2, 2, 0], [2, 2, 1], [2, 2, 2], [2, 2, 3]])
+    path = np.vstack([motion, esc])
+    main, out = _Expander.split_escape(path, {"escape_waypoints": 5, "escape_at": "end"})
+    assert np.array_equal(main, motion)
+    assert np.array_equal(out, [[2, 0, 0], [2, 2, 0], [2, 2, 3]])  # shared waypoint, corner, end
+    # an approach's way in: the same escape reversed in front of it
+    path = np.vstack([esc[::-1], motion[::-1]])
+    main, way_in = _Expander.split_escape(path, {"escape_waypoints": 5, "escape_at": "start"})
+    assert np.array_equal(main, motion[::-1])
+    assert np.array_equal(way_in, [[2, 2, 3], [2, 2, 0], [2, 0, 0]])
+    # no escape (older plans): unchanged
+    main, none = _Expander.split_escape(motion, {"side": 1})
+    assert none is None and main is motion

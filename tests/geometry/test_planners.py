@@ -75,3 +75,34 @@ def test_direct_connection_when_free():
     collision_fn, distance_fn, extend_fn = _toy()
     r = rrt_connect(np.array([0.1, 0.1]), np.array([0.3, 0.3]), distance_fn=distance_fn, sample_fn=lambda: np.zeros(2), extend_fn=extend_fn, collision_fn=collision_fn)
     assert r.solved and r.iterations == 0 and _valid(r.path, collision_fn)
+
+
+def test_vectorised_nearest_gives_the_same_tree_and_path():
+    """``distances_fn`` (one array operation per nearest-node search) finds the same nodes as the loop
+    over ``distance_fn``: same path, same iterations, same checks, for the same seed."""
+    collision_fn, distance_fn, extend_fn = _toy()
+
+    def distances_fn(N, q):
+        return np.linalg.norm(q[None] - N, axis=1)
+
+    out = []
+    for batched in (None, distances_fn):
+        rng = np.random.default_rng(3)
+        out.append(rrt_connect(np.array([0.1, 0.1]), np.array([0.9, 0.1]), distance_fn=distance_fn,
+                               sample_fn=lambda: rng.uniform(0, 1, 2), extend_fn=extend_fn, collision_fn=collision_fn,
+                               max_iterations=3000, distances_fn=batched))
+    a, b = out
+    assert a.solved and b.solved and (a.iterations, a.checks) == (b.iterations, b.checks)
+    assert len(a.path) == len(b.path) and all(np.array_equal(x, y) for x, y in zip(a.path, b.path))
+
+
+def test_tree_grows_past_its_first_capacity():
+    from robarch.geometry.planners import _Tree
+
+    t = _Tree(np.zeros(2), capacity=2)
+    last = t.add_chain(np.arange(20, dtype=float).reshape(10, 2), 0)
+    last = t.add(np.array([99.0, 99.0]), last)
+    assert t.n == 12 and t.nodes.shape == (12, 2)
+    path = t.path_to(last)
+    assert len(path) == 12 and np.array_equal(path[0], [0, 0]) and np.array_equal(path[-1], [99, 99])
+    assert t.nearest(np.array([4.1, 5.2]), lambda a, b: float(np.linalg.norm(b - a))) == 3

@@ -141,3 +141,53 @@ def test_grounding_is_deterministic():
     d = parse_domain_file(DATA / "clamps_domain.pddl")
     p = parse_problem_file(DATA / "cantibox_mid_e05.pddl", domain=d)
     assert ground(d, p) == ground(d, p)
+
+
+# ------------------------------------------- forall with a static antecedent
+
+GUARD = """(define (domain g) (:requirements :typing :universal-preconditions :negative-preconditions)
+  (:types thing box - thing)
+  (:predicates (link ?a ?b - thing) (done ?x - thing) (free ?x - thing))
+  (:action finish :parameters (?b - box)
+    :precondition (and (free ?b)
+      (forall (?e - box) (imply (link ?e ?b) (done ?e)))
+      (forall (?b - thing) (or (not (link ?b ?b)) (free ?b))))
+    :effect (and (done ?b) (not (free ?b)))))"""
+
+GUARD_PROBLEM = """(define (problem p) (:domain g) (:objects b1 b2 b3 - box t1 - thing)
+  (:init (free b1) (free b2) (free b3) (free t1) (link b1 b2) (link t1 b3) (link t1 t1))
+  (:goal (and (done b1) (done b2) (done b3))))"""
+
+
+def _unguarded(monkeypatch, d, p):
+    monkeypatch.setattr(Grounder, "_guard", lambda self, f: None)
+    return Grounder(d, p).ground()
+
+
+def test_forall_with_static_antecedent_ranges_over_its_facts_only(monkeypatch):
+    d = parse_domain(GUARD)
+    p = parse_problem(GUARD_PROBLEM, domain=d)
+    t = ground(d, p)
+    # (link t1 b3): t1 is no box, so finishing b3 waits for no box; b2 waits
+    # for b1, the box linked to it; the second forall re-binds ?b over all
+    # things: (link t1 t1) asks every action for (free t1)
+    pres = {op.args: _pre(t, op) for op in t.operators}
+    assert pres == {
+        ("b1",): (["(free b1)", "(free t1)"], []),
+        ("b2",): (["(done b1)", "(free b2)", "(free t1)"], []),
+        ("b3",): (["(free b3)", "(free t1)"], []),
+    }
+    assert t == _unguarded(monkeypatch, d, p)
+
+
+@pytest.mark.parametrize("domain, problem", [
+    ("clamps_domain.pddl", "cantibox_left_e05.pddl"),
+    ("clamps_domain.pddl", "cantibox_mid_e05.pddl"),
+    ("blocks_domain.pddl", "blocks_problem.pddl"),
+    ("briefcase_domain.pddl", "briefcase_problem.pddl"),
+])
+def test_guarded_grounding_equals_plain_expansion(monkeypatch, domain, problem):
+    d = parse_domain_file(DATA / domain)
+    p = parse_problem_file(DATA / problem, domain=d)
+    fast = ground(d, p)
+    assert fast == _unguarded(monkeypatch, d, p)

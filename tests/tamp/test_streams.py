@@ -45,7 +45,10 @@ def test_sampler_yields_a_different_motion_per_call_and_is_seeded(blocked_design
         gen = geo.sample_assembly("b0", "pg1500")
         runs.append([next(gen) for _ in range(3)])
     a, b, c = runs[0]
-    assert not np.allclose(a.trajectory.q, b.trajectory.q) and not np.allclose(b.trajectory.q, c.trajectory.q)
+    def same(x, y):
+        return x.trajectory.q.shape == y.trajectory.q.shape and np.allclose(x.trajectory.q, y.trajectory.q)
+
+    assert not same(a, b) and not same(b, c)
     for m1, m2 in zip(*runs):
         assert np.array_equal(m1.trajectory.q, m2.trajectory.q)
 
@@ -101,6 +104,16 @@ def _trapped_cell():
     return Workcell.from_design(build_design(d, "trapped.json"))
 
 
+def _without_escape(m, rows):
+    """The rows of a motion's waypoints without its way out / in (``details['escape_waypoints']``
+    at the end or the start), when the sampler adds one."""
+    n = int(m.trajectory.details.get("escape_waypoints", 0) or 0)
+    at = m.trajectory.details.get("escape_at")
+    if not n or at not in ("start", "end"):
+        return rows
+    return rows[n:] if at == "start" else rows[: len(rows) - n]
+
+
 def test_clamp_motions_are_the_geometry_retreat_with_no_contact_allowed():
     from robarch.geometry import CollisionChecker, attach_tool
     from robarch.geometry.motions import flange_for_interface, polyline_waypoints
@@ -118,6 +131,7 @@ def test_clamp_motions_are_the_geometry_retreat_with_no_contact_allowed():
         on = flange_for_interface(cell.kin, pl.jaw @ tm.attach_in_jaw)
         want = polyline_waypoints(on, retreat, step=geo.step)[:, :3, 3]
         got = cell.model.fk(m.trajectory.q)[:, cell.kin.flange_link, :3, 3]
+        got = _without_escape(m, got)
         assert np.allclose(got if m.kind == "detach" else got[::-1], want, atol=1e-3)
         assert m.free_end == (-1 if m.kind == "detach" else 0)
         # the free end is clear of both joint beams with no contact allowed
@@ -148,7 +162,7 @@ def test_the_free_end_of_an_approach_is_tested_with_no_contact_allowed(blocked_d
     parts = [*geo.cell.model.link_names, *(a.id for a in m.attached)]
     allowed = m.allowed + tuple((p, "top") for p in parts)
     strict = CollisionChecker(geo.cell.model, Scene((geo.obstacle(("top",)),)), attached=m.attached, self_collision=False)
-    assert strict.colliding(m.trajectory.q).all()
+    assert strict.colliding(_without_escape(m, m.trajectory.q)).all()  # the approach itself, not its way in
     # the path with a first waypoint moved away along the gantry, where 'top' is out of reach
     model = geo.cell.model
     far = m.trajectory.q[0].copy()

@@ -200,38 +200,38 @@ MODULE Mini_c
     CONST jointtarget jA17_M3_6 := [[-8.6193,-17.9223,-164.8158,0.0000,92.7381,8.6193],[1706.089,-1286.864,2586.396,9E9,9E9,9E9]];
     CONST jointtarget jA17_M3_7 := [[-8.6193,-18.1764,-165.6319,0.0000,93.8083,8.6193],[1706.089,-1286.864,2586.396,9E9,9E9,9E9]];
     CONST jointtarget jA17_M3_8 := [[-8.6193,-18.4541,-166.4209,0.0000,94.8751,8.6193],[1706.089,-1286.864,2586.396,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M0_1 := [[-8.6193,-18.4541,-166.4209,0.0000,94.8751,8.6193],[1706.089,-1286.864,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M0_2 := [[-166.3823,54.8509,-156.3947,76.6478,92.7006,-78.7724],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_1 := [[-166.3823,55.9726,-158.0940,76.6749,92.8338,-78.2097],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_2 := [[-166.3823,57.0821,-159.7605,76.7024,92.9621,-77.6669],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_3 := [[-166.3823,58.1806,-161.3964,76.7300,93.0855,-77.1432],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_4 := [[-166.3823,59.2694,-163.0034,76.7577,93.2044,-76.6380],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_5 := [[-166.3823,60.3495,-164.5833,76.7854,93.3187,-76.1507],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_6 := [[-166.3823,61.4219,-166.1375,76.8131,93.4288,-75.6809],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_7 := [[-164.2435,61.5492,-166.0145,74.7193,93.8894,-76.0567],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_8 := [[-162.1489,61.6928,-165.8721,72.6597,94.3064,-76.4777],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_9 := [[-160.1024,61.8514,-165.7102,70.6380,94.6760,-76.9393],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_10 := [[-158.1075,62.0237,-165.5286,68.6577,94.9953,-77.4370],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_11 := [[-156.1669,62.2085,-165.3269,66.7219,95.2620,-77.9662],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_12 := [[-154.2827,62.4042,-165.1049,64.8333,95.4745,-78.5222],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_13 := [[-152.4563,62.6095,-164.8623,62.9940,95.6320,-79.1006],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M1_14 := [[-150.6886,62.8228,-164.5989,61.2060,95.7341,-79.6970],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_1 := [[-152.4563,62.6095,-164.8623,62.9940,95.6320,-79.1006],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_2 := [[-154.2827,62.4042,-165.1049,64.8333,95.4745,-78.5222],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_3 := [[-156.1669,62.2085,-165.3269,66.7219,95.2620,-77.9662],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_4 := [[-158.1075,62.0237,-165.5286,68.6577,94.9953,-77.4370],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_5 := [[-160.1024,61.8514,-165.7102,70.6380,94.6760,-76.9393],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_6 := [[-162.1489,61.6928,-165.8721,72.6597,94.3064,-76.4777],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_7 := [[-164.2435,61.5492,-166.0145,74.7193,93.8894,-76.0567],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_8 := [[-166.3823,61.4219,-166.1375,76.8131,93.4288,-75.6809],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_9 := [[-166.3823,60.3495,-164.5833,76.7854,93.3187,-76.1507],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_10 := [[-166.3823,59.2694,-163.0034,76.7577,93.2044,-76.6380],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_11 := [[-166.3823,58.1806,-161.3964,76.7300,93.0855,-77.1432],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_12 := [[-166.3823,57.0821,-159.7605,76.7024,92.9621,-77.6669],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_13 := [[-166.3823,55.9726,-158.0940,76.6749,92.8338,-78.2097],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA18_M5_14 := [[-166.3823,54.8509,-156.3947,76.6478,92.7006,-78.7724],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
-    CONST jointtarget jA19_M0_1 := [[-166.3823,54.8509,-156.3947,76.6478,92.7006,-78.7724],[2376.601,121.204,3586.583,9E9,9E9,9E9]];
-    CONST jointtarget jA19_M0_2 := [[130.6150,61.8874,-158.6400,0.0000,6.7526,-130.6150],[2032.300,-879.283,3586.583,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M0_1 := [[-166.3823,54.8509,-156.3947,76.6478,92.7006,-78.7724],[2376.601,121.204,3344.384,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M1_1 := [[-166.3823,54.8509,-156.3947,76.6478,92.7006,-78.7724],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_1 := [[-166.3823,55.9726,-158.0940,76.6749,92.8338,-78.2097],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_2 := [[-166.3823,57.0821,-159.7605,76.7024,92.9621,-77.6669],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_3 := [[-166.3823,58.1806,-161.3964,76.7300,93.0855,-77.1432],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_4 := [[-166.3823,59.2694,-163.0034,76.7577,93.2044,-76.6380],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_5 := [[-166.3823,60.3495,-164.5833,76.7854,93.3187,-76.1507],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_6 := [[-166.3823,61.4219,-166.1375,76.8131,93.4288,-75.6809],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_7 := [[-164.2435,61.5492,-166.0145,74.7193,93.8894,-76.0567],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_8 := [[-162.1489,61.6928,-165.8721,72.6597,94.3064,-76.4777],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_9 := [[-160.1024,61.8514,-165.7102,70.6380,94.6760,-76.9393],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_10 := [[-158.1075,62.0237,-165.5286,68.6577,94.9953,-77.4370],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_11 := [[-156.1669,62.2085,-165.3269,66.7219,95.2620,-77.9662],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_12 := [[-154.2827,62.4042,-165.1049,64.8333,95.4745,-78.5222],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_13 := [[-152.4563,62.6095,-164.8623,62.9940,95.6320,-79.1006],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M2_14 := [[-150.6886,62.8228,-164.5989,61.2060,95.7341,-79.6970],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_1 := [[-152.4563,62.6095,-164.8623,62.9940,95.6320,-79.1006],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_2 := [[-154.2827,62.4042,-165.1049,64.8333,95.4745,-78.5222],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_3 := [[-156.1669,62.2085,-165.3269,66.7219,95.2620,-77.9662],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_4 := [[-158.1075,62.0237,-165.5286,68.6577,94.9953,-77.4370],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_5 := [[-160.1024,61.8514,-165.7102,70.6380,94.6760,-76.9393],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_6 := [[-162.1489,61.6928,-165.8721,72.6597,94.3064,-76.4777],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_7 := [[-164.2435,61.5492,-166.0145,74.7193,93.8894,-76.0567],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_8 := [[-166.3823,61.4219,-166.1375,76.8131,93.4288,-75.6809],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_9 := [[-166.3823,60.3495,-164.5833,76.7854,93.3187,-76.1507],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_10 := [[-166.3823,59.2694,-163.0034,76.7577,93.2044,-76.6380],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_11 := [[-166.3823,58.1806,-161.3964,76.7300,93.0855,-77.1432],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_12 := [[-166.3823,57.0821,-159.7605,76.7024,92.9621,-77.6669],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_13 := [[-166.3823,55.9726,-158.0940,76.6749,92.8338,-78.2097],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M6_14 := [[-166.3823,54.8509,-156.3947,76.6478,92.7006,-78.7724],[2376.601,121.204,2752.688,9E9,9E9,9E9]];
+    CONST jointtarget jA18_M7_1 := [[-166.3823,54.8509,-156.3947,76.6478,92.7006,-78.7724],[2376.601,121.204,3344.384,9E9,9E9,9E9]];
+    CONST jointtarget jA19_M0_1 := [[130.6150,61.8874,-158.6400,0.0000,6.7526,-130.6150],[2032.300,-879.283,3586.583,9E9,9E9,9E9]];
     CONST jointtarget jA19_M1_1 := [[130.6150,60.5785,-156.7759,0.0000,6.1973,-130.6150],[2032.300,-879.283,3586.583,9E9,9E9,9E9]];
     CONST jointtarget jA19_M1_2 := [[130.6150,59.2544,-154.8682,0.0000,5.6137,-130.6150],[2032.300,-879.283,3586.583,9E9,9E9,9E9]];
     CONST jointtarget jA19_M1_3 := [[130.6150,57.9130,-152.9134,0.0000,5.0004,-130.6150],[2032.300,-879.283,3586.583,9E9,9E9,9E9]];
@@ -248,38 +248,39 @@ MODULE Mini_c
     CONST jointtarget jA19_M4_6 := [[130.6150,59.2544,-154.8682,0.0000,5.6137,-130.6150],[2032.300,-879.283,3586.583,9E9,9E9,9E9]];
     CONST jointtarget jA19_M4_7 := [[130.6150,60.5785,-156.7759,0.0000,6.1973,-130.6150],[2032.300,-879.283,3586.583,9E9,9E9,9E9]];
     CONST jointtarget jA19_M4_8 := [[130.6150,61.8874,-158.6400,0.0000,6.7526,-130.6150],[2032.300,-879.283,3586.583,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M0_1 := [[-137.6484,60.7003,-143.9819,-132.1551,94.5203,-85.0246],[3066.398,2582.790,3586.583,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M0_2 := [[-137.6484,60.7003,-143.9819,-132.1551,94.5203,-85.0246],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_1 := [[-137.6484,61.9949,-145.8069,-132.1849,94.1643,-85.4188],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_2 := [[-137.6484,63.2692,-147.5818,-132.2109,93.8280,-85.7906],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_3 := [[-137.6484,64.5254,-149.3105,-132.2333,93.5105,-86.1412],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_4 := [[-137.6484,65.7654,-150.9963,-132.2527,93.2109,-86.4718],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_5 := [[-137.6484,66.9911,-152.6421,-132.2693,92.9283,-86.7832],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_6 := [[-137.6484,68.2039,-154.2506,-132.2836,92.6621,-87.0763],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_7 := [[-138.6214,68.1360,-154.9087,-131.3335,92.1327,-87.5773],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_8 := [[-139.6244,68.0584,-155.5404,-130.3483,91.6309,-88.0812],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_9 := [[-140.6582,67.9720,-156.1459,-129.3276,91.1576,-88.5875],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_10 := [[-141.7235,67.8778,-156.7257,-128.2709,90.7136,-89.0956],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_11 := [[-142.8209,67.7764,-157.2803,-127.1780,90.2998,-89.6048],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_12 := [[-143.9512,67.6688,-157.8100,-126.0487,89.9169,-90.1142],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_13 := [[-145.1150,67.5559,-158.3152,-124.8827,89.5657,-90.6229],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M1_14 := [[-146.3126,67.4385,-158.7961,-123.6799,89.2470,-91.1297],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_1 := [[-145.1150,67.5559,-158.3152,-124.8827,89.5657,-90.6229],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_2 := [[-143.9512,67.6688,-157.8100,-126.0487,89.9169,-90.1142],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_3 := [[-142.8209,67.7764,-157.2803,-127.1780,90.2998,-89.6048],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_4 := [[-141.7235,67.8778,-156.7257,-128.2709,90.7136,-89.0956],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_5 := [[-140.6582,67.9720,-156.1459,-129.3276,91.1576,-88.5875],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_6 := [[-139.6244,68.0584,-155.5404,-130.3483,91.6309,-88.0812],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_7 := [[-138.6214,68.1360,-154.9087,-131.3335,92.1327,-87.5773],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_8 := [[-137.6484,68.2039,-154.2506,-132.2836,92.6621,-87.0763],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_9 := [[-137.6484,66.9911,-152.6421,-132.2693,92.9283,-86.7832],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_10 := [[-137.6484,65.7654,-150.9963,-132.2527,93.2109,-86.4718],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_11 := [[-137.6484,64.5254,-149.3105,-132.2333,93.5105,-86.1412],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_12 := [[-137.6484,63.2692,-147.5818,-132.2109,93.8280,-85.7906],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_13 := [[-137.6484,61.9949,-145.8069,-132.1849,94.1643,-85.4188],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA20_M5_14 := [[-137.6484,60.7003,-143.9819,-132.1551,94.5203,-85.0246],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
-    CONST jointtarget jA21_M0_1 := [[-137.6484,60.7003,-143.9819,-132.1551,94.5203,-85.0246],[3066.398,2582.790,4060.614,9E9,9E9,9E9]];
-    CONST jointtarget jA21_M0_2 := [[-169.0303,1.3334,-167.4020,0.0000,76.0687,169.0303],[1645.334,-1295.573,4060.614,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M0_1 := [[-137.6484,60.7003,-143.9819,-132.1551,94.5203,-85.0246],[3066.398,2582.790,3312.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M1_1 := [[-137.6484,60.7003,-143.9819,-132.1551,94.5203,-85.0246],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_1 := [[-137.6484,61.9949,-145.8069,-132.1849,94.1643,-85.4188],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_2 := [[-137.6484,63.2692,-147.5818,-132.2109,93.8280,-85.7906],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_3 := [[-137.6484,64.5254,-149.3105,-132.2333,93.5105,-86.1412],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_4 := [[-137.6484,65.7654,-150.9963,-132.2527,93.2109,-86.4718],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_5 := [[-137.6484,66.9911,-152.6421,-132.2693,92.9283,-86.7832],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_6 := [[-137.6484,68.2039,-154.2506,-132.2836,92.6621,-87.0763],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_7 := [[-138.6214,68.1360,-154.9087,-131.3335,92.1327,-87.5773],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_8 := [[-139.6244,68.0584,-155.5404,-130.3483,91.6309,-88.0812],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_9 := [[-140.6582,67.9720,-156.1459,-129.3276,91.1576,-88.5875],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_10 := [[-141.7235,67.8778,-156.7257,-128.2709,90.7136,-89.0956],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_11 := [[-142.8209,67.7764,-157.2803,-127.1780,90.2998,-89.6048],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_12 := [[-143.9512,67.6688,-157.8100,-126.0487,89.9169,-90.1142],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_13 := [[-145.1150,67.5559,-158.3152,-124.8827,89.5657,-90.6229],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M2_14 := [[-146.3126,67.4385,-158.7961,-123.6799,89.2470,-91.1297],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_1 := [[-145.1150,67.5559,-158.3152,-124.8827,89.5657,-90.6229],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_2 := [[-143.9512,67.6688,-157.8100,-126.0487,89.9169,-90.1142],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_3 := [[-142.8209,67.7764,-157.2803,-127.1780,90.2998,-89.6048],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_4 := [[-141.7235,67.8778,-156.7257,-128.2709,90.7136,-89.0956],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_5 := [[-140.6582,67.9720,-156.1459,-129.3276,91.1576,-88.5875],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_6 := [[-139.6244,68.0584,-155.5404,-130.3483,91.6309,-88.0812],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_7 := [[-138.6214,68.1360,-154.9087,-131.3335,92.1327,-87.5773],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_8 := [[-137.6484,68.2039,-154.2506,-132.2836,92.6621,-87.0763],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_9 := [[-137.6484,66.9911,-152.6421,-132.2693,92.9283,-86.7832],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_10 := [[-137.6484,65.7654,-150.9963,-132.2527,93.2109,-86.4718],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_11 := [[-137.6484,64.5254,-149.3105,-132.2333,93.5105,-86.1412],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_12 := [[-137.6484,63.2692,-147.5818,-132.2109,93.8280,-85.7906],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_13 := [[-137.6484,61.9949,-145.8069,-132.1849,94.1643,-85.4188],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M6_14 := [[-137.6484,60.7003,-143.9819,-132.1551,94.5203,-85.0246],[3066.398,2582.790,2730.621,9E9,9E9,9E9]];
+    CONST jointtarget jA20_M7_1 := [[-137.6484,60.7003,-143.9819,-132.1551,94.5203,-85.0246],[3066.398,2582.790,3312.621,9E9,9E9,9E9]];
+    CONST jointtarget jA21_M0_1 := [[-137.6484,60.7003,-143.9819,-132.1551,94.5203,-85.0246],[3066.398,2582.790,3812.621,9E9,9E9,9E9]];
+    CONST jointtarget jA21_M0_2 := [[-169.0303,1.3334,-167.4020,0.0000,76.0687,169.0303],[1645.334,-1295.573,3812.621,9E9,9E9,9E9]];
     CONST jointtarget jA21_M0_3 := [[-169.0303,1.3334,-167.4020,0.0000,76.0687,169.0303],[1645.334,-1295.573,3060.614,9E9,9E9,9E9]];
     CONST jointtarget jA21_M1_1 := [[-169.0303,1.1813,-166.1279,0.0000,74.9467,169.0303],[1645.334,-1295.573,3060.614,9E9,9E9,9E9]];
     CONST jointtarget jA21_M1_2 := [[-169.0303,1.0032,-164.8251,0.0000,73.8219,169.0303],[1645.334,-1295.573,3060.614,9E9,9E9,9E9]];
@@ -643,56 +644,58 @@ MODULE Mini_c
     PROC A18_PickClampFromStructure()
         ! Pick CL3 ('c1') from Joint ('a-c')
         ! plan step 12: (detach_clamp_from_joint a c c1)
-        ! A18_M0 free: Free move before: Linear advance to dock tool changer of CL3 ('c1')
-        MoveAbsJ jA18_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
-        ! A18_M1 linear: Linear advance to dock tool changer of CL3 ('c1')
-        MoveAbsJ jA18_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_12\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_13\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M1_14\NoEOffs, v200, fine, tTC\WObj:=wobj0;
-        ! A18_M2 digital_output: Tool changer lock CL3 ('c1')
+        ! A18_M0 free: Free move before: Linear move down from safe height to dock tool changer of CL3 ('c1')
+        MoveAbsJ jA18_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        ! A18_M1 linear: Linear move down from safe height to dock tool changer of CL3 ('c1')
+        MoveAbsJ jA18_M1_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        ! A18_M2 linear: Linear advance to dock tool changer of CL3 ('c1')
+        MoveAbsJ jA18_M2_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_12\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_13\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M2_14\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        ! A18_M3 digital_output: Tool changer lock CL3 ('c1')
         SetDO doTCLock, 1;
         WaitDI diTCLocked, 1;
-        ! A18_M3 clamp_jaw: CL3 ('c1') open clamp jaws to be released
+        ! A18_M4 clamp_jaw: CL3 ('c1') open clamp jaws to be released
         SetDO doCl_c1_Open, 1;
         WaitDI diCl_c1_Done, 1;
-        ! A18_M4 digital_output: CL3 ('c1') open gripper to be released from structure
+        ! A18_M5 digital_output: CL3 ('c1') open gripper to be released from structure
         SetDO doGripper, 0;
         WaitTime 1.00;
-        ! A18_M5 linear: Linear retract after picking up CL3 ('c1') from structure
-        MoveAbsJ jA18_M5_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_12\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_13\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M5_14\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        ! A18_M6 linear: Linear retract after picking up CL3 ('c1') from structure
+        MoveAbsJ jA18_M6_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_12\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_13\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_14\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        ! A18_M7 linear: Linear retract to safe height with CL3 ('c1')
+        MoveAbsJ jA18_M7_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
     ENDPROC
 
     PROC A19_PlaceClampToStorage()
         ! Place CL3 ('c1') to storage
         ! plan step 13: (place_clamp_to_storage c1)
         ! A19_M0 free: Free move before: Linear advance to storage frame of CL3 ('c1')
-        MoveAbsJ jA19_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA19_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA19_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A19_M1 linear: Linear advance to storage frame of CL3 ('c1')
         MoveAbsJ jA19_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA19_M1_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -722,48 +725,51 @@ MODULE Mini_c
     PROC A20_PickClampFromStructure()
         ! Pick CL3 ('c2') from Joint ('b-c')
         ! plan step 14: (detach_clamp_from_joint b c c2)
-        ! A20_M0 free: Free move before: Linear advance to dock tool changer of CL3 ('c2')
-        MoveAbsJ jA20_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
-        ! A20_M1 linear: Linear advance to dock tool changer of CL3 ('c2')
-        MoveAbsJ jA20_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_12\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_13\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M1_14\NoEOffs, v200, fine, tTC\WObj:=wobj0;
-        ! A20_M2 digital_output: Tool changer lock CL3 ('c2')
+        ! A20_M0 free: Free move before: Linear move down from safe height to dock tool changer of CL3 ('c2')
+        MoveAbsJ jA20_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        ! A20_M1 linear: Linear move down from safe height to dock tool changer of CL3 ('c2')
+        MoveAbsJ jA20_M1_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        ! A20_M2 linear: Linear advance to dock tool changer of CL3 ('c2')
+        MoveAbsJ jA20_M2_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_12\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_13\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M2_14\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        ! A20_M3 digital_output: Tool changer lock CL3 ('c2')
         SetDO doTCLock, 1;
         WaitDI diTCLocked, 1;
-        ! A20_M3 clamp_jaw: CL3 ('c2') open clamp jaws to be released
+        ! A20_M4 clamp_jaw: CL3 ('c2') open clamp jaws to be released
         SetDO doCl_c2_Open, 1;
         WaitDI diCl_c2_Done, 1;
-        ! A20_M4 digital_output: CL3 ('c2') open gripper to be released from structure
+        ! A20_M5 digital_output: CL3 ('c2') open gripper to be released from structure
         SetDO doGripper, 0;
         WaitTime 1.00;
-        ! A20_M5 linear: Linear retract after picking up CL3 ('c2') from structure
-        MoveAbsJ jA20_M5_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_12\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_13\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M5_14\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        ! A20_M6 linear: Linear retract after picking up CL3 ('c2') from structure
+        MoveAbsJ jA20_M6_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_12\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_13\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_14\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        ! A20_M7 linear: Linear retract to safe height with CL3 ('c2')
+        MoveAbsJ jA20_M7_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
     ENDPROC
 
     PROC A21_PlaceClampToStorage()

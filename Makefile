@@ -14,8 +14,11 @@ $(PY):
 	python3 -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 
+# An editable install compiles no byte code (a wheel install does); compiling it
+# here saves every `robarch` run ~40 ms of start-up (see docs/planner.md).
 $(STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[test,chart]'
+	$(PY) -m compileall -q robarch cli
 	touch $(STAMP)
 
 setup: $(STAMP)

@@ -64,6 +64,10 @@ IMPROVE_STATES: dict[str, tuple[int, int]] = {"fixed": (16384, 16384), "free": (
 PNGS_SYMMETRY = True
 #: a search on from the prefix of a rejected plan gives up after this many states (then: a full search)
 REPAIR_STATES = 2000
+#: the symbolic planner's lookahead along red-black plans: off here. On the collision-folded E06 tasks
+#: it sends the first search of Mid (fixed order) through 9357 states instead of 2914 (5.5 s of search
+#: instead of 0.9 s); on Left and Right it changes little
+LOOKAHEAD = False
 
 
 class TampStatus(enum.Enum):
@@ -474,7 +478,7 @@ def plan_tamp(
         ts = time.perf_counter()
         remaining = None if deadline is None else max(1e-3, deadline - time.perf_counter())
         res = solve(replace(task, init=frozenset(state)), search=search, heuristic=heuristic, costs=costs, timeout=remaining,
-                    seed=search_seed, improve=False, max_states=REPAIR_STATES)
+                    seed=search_seed, improve=False, max_states=REPAIR_STATES, lookahead=LOOKAHEAD)
         searches += 1
         expanded += res.statistics.expanded
         lap("search", ts)
@@ -608,7 +612,7 @@ def plan_tamp(
                 ts = time.perf_counter()
                 remaining = None if deadline is None else max(1e-3, deadline - time.perf_counter())
                 res = solve(task, search=search, heuristic=heuristic, costs=costs, timeout=remaining, seed=search_seed,
-                            improve=False)
+                            improve=False, lookahead=LOOKAHEAD)
                 searches += 1
                 expanded += res.statistics.expanded
                 lap("search", ts)

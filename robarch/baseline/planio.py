@@ -72,15 +72,19 @@ def read_plan_text(text: str, source: str = "<plan>") -> Plan:
     return read_sas_plan(text, source)
 
 
-def read_plan_file(path: str | Path) -> Plan:
+def read_plan_source(path: str | Path) -> str:
+    """The text of a plan file; a missing or unreadable file is an input error naming it."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise InputError([located(str(path), "a plan file", "no such file")]) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError([Problem(str(path), f"cannot read plan file: {exc}")]) from None
-    return read_plan_text(text, str(path))
+
+
+def read_plan_file(path: str | Path) -> Plan:
+    return read_plan_text(read_plan_source(path), str(path))
 
 
 def plan_experiment(path: str | Path) -> str | None:

@@ -13,15 +13,10 @@ from robarch.plans import read_sas_plan
 
 def read_plan_input(path: str | Path) -> tuple[PlanInput, dict]:
     """(plan input, raw JSON document or {} for sas_plan text)."""
-    from robarch.baseline.planio import parse_plan_json
+    from robarch.baseline.planio import parse_plan_json, read_plan_source
 
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError([located(str(path), "a plan file", "no such file")]) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError([Problem(str(path), f"cannot read plan file: {exc}")]) from None
+    text = read_plan_source(path)
     if not text.lstrip().startswith(("{", "[")):
         return PlanInput(read_sas_plan(text, str(path)), (), {"plan": path.name}), {}
     try:

@@ -12,11 +12,12 @@ Configurations (``search`` × ``heuristic``):
 * ``astar`` — A*; optimal with an admissible heuristic (``max``, ``lmcut``,
   ``blind``); ``optimal=True`` selects ``astar`` with ``lmcut``.
 
-``anytime=True`` keeps improving the first plan until ``timeout`` with
-plan neighbourhood graph search (breadth-first around the plan's states, then
-the cheapest path inside that neighbourhood), alternated with greedy action
-elimination, doubling the neighbourhood whenever a round finds nothing
-better. Satisficing searches run the same improvement with a small fixed
+``anytime=True`` keeps improving the first plan until ``timeout`` in
+rounds: a bounded restart of lazy weighted A*, windows of the plan aligned
+to the visits of the black variable's values planned again (the lever that
+merges two tool periods into one), random windows, and plan neighbourhood
+graph search; every new plan goes through action elimination and block
+relocation (see docs/planner.md). Satisficing searches run the same improvement with a small fixed
 budget (``improve=True``, deterministic).
 """
 
@@ -65,6 +66,12 @@ ANYTIME_STATES = 10_000
 #: anytime window re-plans per round, and the first rounds' state budget per window
 ANYTIME_WINDOWS = 60
 ANYTIME_WINDOW_STATES = 5_000
+#: anytime windows over the black variable's visits (robarch.search.windows.improve_visit_windows):
+#: the first round's state budget per window for A* with h_max and for wA* with rb (doubled every
+#: round), and how many consecutive visits of one value a window spans
+ANYTIME_VISIT_STATES = 12_000
+ANYTIME_VISIT_RB_STATES = 1_000
+ANYTIME_VISITS = (2, 3)
 
 __all__ = [
     "solve",
@@ -98,8 +105,13 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
     Round r (0, 1, ...): a restart of lazy weighted A* (weight
     ``ANYTIME_WEIGHTS[r]``, preferred operators, duplicates detected on
     canonical states under ``sym``) that prunes every path not cheaper than
-    the incumbent, within a state budget that doubles per round; then
-    ``ANYTIME_WINDOWS`` window re-plans (:mod:`robarch.search.windows`) whose
+    the incumbent, within a state budget that doubles per round; then passes
+    over the windows aligned to the black variable's visits
+    (:func:`robarch.search.windows.improve_visit_windows`: every stretch
+    spanning two or three visits of one value, planned again by weighted A*
+    with the red-black heuristic and then by A* with h_max, bounded by the
+    stretch's cost, budgets doubling per round, failures cached); then
+    ``ANYTIME_WINDOWS`` random window re-plans (:mod:`robarch.search.windows`) whose
     state budget grows every round; then plan neighbourhood graph search
     around the incumbent, doubling too. Restarts find plans far from the
     incumbent, windows re-route stretches of it, the neighbourhood search
@@ -107,15 +119,22 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
     incumbent optimal.
 
     ``views`` are ``(compiled, h, make_h)`` triples used in turn, one per
-    round: the task with its own costs, and under action costs also the task
-    with unit costs (plan length is a proxy that guides well where most cost
-    is in how many actions there are). Plans from any view are kept only when
+    round: the task itself, or under action costs the task with unit costs
+    first and then the task with its own costs (plan length is a proxy that
+    guides well where most cost is in how many actions there are); the visit
+    windows always use ``views[0]``. Plans from any view are kept only when
     they are cheaper under the task's own costs (``record``).
     """
-    from robarch.search.windows import OperatorImages, improve_windows
+    from robarch.search.windows import OperatorImages, improve_visit_windows, improve_windows
 
     rng = random.Random(seed)
     images = OperatorImages(c, sym) if sym else None
+    failed: list[dict] = [{}]  # visit windows (unit view): window -> budget it failed with
+
+    def keep(ops: list[int]) -> list[int]:
+        record(ops)
+        return best()
+
     r = 0
     while True:
         if plan_cost(c, best()) <= bound + 1e-9:
@@ -134,6 +153,17 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
         except Limit as exc:
             if exc.kind == "time":
                 raise
+        if var is not None:
+            size = ANYTIME_VISIT_STATES << r
+            rb_size = ANYTIME_VISIT_RB_STATES << r
+            note(f"anytime: windows over visits of the black variable, {rb_size} (rb) and {size} (h_max) states each, plan of cost {plan_cost(c, best()):g}")
+            # always in the first view (unit costs under --costs): plan length
+            # guides these bounded searches far better than durations, and
+            # ``record`` keeps a plan only when it is cheaper in real costs
+            uv, _, make_uh = views[0]
+            improve_visit_windows(uv, best(), var, budget=Budget(deadline, None), max_states=size,
+                                  rb_states=rb_size, record=keep, failed=failed[0], sym=sym,
+                                  images=images, counters=counters, make_rb=make_uh, visits=ANYTIME_VISITS)
         size = ANYTIME_WINDOW_STATES << (r // 2)
         note(f"anytime: {ANYTIME_WINDOWS} windows re-planned within {size} states each, plan of cost {plan_cost(c, best()):g}")
         for _ in range(ANYTIME_WINDOWS):
@@ -305,7 +335,9 @@ def solve(
                     views = [(c, greedy_h if unit else make(c), sub_h(unit))]
                     if not unit:
                         cu = Compiled(task, [0.0 if op.artificial else 1.0 for op in task.operators])
-                        views.append((cu, greedy_h, sub_h(True)))
+                        # the unit view first: its restart (w = 5) is the one
+                        # that shortens the first plan quickly
+                        views.insert(0, (cu, greedy_h, sub_h(True)))
                     if _anytime_rounds(c, lambda: best, record, views, bound, var=var, deadline=deadline, sym=sym,
                                        counters=counters, note=note, seed=seed):
                         status = Status.SOLVED_OPTIMALLY
@@ -334,7 +366,7 @@ def solve(
         times.append(("validate", time.perf_counter() - t0))
     stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound)
     if anytime:
-        config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+windows+pngs+ae+reloc]"
+        config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+visit-windows+windows+pngs+ae+reloc]"
     elif improve and search != "astar":
         config = f"{config}+ae+reloc+pngs({PNGS_UNIT if unit else PNGS_DEFAULT_MAX})"
     return SearchResult(status, plan, stats, config)

@@ -132,14 +132,7 @@ def improve_windows(
         i, j = cuts[a], rng.choice(ends)
         window_cost = plan_cost(c, ops[i:j])
         suffix = ops[j:]
-        pos, neg = regress(c, suffix)
-        targets = [(pos, neg, None)]
-        if images is not None:
-            for p in images.elements:
-                t = (p(pos), p(neg), p)
-                if t[:2] != (pos, neg):
-                    targets.append(t)
-        sub = _subtask(c, states[i], targets)
+        sub = _subtask(c, states[i], _targets(c, suffix, images))
         h = make_h(sub)
         try:
             out = lazy_greedy(sub, h, budget=Budget(budget.deadline, max_states), counters=counters, weight=weight,

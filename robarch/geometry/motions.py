@@ -293,6 +293,8 @@ ESCAPE_CLEARANCE = 100.0
 #: the escape that wins is checked once more at this many points per waypoint step (the TAMP certificate's
 #: default density: the certificate checks the same points)
 ESCAPE_DENSITY = 5
+#: waypoints of each escape candidate checked first, all candidates at once (most collide there)
+ESCAPE_HEAD = 8
 
 
 def gantry_translation(kin: Kinematics) -> np.ndarray | None:
@@ -391,9 +393,19 @@ def escape_motion(
                 cands.append((L, Q))
     checks = 0
     for chk in (*prefer, checker):
+        # most candidates collide near their start: the first ESCAPE_HEAD waypoints of every candidate in
+        # one batched call, the rest of a candidate only when its head is free (same answers, fewer checks)
+        heads = chk.colliding(np.concatenate([Q[:ESCAPE_HEAD] for _, Q in cands])) if cands else None
+        at = 0
         for L, Q in cands:
-            c = chk.colliding(Q)
-            checks += len(Q)
+            head = heads[at : at + min(len(Q), ESCAPE_HEAD)]
+            at += len(head)
+            checks += len(head)
+            if head.any() or len(Q) <= ESCAPE_HEAD:
+                c = head
+            else:
+                c = np.concatenate([head, chk.colliding(Q[ESCAPE_HEAD:])])
+                checks += len(Q) - ESCAPE_HEAD
             free = not c.any()
             if free and density > 1:
                 t = np.linspace(0.0, 1.0, density, endpoint=False)[None, 1:, None]

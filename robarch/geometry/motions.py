@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robarch.geometry.collision import Attached, CollisionChecker, Hit, attach_beam, attach_tool
+from robarch.geometry.collision import CollisionChecker, Hit, attach_beam, attach_tool
 from robarch.geometry.kinematics import Kinematics, nearest_equivalent
 from robarch.geometry.planners import PlanStatus, rrt_connect, shortcut
 from robarch.geometry.scene import ClampPlacement, Scene, SceneObject, Workcell

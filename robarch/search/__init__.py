@@ -23,7 +23,6 @@ budget (``improve=True``, deterministic).
 
 from __future__ import annotations
 
-import math
 import random
 import time
 from typing import Callable, Mapping
@@ -129,7 +128,7 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
 
     rng = random.Random(seed)
     images = OperatorImages(c, sym) if sym else None
-    failed: list[dict] = [{}]  # visit windows (unit view): window -> budget it failed with
+    failed: dict = {}  # visit windows (unit view): window -> budget it failed with
 
     def keep(ops: list[int]) -> list[int]:
         record(ops)
@@ -162,7 +161,7 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
             # ``record`` keeps a plan only when it is cheaper in real costs
             uv, _, make_uh = views[0]
             improve_visit_windows(uv, best(), var, budget=Budget(deadline, None), max_states=size,
-                                  rb_states=rb_size, record=keep, failed=failed[0], sym=sym,
+                                  rb_states=rb_size, record=keep, failed=failed, sym=sym,
                                   images=images, counters=counters, make_rb=make_uh, visits=ANYTIME_VISITS)
         size = ANYTIME_WINDOW_STATES << (r // 2)
         note(f"anytime: {ANYTIME_WINDOWS} windows re-planned within {size} states each, plan of cost {plan_cost(c, best()):g}")

@@ -375,6 +375,15 @@ def replay(c: Compiled, ops: list[int]) -> tuple[bool, int]:
     return c.is_goal(s), s
 
 
+def plan_states(c: Compiled, ops: list[int]) -> list[int]:
+    """The states along ``ops`` from init (``len(ops) + 1`` of them; no applicability check)."""
+    keep, addm = c.keep_mask, c.add_mask
+    states = [c.init]
+    for o in ops:
+        states.append((states[-1] & keep[o]) | addm[o])
+    return states
+
+
 def eliminate_actions(c: Compiled, ops: list[int]) -> list[int]:
     """Greedy action elimination: drop an action and every later one that
     becomes inapplicable whenever the rest still reaches the goal more cheaply."""
@@ -515,13 +524,9 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
 
 
 def _valid_from(c: Compiled, ops: list[int], start: int, s: int) -> bool:
-    pm, nm, keep, addm = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask
-    for o in ops[start:]:
-        p = pm[o]
-        if s & p != p or s & nm[o]:
-            return False
-        s = (s & keep[o]) | addm[o]
-    return c.is_goal(s)
+    """Whether ``ops[start:]`` runs from ``s`` and reaches the goal."""
+    r = _run(c, ops[start:], s)
+    return r is not None and c.is_goal(r)
 
 
 def relocate_blocks(c: Compiled, ops: list[int], var, *, budget: Budget, max_rounds: int = 1000) -> list[int]:
@@ -546,9 +551,7 @@ def relocate_blocks(c: Compiled, ops: list[int], var, *, budget: Budget, max_rou
     for _ in range(max_rounds):
         budget.check(0)
         n = len(ops)
-        states = [c.init]
-        for o in ops:
-            states.append((states[-1] & keep[o]) | addm[o])
+        states = plan_states(c, ops)
         # value before each step, and the segments: (value, start, end) interiors
         cur = next((f for f in values if (c.init >> f) & 1), None)
         marks: dict[int, list[int]] = {}  # value -> boundary positions
@@ -624,6 +627,7 @@ def _swap_and_trim(c, ops, states, x, b, y, bpre, bpost):
 
 
 def _run(c: Compiled, ops: list[int], s: int) -> int | None:
+    """The state ``ops`` reach from ``s``, None when one is not applicable on the way."""
     pm, nm, keep, addm = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask
     for o in ops:
         p = pm[o]

@@ -34,6 +34,8 @@ class Relaxed:
         self.c = c
         self.mode = mode
         self.name = mode
+        #: the last evaluation's relaxed plan in relaxed-cost order (FF only), for lookahead
+        self.last_plan: list[int] = []
         self.cost = [1.0] * c.n_ops if unit else list(c.cost)
         self.int_costs = all(float(x).is_integer() for x in self.cost)
         if self.int_costs:
@@ -105,9 +107,6 @@ class Relaxed:
                                 supp[e] = o
                                 push(heap, (v, e))
         return cost, supp
-
-    #: the last evaluation's relaxed plan in relaxed-cost order (FF only), for lookahead
-    last_plan: list[int] = []
 
     def __call__(self, s: int):
         cost, supp = self.explore(s)
@@ -292,13 +291,13 @@ class RedBlack:
     name = "rb"
     #: preferred operators come in a meaningful order (successors follow it)
     ordered = True
-    #: the last evaluation's red-black sequence (operator ids), for lookahead
-    last_plan: list[int] = []
 
     def __init__(self, c: Compiled, *, unit: bool = False, variable=None):
         from robarch.search.invariants import black_variable
 
         self.c = c
+        #: the last evaluation's red-black sequence (operator ids), for lookahead
+        self.last_plan: list[int] = []
         self.ff = Relaxed(c, "ff", unit=unit)
         self.cost = self.ff.cost
         self.var = variable if variable is not None else black_variable(c)
@@ -357,12 +356,7 @@ class RedBlack:
                 hits = [t for t in nxt if t in targets]
                 if hits:
                     v = min(hits)
-                    path = []
-                    while v != b:
-                        o, v = back[v]
-                        path.append(o)
-                    path.reverse()
-                    return d, path
+                    return d, _walk_back(back, v, b)
                 nxt.sort()
                 layer = nxt
             return INF, None
@@ -375,12 +369,7 @@ class RedBlack:
             if d > dist[v]:
                 continue
             if v in targets:
-                path = []
-                while v != b:
-                    o, v = back[v]
-                    path.append(o)
-                path.reverse()
-                return d, path
+                return d, _walk_back(back, v, b)
             for t, lst in out[v]:
                 for oc, o, rp in lst:
                     if R & rp == rp:
@@ -526,3 +515,12 @@ class RedBlack:
             o for i, o in enumerate(seq) if (i <= first or bpre[o] == -1) and s & pm[o] == pm[o] and not s & nm[o]))
         return h, preferred
 
+
+def _walk_back(back: dict, v: int, b: int) -> list[int]:
+    """The operators from ``b`` to ``v`` along ``back`` (value -> (operator, previous value))."""
+    path = []
+    while v != b:
+        o, v = back[v]
+        path.append(o)
+    path.reverse()
+    return path

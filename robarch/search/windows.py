@@ -28,7 +28,8 @@ from __future__ import annotations
 import random
 
 from robarch.search.compiled import Compiled, bits
-from robarch.search.engine import Budget, Counters, Limit, lazy_greedy, plan_cost, replay
+from robarch.search.engine import Budget, Counters, Limit, eager, lazy_greedy, plan_cost, plan_states, replay
+from robarch.search.heuristics import Relaxed
 
 
 def regress(c: Compiled, suffix: list[int]) -> tuple[int, int]:
@@ -113,16 +114,13 @@ def improve_windows(
     plan found (``ops`` itself when none is cheaper). Raises :class:`Limit`
     only for the deadline of ``budget``."""
     counters = counters if counters is not None else Counters()
-    keep, addm = c.keep_mask, c.add_mask
     home = next((f for f in var.facts if (c.init >> f) & 1), None) if var is not None else None
     if images is None and sym:
         images = OperatorImages(c, sym)
     ops = list(ops)
     for _ in range(attempts):
         n = len(ops)
-        states = [c.init]
-        for o in ops:
-            states.append((states[-1] & keep[o]) | addm[o])
+        states = plan_states(c, ops)
         cuts = [k for k in range(n + 1) if home is None or (states[k] >> home) & 1]
         if len(cuts) < 2:
             break
@@ -143,18 +141,24 @@ def improve_windows(
             continue
         if out.ops is None:
             continue
-        p = sub.reached
-        if p is not None:
-            renamed = [images.image(p, o) for o in suffix]
-            if any(o is None for o in renamed):
-                continue
-            suffix = renamed
+        suffix = _renamed(images, sub.reached, suffix)
+        if suffix is None:
+            continue
         new = ops[:i] + out.ops + suffix
         if not replay(c, new)[0]:
             raise AssertionError("a re-planned window broke the plan")  # a bug, never bad input
         if plan_cost(c, new) < plan_cost(c, ops) - 1e-9:
             ops = new
     return ops
+
+
+def _renamed(images: OperatorImages | None, p, suffix: list[int]) -> list[int] | None:
+    """``suffix`` under the permutation ``p`` the sub-search reached (unchanged for None);
+    None when an operator has no image."""
+    if p is None:
+        return suffix
+    out = [images.image(p, o) for o in suffix]
+    return None if any(o is None for o in out) else out
 
 
 def _targets(c: Compiled, suffix: list[int], images: OperatorImages | None):
@@ -179,14 +183,11 @@ def visit_windows(c: Compiled, ops: list[int], var, *, visits=(2, 3, 4)) -> list
     next moment the variable has its initial value again. Such a window
     contains everything done between and during those visits, so a re-plan can
     merge two of them into one (one tool period less)."""
-    keep, addm = c.keep_mask, c.add_mask
     home = next((f for f in var.facts if (c.init >> f) & 1), None)
     if home is None:
         return []
     post = {o: t for o, _, t in var.transitions}
-    states = [c.init]
-    for o in ops:
-        states.append((states[-1] & keep[o]) | addm[o])
+    states = plan_states(c, ops)
     n = len(ops)
     runs: dict[int, list[int]] = {}  # value -> end positions of its visits
     cur = home
@@ -244,24 +245,18 @@ def improve_visit_windows(
     later passes only retry with larger budgets; windows whose bounded space
     was exhausted are never retried. Raises :class:`Limit` only for the
     deadline of ``budget``."""
-    from robarch.search.engine import eager
-    from robarch.search.heuristics import Relaxed
-
     counters = counters if counters is not None else Counters()
     if images is None and sym:
         images = OperatorImages(c, sym)
     methods = []
     if make_rb is not None:
-        methods.append(("wastar", lambda sub: make_rb(sub), 2.0, False, rb_states or max_states))
+        methods.append(("wastar", make_rb, 2.0, False, rb_states or max_states))
     methods.append(("astar", lambda sub: Relaxed(sub, "max"), 1.0, True, max_states))
-    keep, addm = c.keep_mask, c.add_mask
     m = 0  # a pass with methods[m]; after an improvement the passes start again from the first
     while m < len(methods):
         name, mk, w, common, size = methods[m]
         m += 1
-        states = [c.init]
-        for o in ops:
-            states.append((states[-1] & keep[o]) | addm[o])
+        states = plan_states(c, ops)
         for i, j in visit_windows(c, ops, var, visits=visits):
             budget.check(0)
             suffix = ops[j:]
@@ -281,12 +276,10 @@ def improve_visit_windows(
             if out.ops is None:
                 failed[key] = float("inf")  # no cheaper path: the bounded space is exhausted
                 continue
-            p = sub.reached
-            if p is not None:
-                suffix = [images.image(p, o) for o in suffix]
-                if any(o is None for o in suffix):
-                    failed[key] = float("inf")
-                    continue
+            suffix = _renamed(images, sub.reached, suffix)
+            if suffix is None:
+                failed[key] = float("inf")
+                continue
             new = ops[:i] + out.ops + suffix
             if not replay(c, new)[0]:
                 raise AssertionError("a re-planned window broke the plan")  # a bug, never bad input

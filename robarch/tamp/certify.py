@@ -110,6 +110,23 @@ def _robot_boxes(model, attached: tuple[Attached, ...], Q: np.ndarray):
     return parts, half, T[:, links] @ local[None]
 
 
+def _pair_inputs(model, attached, Q: np.ndarray, scene: Scene, allowed):
+    """What the clearance computations pair up, or None for an empty scene: the robot's box
+    parts, half extents and world poses (N, M, 4, 4); each scene box's object, centre,
+    rotation and half extents; and the (M, S) mask of allowed (robot part, object) contacts."""
+    wb = scene.world_boxes()
+    if not wb:
+        return None
+    allowed_set = {frozenset(p) for p in allowed}
+    parts, half, W = _robot_boxes(model, attached, Q)
+    objs = [o for o, _, _, _ in wb]
+    sc = np.asarray([T[:3, 3] for *_, T in wb])
+    sr = np.asarray([T[:3, :3] for *_, T in wb])
+    sh = np.asarray([e / 2 for _, _, e, _ in wb])
+    mask = np.array([[frozenset((p, o)) in allowed_set for o in objs] for p in parts])  # (M, S)
+    return parts, half, W, objs, sc, sr, sh, mask
+
+
 def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
     """Lower bound of the clearance to each scene object over the configurations ``Q``
     (robot boxes allowed to touch an object are left out for that object).
@@ -121,20 +138,14 @@ def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[st
     object's minimum, and only pairs whose bound is below it are evaluated in full.
     The values are those of evaluating every pair (:func:`_clearance_reference`).
     """
-    allowed_set = {frozenset(p) for p in allowed}
-    parts, half, W = _robot_boxes(model, attached, Q)
-    wb = scene.world_boxes()
-    if not wb:
+    boxes = _pair_inputs(model, attached, Q, scene, allowed)
+    if boxes is None:
         return {}
-    objs = [o for o, _, _, _ in wb]
+    parts, half, W, objs, sc, sr, sh, mask = boxes
     uniq = list(dict.fromkeys(objs))
     obj_of = np.array([uniq.index(o) for o in objs])
     N, M = W.shape[:2]
-    S = len(wb)
-    sc = np.asarray([T[:3, 3] for *_, T in wb])
-    sr = np.asarray([T[:3, :3] for *_, T in wb])
-    sh = np.asarray([e / 2 for _, _, e, _ in wb])
-    mask = np.array([[frozenset((p, o)) in allowed_set for o in objs] for p in parts])  # (M, S)
+    S = len(objs)
     Wf = W.reshape(-1, 4, 4)  # pair index k = n * M + m
     c = Wf[:, :3, 3]
     haw = np.einsum("kij,kj->ki", np.abs(Wf[:, :3, :3]), np.tile(half, (N, 1)))  # world AABB half extents (N*M, 3)
@@ -170,21 +181,15 @@ def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[st
 
 def _clearance_reference(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
     """Every pair over all 15 axes (the definition :func:`_clearance` computes faster; kept for tests)."""
-    allowed_set = {frozenset(p) for p in allowed}
-    parts, half, W = _robot_boxes(model, attached, Q)
-    wb = scene.world_boxes()
-    if not wb:
+    boxes = _pair_inputs(model, attached, Q, scene, allowed)
+    if boxes is None:
         return {}
-    objs = [o for o, _, _, _ in wb]
-    S, (N, M) = len(wb), W.shape[:2]
-    sc = np.asarray([T[:3, 3] for *_, T in wb])
-    sr = np.asarray([T[:3, :3] for *_, T in wb])
-    sh = np.asarray([e / 2 for _, _, e, _ in wb])
+    parts, half, W, objs, sc, sr, sh, mask = boxes
+    S, (N, M) = len(objs), W.shape[:2]
     ii = np.arange(N * M).repeat(S)
     jj = np.tile(np.arange(S), N * M)
     Wf = W.reshape(-1, 4, 4)
     pen = obb_penetration(Wf[ii, :3, 3], Wf[ii, :3, :3], np.tile(half, (N, 1))[ii], sc[jj], sr[jj], sh[jj]).reshape(N, M, S)
-    mask = np.array([[frozenset((p, o)) in allowed_set for o in objs] for p in parts])  # (M, S)
     pen = np.where(mask[None], -np.inf, pen).max(axis=(0, 1))  # (S,)
     out: dict[str, float] = {}
     for k, o in enumerate(objs):

@@ -3,7 +3,6 @@ that inserts the states it reaches."""
 
 from pathlib import Path
 
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -114,17 +113,3 @@ def test_lookahead_is_deterministic_and_optional():
     assert a.plan == b.plan and validate_plan((dom, prob), a.plan).valid
     off = solve(t, lookahead=False)
     assert validate_plan((dom, prob), off.plan).valid
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("box", ["left", "mid", "right"])
-def test_clamp_domain_lookahead_needs_few_evaluations(box):
-    dom = parse_domain_file(DATA / "clamps_domain.pddl")
-    prob = parse_problem_file(DATA / f"cantibox_{box}_e05.pddl", domain=dom)
-    t = ground(dom, prob)
-    r = solve(t)
-    assert r.status is Status.SOLVED and validate_plan((dom, prob), r.plan).valid
-    counts = r.plan.counts()
-    assert counts["clamp"] == 56 and counts["gripper"] <= 28
-    # about 50-120 evaluations with lookahead (300-1100 before it)
-    assert r.statistics.evaluated < 300

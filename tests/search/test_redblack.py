@@ -109,4 +109,6 @@ def test_clamp_domain_default_plans(box):
     assert validate_plan((dom, prob), r.plan).valid
     counts = r.plan.counts()
     assert counts["assemble"] == 20 and counts["clamp"] == 56
-    assert counts["gripper"] <= 32
+    assert counts["gripper"] <= 28
+    # about 50-120 evaluations with lookahead (300-1100 before it)
+    assert r.statistics.evaluated < 300

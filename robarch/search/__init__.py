@@ -71,6 +71,11 @@ ANYTIME_WINDOW_STATES = 5_000
 ANYTIME_VISIT_STATES = 12_000
 ANYTIME_VISIT_RB_STATES = 1_000
 ANYTIME_VISITS = (2, 3)
+#: anytime period moves (robarch.search.periods.improve_periods): candidate
+#: skeletons in the first round (doubled every round), and the state budget of
+#: one gap between periods
+ANYTIME_PERIOD_MOVES = 1_000
+ANYTIME_GAP_STATES = 300
 
 __all__ = [
     "solve",
@@ -124,6 +129,8 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
     windows always use ``views[0]``. Plans from any view are kept only when
     they are cheaper under the task's own costs (``record``).
     """
+    from robarch.search.heuristics import Relaxed
+    from robarch.search.periods import improve_periods
     from robarch.search.windows import OperatorImages, improve_visit_windows, improve_windows
 
     rng = random.Random(seed)
@@ -153,6 +160,11 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
             if exc.kind == "time":
                 raise
         if var is not None:
+            moves = ANYTIME_PERIOD_MOVES << r
+            note(f"anytime: {moves} moves of work between the periods of the black variable, plan of cost {plan_cost(c, best()):g}")
+            improve_periods(c, best(), var, budget=Budget(deadline, None), rng=rng, moves=moves,
+                            gap_states=ANYTIME_GAP_STATES, counters=counters, record=record, sym=sym,
+                            heuristic=lambda sub: Relaxed(sub, "add"))
             size = ANYTIME_VISIT_STATES << r
             rb_size = ANYTIME_VISIT_RB_STATES << r
             note(f"anytime: windows over visits of the black variable, {rb_size} (rb) and {size} (h_max) states each, plan of cost {plan_cost(c, best()):g}")

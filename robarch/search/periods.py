@@ -1,0 +1,303 @@
+"""Plan improvement by moving work between the periods of the black variable.
+
+The black variable (what the robot holds) takes a value, keeps it while some
+operators run, and returns to its initial value. A *period* is one such visit
+of a value during which other operators ("items") run: pick a gripper,
+assemble one or more beams with it, put it back. Everything between periods
+(clamp moves, say) only prepares the next period.
+
+A plan is cut into its *skeleton*, the sequence of periods with their entry
+operator, items and exit operator, and the skeleton is searched locally:
+move an item to another period of the same value, swap two items of such
+periods, or move a period elsewhere in the sequence. A candidate skeleton is
+turned back into a plan by planning every gap between periods anew: A* with
+h_max from the state after one period to the regression of the next (the
+facts its operators need), with every operator that enters a period's value
+left out, so gaps prepare and never do a period's work. A period that loses
+its last item is gone, and with it its entry and exit: one tool change less.
+
+Candidates are accepted when they are no worse, first by cost and then by
+how concentrated the items are (the sum of squared period sizes, which grows
+when items gather in fewer periods), so the search walks plateaus of equal
+cost towards skeletons where a period can be emptied. Gap plans are cached by
+(start state, target); everything is seeded, so the result is reproducible.
+Nothing here is specific to a domain: the variable is the one found by
+:func:`robarch.search.invariants.black_variable`.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+
+from robarch.search.compiled import Compiled, bits
+from robarch.search.engine import Budget, Counters, Limit, eager, plan_cost
+from robarch.search.heuristics import Relaxed
+from robarch.search.windows import _Sub, regress
+
+
+@dataclass(frozen=True, slots=True)
+class Period:
+    """One visit of a value of the black variable that does some work."""
+
+    value: int
+    entry: int
+    items: tuple[int, ...]
+    exit: int
+
+    @property
+    def ops(self) -> list[int]:
+        return [self.entry, *self.items, self.exit]
+
+
+def skeleton(c: Compiled, ops: list[int], var) -> list[Period] | None:
+    """The periods of ``ops`` in order; None when a visit with items does not
+    start and end at the variable's initial value (not handled here)."""
+    home = next((f for f in var.facts if (c.init >> f) & 1), None)
+    if home is None:
+        return None
+    change = {o: (f, t) for o, f, t in var.transitions}
+    out: list[Period] = []
+    cur = home
+    start = None  # index of the entry operator of the current visit
+    items: list[int] = []
+    for k, o in enumerate(ops):
+        ft = change.get(o)
+        if ft is None or ft[1] == cur:
+            if cur != home:
+                items.append(o)
+            continue
+        f, t = ft
+        if cur != home and items:
+            if t != home or ops[start] not in change or change[ops[start]][0] != home:
+                return None
+            out.append(Period(cur, ops[start], tuple(items), o))
+        cur, start, items = t, k, []
+    if cur != home and items:
+        return None
+    return out
+
+
+class _Gaps:
+    """Plans for the gaps between periods: A* with h_max, entries into the
+    periods' values left out, results cached."""
+
+    def __init__(self, c: Compiled, banned: set[int], *, max_states: int, budget: Budget, counters: Counters,
+                 sym=None, heuristic=None):
+        self.c = c
+        self.sym = sym
+        self.heuristic = heuristic or (lambda sub: Relaxed(sub, "max"))
+        self.max_states = max_states
+        self.budget = budget
+        self.counters = counters
+        self.cache: dict[tuple[int, int, int], tuple[list[int], int] | None] = {}
+        self.groups = [(fm, tuple(x for x in group if x[0] not in banned)) for fm, group in c.groups]
+        self.targets: dict[tuple[int, ...], tuple[int, int]] = {}
+
+    def target(self, period: Period | None) -> tuple[int, int]:
+        """The facts that must (and must not) hold for ``period`` to run; the
+        goal for None."""
+        if period is None:
+            return self.c.goal_mask, self.c.goal_neg_mask
+        key = tuple(period.ops)
+        t = self.targets.get(key)
+        if t is None:
+            t = self.targets[key] = regress(_no_goal(self.c), period.ops)
+        return t
+
+    def plan(self, s: int, pos: int, neg: int) -> tuple[list[int], int] | None:
+        """Cheapest operators from ``s`` to a state with ``pos`` true and
+        ``neg`` false, and that state; None when not found within the budget."""
+        key = (s, pos, neg)
+        if key in self.cache:
+            return self.cache[key]
+        c = self.c
+        if s & pos == pos and not s & neg:
+            out = ([], s)
+        else:
+            sub = object.__new__(_Sub)
+            for name in Compiled.__slots__:
+                setattr(sub, name, getattr(c, name))
+            sub.init = s
+            sub.goal = tuple(bits(pos))
+            sub.goal_mask = pos
+            sub.goal_neg_mask = neg
+            sub.targets = [(pos, neg, None)]
+            sub.reached = None
+            sub.groups = self.groups
+            try:
+                found = eager(sub, self.heuristic(sub), budget=Budget(self.budget.deadline, self.max_states),
+                              counters=self.counters, sym=self.sym)
+            except Limit as exc:
+                if exc.kind == "time":
+                    raise
+                found = None
+            if found is None or found.ops is None:
+                out = None
+            else:
+                r = s
+                for o in found.ops:
+                    r = c.apply(r, o)
+                out = (found.ops, r)
+        self.cache[key] = out
+        return out
+
+
+def _no_goal(c: Compiled) -> Compiled:
+    """``c`` with an empty goal (for the regression of one period)."""
+    sub = object.__new__(Compiled)
+    for name in Compiled.__slots__:
+        setattr(sub, name, getattr(c, name))
+    sub.goal_mask = 0
+    sub.goal_neg_mask = 0
+    sub.goal = ()
+    return sub
+
+
+class _Build:
+    """A skeleton turned into a plan, with the state and plan prefix before
+    each period (so a candidate that changes period k rebuilds from k)."""
+
+    __slots__ = ("periods", "before", "prefix", "ops", "cost")
+
+    def __init__(self, periods, before, prefix, ops, cost):
+        self.periods = periods
+        self.before = before
+        self.prefix = prefix
+        self.ops = ops
+        self.cost = cost
+
+
+def _build(c: Compiled, gaps: _Gaps, periods: list[Period], base: _Build | None = None, start: int = 0) -> _Build | None:
+    """Plan for ``periods``, reusing ``base`` before index ``start``."""
+    # ``before[k]``: the state after the gap before period k; ``prefix[k]``:
+    # the plan up to there. Periods before ``start`` are those of ``base``.
+    if base is None or start == 0:
+        before, prefix, s, ops = [], [], c.init, []
+    else:
+        before, prefix = base.before[:start], base.prefix[:start]
+        s, ops = _after(c, base.periods[start - 1], before[-1], prefix[-1])
+    for k in range(start, len(periods) + 1):
+        p = periods[k] if k < len(periods) else None
+        pos, neg = gaps.target(p)
+        g = gaps.plan(s, pos, neg)
+        if g is None:
+            return None
+        ops = ops + g[0]
+        s = g[1]
+        if p is None:
+            break
+        before.append(s)
+        prefix.append(ops)
+        s, ops = _after(c, p, s, ops)
+        if s is None:
+            return None
+    return _Build(list(periods), before, prefix, ops, plan_cost(c, ops))
+
+
+def _after(c: Compiled, p: Period, s: int, ops: list[int]):
+    """State and plan after running period ``p`` from ``s``; (None, None) if it cannot run."""
+    for o in p.ops:
+        pm = c.pre_mask[o]
+        if s & pm != pm or s & c.neg_mask[o]:
+            return None, None
+        s = c.apply(s, o)
+    return s, ops + p.ops
+
+
+def _spread(periods: list[Period]) -> int:
+    return sum(len(p.items) ** 2 for p in periods)
+
+
+def improve_periods(
+    c: Compiled,
+    ops: list[int],
+    var,
+    *,
+    budget: Budget,
+    rng: random.Random,
+    moves: int,
+    gap_states: int = 5_000,
+    counters: Counters | None = None,
+    record=None,
+    sym=None,
+    heuristic=None,
+) -> list[int]:
+    """Up to ``moves`` candidate skeletons around the skeleton of ``ops``;
+    returns the cheapest plan found (``ops`` when none is cheaper). Every
+    strictly cheaper plan also goes to ``record`` when given. Raises
+    :class:`Limit` only for the deadline of ``budget``."""
+    counters = counters if counters is not None else Counters()
+    if var is None:
+        return ops
+    periods = skeleton(c, ops, var)
+    if not periods or len(periods) < 2:
+        return ops
+    banned = {o for o, f, t in var.transitions if t in {p.value for p in periods}}
+    gaps = _Gaps(c, banned, max_states=gap_states, budget=budget, counters=counters, sym=sym, heuristic=heuristic)
+    cur = _build(c, gaps, periods)
+    if cur is None:
+        return ops
+    best_ops, best_cost = list(ops), plan_cost(c, ops)
+    if cur.cost < best_cost - 1e-9:
+        best_ops, best_cost = cur.ops, cur.cost
+        if record is not None:
+            record(best_ops)
+    score = (cur.cost, -_spread(cur.periods))
+    for _ in range(moves):
+        budget.check(0)
+        cand = _neighbour(cur.periods, rng)
+        if cand is None:
+            continue
+        new, first = cand
+        built = _build(c, gaps, new, cur, first)
+        if built is None:
+            continue
+        sc = (built.cost, -_spread(built.periods))
+        if sc <= score:
+            cur, score = built, sc
+            if built.cost < best_cost - 1e-9:
+                best_ops, best_cost = built.ops, built.cost
+                if record is not None:
+                    record(best_ops)
+    return best_ops
+
+
+def _neighbour(periods: list[Period], rng: random.Random) -> tuple[list[Period], int] | None:
+    """A random neighbouring skeleton and the first index where it differs."""
+    n = len(periods)
+    kind = rng.randrange(3)
+    if kind == 2:  # move a period elsewhere in the sequence
+        a = rng.randrange(n)
+        b = rng.randrange(n - 1)
+        if b >= a:
+            b += 1
+        new = list(periods)
+        p = new.pop(a)
+        new.insert(b, p)
+        return new, min(a, b)
+    a = rng.randrange(n)
+    pa = periods[a]
+    others = [k for k in range(n) if k != a and periods[k].value == pa.value]
+    if not others:
+        return None
+    b = rng.choice(others)
+    pb = periods[b]
+    x = rng.randrange(len(pa.items))
+    new = list(periods)
+    if kind == 0:  # move one item of a into b
+        items_a = pa.items[:x] + pa.items[x + 1:]
+        at = rng.randrange(len(pb.items) + 1)
+        items_b = pb.items[:at] + (pa.items[x],) + pb.items[at:]
+        new[b] = Period(pb.value, pb.entry, items_b, pb.exit)
+        if items_a:
+            new[a] = Period(pa.value, pa.entry, items_a, pa.exit)
+        else:
+            del new[a]
+        return new, min(a, b)
+    y = rng.randrange(len(pb.items))  # swap an item of a with one of b
+    items_a = pa.items[:x] + (pb.items[y],) + pa.items[x + 1:]
+    items_b = pb.items[:y] + (pa.items[x],) + pb.items[y + 1:]
+    new[a] = Period(pa.value, pa.entry, items_a, pa.exit)
+    new[b] = Period(pb.value, pb.entry, items_b, pb.exit)
+    return new, min(a, b)

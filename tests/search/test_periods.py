@@ -1,0 +1,126 @@
+"""Plan improvement by moving work between the periods of the black variable."""
+
+import random
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robarch.design import load_design
+from robarch.generate import generate
+from robarch.pddl import ground, parse_domain, parse_problem
+from robarch.plans import Action, Plan, read_sas_plan
+from robarch.search import validate_plan
+from robarch.search.compiled import Compiled
+from robarch.search.engine import Budget, Counters, plan_cost, replay
+from robarch.search.heuristics import Relaxed
+from robarch.search.invariants import black_variable
+from robarch.search.periods import _build, _Gaps, improve_periods, skeleton
+from robarch.search.symmetry import find_symmetries
+from tests.search.test_redblack import EMPTY, HA, HB, _tools_task
+
+ROOT = Path(__file__).parents[2]
+DATA = Path(__file__).parent / "data"
+
+
+def _ops(t, *names):
+    return [next(o for o, op in enumerate(t.operators) if str(op) == n) for n in names]
+
+
+def _wasteful(t):
+    """Tool A twice: job 1, then B for job 2, then A again for job 3."""
+    return _ops(t, "(pick a)", "(job 1)", "(put a)", "(pick b)", "(job 2)", "(put b)", "(pick a)", "(job 3)", "(put a)")
+
+
+def test_skeleton_lists_the_periods_with_their_work():
+    t = _tools_task(False)
+    c = Compiled(t)
+    var = black_variable(c)
+    ops = _wasteful(t)
+    periods = skeleton(c, ops, var)
+    assert [p.value for p in periods] == [HA, HB, HA]
+    assert [[str(t.operators[o]) for o in p.items] for p in periods] == [["(job 1)"], ["(job 2)"], ["(job 3)"]]
+    assert all(str(t.operators[p.entry]).startswith("(pick") and str(t.operators[p.exit]).startswith("(put")
+               for p in periods)
+    assert [o for p in periods for o in p.ops] == ops
+    # a visit without work (pick and put back) is not a period
+    idle = _ops(t, "(pick b)", "(put b)") + ops
+    assert skeleton(c, idle, var) == periods
+    assert EMPTY not in {p.value for p in periods}
+
+
+def test_independent_work_of_one_tool_is_gathered_into_one_period():
+    t = _tools_task(False)
+    c = Compiled(t)
+    var = black_variable(c)
+    ops = _wasteful(t)
+    kept = []
+    new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(0), moves=200, record=kept.append)
+    assert replay(c, new)[0]
+    assert len(new) == 7 and plan_cost(c, new) == 7  # one pick and put of A less
+    assert kept and kept[-1] == new
+    assert len(skeleton(c, new, var)) == 2
+
+
+def test_work_that_must_wait_for_another_tool_stays_in_its_own_period():
+    t = _tools_task(True)  # job 3 needs job 2 (tool B) done, job 2 needs job 1 (tool A)
+    c = Compiled(t)
+    var = black_variable(c)
+    ops = _wasteful(t)
+    kept = []
+    new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(0), moves=200, record=kept.append)
+    assert new == ops and not kept
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), moves=st.integers(0, 60), chained=st.booleans())
+def test_period_moves_never_return_an_invalid_or_worse_plan(seed, moves, chained):
+    t = _tools_task(chained)
+    c = Compiled(t)
+    var = black_variable(c)
+    ops = _wasteful(t)
+    new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(seed), moves=moves)
+    assert replay(c, new)[0]
+    assert plan_cost(c, new) <= plan_cost(c, ops)
+
+
+def test_a_period_that_cannot_run_makes_the_candidate_fail_not_the_plan():
+    t = _tools_task(True)
+    c = Compiled(t)
+    var = black_variable(c)
+    periods = skeleton(c, _wasteful(t), var)
+    # job 3 before job 2: the gap before it cannot reach "job 2 done" without tool B
+    banned = {o for o, _, to in var.transitions if to in (HA, HB)}
+    gaps = _Gaps(c, banned, max_states=100, budget=Budget(None, None), counters=Counters())
+    assert _build(c, gaps, [periods[0], periods[2], periods[1]]) is None
+    built = _build(c, gaps, periods)
+    assert built.ops == _wasteful(t) and built.cost == 9
+
+
+def _e05(box):
+    files = generate(load_design(ROOT / "fixtures" / "designs" / f"{box}.json"), "E05")
+    d = parse_domain(files.domain)
+    p = parse_problem(files.problem, domain=d)
+    return d, p, ground(d, p)
+
+
+@pytest.mark.slow
+def test_period_moves_merge_the_single_beam_periods_of_a_cantibox_plan():
+    """The 20-gripper-action CantiBoxMid plan has two periods of one beam; no
+    window re-plan found the 18-action plan within 30 s, period moves do."""
+    d, p, t = _e05("CantiBoxMid")
+    c = Compiled(t)
+    var = black_variable(c)
+    sym = find_symmetries(t, c)
+    names = {(op.name, op.args): o for o, op in enumerate(t.operators)}
+    plan = read_sas_plan((DATA / "cantibox_mid_e05_20_grippers.plan").read_text())
+    ops = [names[(a.name, a.args)] for a in plan.actions]
+    assert replay(c, ops)[0] and len(ops) == 96
+    assert sorted(len(x.items) for x in skeleton(c, ops, var)) == [1, 1, 2, 2, 2, 2, 2, 2, 2, 4]
+    new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(1), moves=600, sym=sym,
+                          gap_states=300, heuristic=lambda sub: Relaxed(sub, "add"))
+    assert replay(c, new)[0]
+    out = Plan(tuple(Action(t.operators[o].name, t.operators[o].args) for o in new), None)
+    assert validate_plan((d, p), out).valid
+    assert len(new) == 94 and out.counts() == {"assemble": 20, "gripper": 18, "clamp": 56}

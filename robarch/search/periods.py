@@ -31,7 +31,7 @@ import random
 from dataclasses import dataclass
 
 from robarch.search.compiled import Compiled, bits
-from robarch.search.engine import Budget, Counters, Limit, eager, plan_cost
+from robarch.search.engine import Budget, Counters, Limit, _run, eager, plan_cost
 from robarch.search.heuristics import Relaxed
 from robarch.search.windows import _Sub, regress
 
@@ -91,7 +91,10 @@ class _Gaps:
         self.budget = budget
         self.counters = counters
         self.cache: dict[tuple[int, int, int], tuple[list[int], int] | None] = {}
+        # successor generation and the heuristic's exploration both without the banned operators
         self.groups = [(fm, tuple(x for x in group if x[0] not in banned)) for fm, group in c.groups]
+        self.pre_of = [[o for o in ops if o not in banned] for ops in c.pre_of]
+        self.no_pre = [o for o in c.no_pre if o not in banned]
         self.targets: dict[tuple[int, ...], tuple[int, int]] = {}
 
     def target(self, period: Period | None) -> tuple[int, int]:
@@ -102,7 +105,7 @@ class _Gaps:
         key = tuple(period.ops)
         t = self.targets.get(key)
         if t is None:
-            t = self.targets[key] = regress(_no_goal(self.c), period.ops)
+            t = self.targets[key] = regress(self.c, period.ops, (0, 0))
         return t
 
     def plan(self, s: int, pos: int, neg: int) -> tuple[list[int], int] | None:
@@ -125,6 +128,8 @@ class _Gaps:
             sub.targets = [(pos, neg, None)]
             sub.reached = None
             sub.groups = self.groups
+            sub.pre_of = self.pre_of
+            sub.no_pre = self.no_pre
             try:
                 found = eager(sub, self.heuristic(sub), budget=Budget(self.budget.deadline, self.max_states),
                               counters=self.counters, sym=self.sym)
@@ -143,66 +148,74 @@ class _Gaps:
         return out
 
 
-def _no_goal(c: Compiled) -> Compiled:
-    """``c`` with an empty goal (for the regression of one period)."""
-    sub = object.__new__(Compiled)
-    for name in Compiled.__slots__:
-        setattr(sub, name, getattr(c, name))
-    sub.goal_mask = 0
-    sub.goal_neg_mask = 0
-    sub.goal = ()
-    return sub
-
-
 class _Build:
-    """A skeleton turned into a plan, with the state and plan prefix before
-    each period (so a candidate that changes period k rebuilds from k)."""
+    """A skeleton turned into a plan: its periods, the operators of each gap
+    (one more than periods: the last leads to the goal) and the state where
+    each gap starts, so a candidate that changes period k rebuilds from gap k."""
 
-    __slots__ = ("periods", "before", "prefix", "ops", "cost")
+    __slots__ = ("periods", "gap_ops", "starts", "ops", "cost")
 
-    def __init__(self, periods, before, prefix, ops, cost):
+    def __init__(self, c: Compiled, periods, gap_ops, starts):
         self.periods = periods
-        self.before = before
-        self.prefix = prefix
-        self.ops = ops
-        self.cost = cost
+        self.gap_ops = gap_ops
+        self.starts = starts
+        self.ops = [o for k, p in enumerate(periods) for o in gap_ops[k] + p.ops] + gap_ops[-1]
+        self.cost = plan_cost(c, self.ops)
 
 
-def _build(c: Compiled, gaps: _Gaps, periods: list[Period], base: _Build | None = None, start: int = 0) -> _Build | None:
-    """Plan for ``periods``, reusing ``base`` before index ``start``."""
-    # ``before[k]``: the state after the gap before period k; ``prefix[k]``:
-    # the plan up to there. Periods before ``start`` are those of ``base``.
-    if base is None or start == 0:
-        before, prefix, s, ops = [], [], c.init, []
-    else:
-        before, prefix = base.before[:start], base.prefix[:start]
-        s, ops = _after(c, base.periods[start - 1], before[-1], prefix[-1])
+def _from_plan(c: Compiled, ops: list[int], periods: list[Period]) -> _Build:
+    """The build of ``ops`` itself: its own gaps between its periods."""
+    gap_ops, starts = [], []
+    s, k, pos = c.init, 0, 0
+    for p in periods:
+        n = len(p.ops)
+        while ops[k:k + n] != p.ops:
+            k += 1
+        gap = ops[pos:k]
+        starts.append(s)
+        gap_ops.append(gap)
+        s = _run(c, gap + p.ops, s)
+        pos = k = k + n
+    starts.append(s)
+    gap_ops.append(ops[pos:])
+    return _Build(c, list(periods), gap_ops, starts)
+
+
+def _build(c: Compiled, gaps: _Gaps, periods: list[Period], base: _Build, start: int) -> _Build | None:
+    """Plan for ``periods``, which equal ``base.periods`` before index
+    ``start``; None when a gap has no plan within the budget.
+
+    Gap k is planned anew and lazily, for period k alone, unless period k
+    is ``base``'s period k and ``base``'s gap still runs and prepares it (it
+    may also prepare later periods, e.g. a clamp put on before a beam blocks
+    its way); ``base``'s gap is also the fallback when no lazy plan is found."""
+    gap_ops, starts = base.gap_ops[:start], base.starts[: start + 1]
+    s = starts[start]
     for k in range(start, len(periods) + 1):
         p = periods[k] if k < len(periods) else None
         pos, neg = gaps.target(p)
-        g = gaps.plan(s, pos, neg)
+        same = k < len(base.periods) and k < len(periods) and base.periods[k] == periods[k]
+        g = _reuse(c, base, k, s, pos, neg) if same else None
         if g is None:
-            return None
-        ops = ops + g[0]
-        s = g[1]
+            g = gaps.plan(s, pos, neg) or (None if same else _reuse(c, base, k, s, pos, neg))
+            if g is None:
+                return None
+        gap_ops.append(g[0])
         if p is None:
-            break
-        before.append(s)
-        prefix.append(ops)
-        s, ops = _after(c, p, s, ops)
+            return _Build(c, list(periods), gap_ops, starts)
+        s = _run(c, p.ops, g[1])
         if s is None:
             return None
-    return _Build(list(periods), before, prefix, ops, plan_cost(c, ops))
+        starts.append(s)
+    raise AssertionError("unreachable")
 
 
-def _after(c: Compiled, p: Period, s: int, ops: list[int]):
-    """State and plan after running period ``p`` from ``s``; (None, None) if it cannot run."""
-    for o in p.ops:
-        pm = c.pre_mask[o]
-        if s & pm != pm or s & c.neg_mask[o]:
-            return None, None
-        s = c.apply(s, o)
-    return s, ops + p.ops
+def _reuse(c: Compiled, base: _Build, k: int, s: int, pos: int, neg: int):
+    """``base``'s gap k and the state it reaches from ``s``, if it runs and reaches ``(pos, neg)``."""
+    if k >= len(base.gap_ops):
+        return None
+    r = _run(c, base.gap_ops[k], s)
+    return (base.gap_ops[k], r) if r is not None and r & pos == pos and not r & neg else None
 
 
 def _spread(periods: list[Period]) -> int:
@@ -222,11 +235,15 @@ def improve_periods(
     record=None,
     sym=None,
     heuristic=None,
+    first: bool = False,
 ) -> list[int]:
     """Up to ``moves`` candidate skeletons around the skeleton of ``ops``;
-    returns the cheapest plan found (``ops`` when none is cheaper). Every
-    strictly cheaper plan also goes to ``record`` when given. Raises
-    :class:`Limit` only for the deadline of ``budget``."""
+    returns the cheapest plan found (``ops`` itself when none is cheaper), or with
+    ``first`` the first plan cheaper than ``ops``. Every strictly cheaper plan
+    also goes to ``record`` when given. Gaps are planned by A* with
+    ``heuristic(sub)`` (default h_max) within ``gap_states`` states, on
+    canonical states under ``sym``. Raises :class:`Limit` only for the
+    deadline of ``budget``."""
     counters = counters if counters is not None else Counters()
     if var is None:
         return ops
@@ -235,22 +252,16 @@ def improve_periods(
         return ops
     banned = {o for o, f, t in var.transitions if t in {p.value for p in periods}}
     gaps = _Gaps(c, banned, max_states=gap_states, budget=budget, counters=counters, sym=sym, heuristic=heuristic)
-    cur = _build(c, gaps, periods)
-    if cur is None:
-        return ops
-    best_ops, best_cost = list(ops), plan_cost(c, ops)
-    if cur.cost < best_cost - 1e-9:
-        best_ops, best_cost = cur.ops, cur.cost
-        if record is not None:
-            record(best_ops)
+    cur = _from_plan(c, ops, periods)
+    best_ops, best_cost = ops, cur.cost
     score = (cur.cost, -_spread(cur.periods))
     for _ in range(moves):
         budget.check(0)
         cand = _neighbour(cur.periods, rng)
         if cand is None:
             continue
-        new, first = cand
-        built = _build(c, gaps, new, cur, first)
+        new, at = cand
+        built = _build(c, gaps, new, cur, at)
         if built is None:
             continue
         sc = (built.cost, -_spread(built.periods))
@@ -260,6 +271,8 @@ def improve_periods(
                 best_ops, best_cost = built.ops, built.cost
                 if record is not None:
                     record(best_ops)
+                if first:
+                    break
     return best_ops
 
 

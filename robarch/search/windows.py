@@ -32,11 +32,12 @@ from robarch.search.engine import Budget, Counters, Limit, eager, lazy_greedy, p
 from robarch.search.heuristics import Relaxed
 
 
-def regress(c: Compiled, suffix: list[int]) -> tuple[int, int]:
+def regress(c: Compiled, suffix: list[int], goal: tuple[int, int] | None = None) -> tuple[int, int]:
     """Facts that must hold (mask) and must not hold (mask) for ``suffix`` to
-    be applicable and reach the goal."""
+    be applicable and reach the goal (or the partial state ``goal``: masks of
+    facts true and false)."""
     full = (1 << c.n_facts) - 1
-    pos, neg = c.goal_mask, c.goal_neg_mask
+    pos, neg = goal if goal is not None else (c.goal_mask, c.goal_neg_mask)
     for o in reversed(suffix):
         add = c.add_mask[o]
         deleted = full & ~c.keep_mask[o] & ~add

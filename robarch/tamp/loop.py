@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import enum
 import json
+import random
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
@@ -48,7 +49,9 @@ from robarch.plans import Action, Plan
 from robarch.search import Status, solve, validate_plan
 from robarch.search.compiled import Compiled
 from robarch.search.engine import Budget, Limit, eliminate_actions, neighbourhood_search, plan_cost, relocate_blocks
+from robarch.search.heuristics import Relaxed
 from robarch.search.invariants import black_variable
+from robarch.search.periods import improve_periods
 from robarch.search.symmetry import find_symmetries
 from robarch.tamp.certify import Certificate, Collision, certify, replay
 from robarch.tamp.compile import CollisionFolder, Guard, guards_of, strip_guards
@@ -68,6 +71,11 @@ REPAIR_STATES = 2000
 #: it sends the first search of Mid (fixed order) through 9357 states instead of 2914 (5.5 s of search
 #: instead of 0.9 s); on Left and Right it changes little
 LOOKAHEAD = False
+#: free order: candidate skeletons per improvement round for moving beams between the periods of one gripper
+#: (:func:`robarch.search.periods.improve_periods`; a count, so the result is deterministic), and the state
+#: budget of one re-planned gap between periods
+PERIOD_MOVES = 500
+PERIOD_GAP_STATES = 1000
 
 
 class TampStatus(enum.Enum):
@@ -540,6 +548,7 @@ def plan_tamp(
             return cur["task"], cur["plan"], cur["cert"]
 
         size = improve_states[0]
+        no_periods: list = [None, set()]  # a task and the plans on which period moves found nothing in it
         while size <= improve_states[1] and not out_of_time():
             ts = time.perf_counter()
             c, var, ops, sym = views()
@@ -547,6 +556,17 @@ def plan_tamp(
             try:
                 cand = eliminate_actions(c, ops)
                 cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
+                if no_periods[0] is not cur["task"]:
+                    no_periods[:] = [cur["task"], set()]
+                key = tuple(cand)
+                if free_order and var is not None and PERIOD_MOVES and key not in no_periods[1]:
+                    # deterministic: on the same task and plan a second walk finds nothing either
+                    new = improve_periods(c, cand, var, budget=budget, rng=random.Random(search_seed), moves=PERIOD_MOVES,
+                                          gap_states=PERIOD_GAP_STATES, sym=sym, heuristic=lambda sub: Relaxed(sub, "add"),
+                                          first=True)
+                    if new is cand:
+                        no_periods[1].add(key)
+                    cand = new
                 cand = neighbourhood_search(c, cand, max_states=size, budget=budget, sym=sym)
                 cand = eliminate_actions(c, cand)
                 cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand

@@ -16,7 +16,7 @@ from robarch.search.compiled import Compiled
 from robarch.search.engine import Budget, Counters, plan_cost, replay
 from robarch.search.heuristics import Relaxed
 from robarch.search.invariants import black_variable
-from robarch.search.periods import _build, _Gaps, improve_periods, skeleton
+from robarch.search.periods import _build, _from_plan, _Gaps, improve_periods, skeleton
 from robarch.search.symmetry import find_symmetries
 from tests.search.test_redblack import EMPTY, HA, HB, _tools_task
 
@@ -93,8 +93,10 @@ def test_a_period_that_cannot_run_makes_the_candidate_fail_not_the_plan():
     # job 3 before job 2: the gap before it cannot reach "job 2 done" without tool B
     banned = {o for o, _, to in var.transitions if to in (HA, HB)}
     gaps = _Gaps(c, banned, max_states=100, budget=Budget(None, None), counters=Counters())
-    assert _build(c, gaps, [periods[0], periods[2], periods[1]]) is None
-    built = _build(c, gaps, periods)
+    base = _from_plan(c, _wasteful(t), periods)
+    assert base.ops == _wasteful(t) and base.cost == 9
+    assert _build(c, gaps, [periods[0], periods[2], periods[1]], base, 1) is None
+    built = _build(c, gaps, periods, base, 0)
     assert built.ops == _wasteful(t) and built.cost == 9
 
 

@@ -109,7 +109,9 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
     Round r (0, 1, ...): a restart of lazy weighted A* (weight
     ``ANYTIME_WEIGHTS[r]``, preferred operators, duplicates detected on
     canonical states under ``sym``) that prunes every path not cheaper than
-    the incumbent, within a state budget that doubles per round; then passes
+    the incumbent, within a state budget that doubles per round; then
+    ``ANYTIME_PERIOD_MOVES`` (doubling) candidate moves of work between the
+    periods of the black variable (:mod:`robarch.search.periods`); then passes
     over the windows aligned to the black variable's visits
     (:func:`robarch.search.windows.improve_visit_windows`: every stretch
     spanning two or three visits of one value, planned again by weighted A*
@@ -162,7 +164,10 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
         if var is not None:
             moves = ANYTIME_PERIOD_MOVES << r
             note(f"anytime: {moves} moves of work between the periods of the black variable, plan of cost {plan_cost(c, best()):g}")
-            improve_periods(c, best(), var, budget=Budget(deadline, None), rng=rng, moves=moves,
+            # in the first view, like the visit windows below: under durations the
+            # walk on plan length reached Left's 425.4 min in 1.8 s, the walk on
+            # durations stopped at 430.4 min after 1000 moves
+            improve_periods(views[0][0], best(), var, budget=Budget(deadline, None), rng=rng, moves=moves,
                             gap_states=ANYTIME_GAP_STATES, counters=counters, record=record, sym=sym,
                             heuristic=lambda sub: Relaxed(sub, "add"))
             size = ANYTIME_VISIT_STATES << r
@@ -377,7 +382,7 @@ def solve(
         times.append(("validate", time.perf_counter() - t0))
     stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound)
     if anytime:
-        config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+visit-windows+windows+pngs+ae+reloc]"
+        config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+periods+visit-windows+windows+pngs+ae+reloc]"
     elif improve and search != "astar":
         config = f"{config}+ae+reloc+pngs({PNGS_UNIT if unit else PNGS_DEFAULT_MAX})"
     return SearchResult(status, plan, stats, config)

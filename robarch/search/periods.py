@@ -235,12 +235,11 @@ def improve_periods(
     record=None,
     sym=None,
     heuristic=None,
-    first: bool = False,
 ) -> list[int]:
     """Up to ``moves`` candidate skeletons around the skeleton of ``ops``;
-    returns the cheapest plan found (``ops`` itself when none is cheaper), or with
-    ``first`` the first plan cheaper than ``ops``. Every strictly cheaper plan
-    also goes to ``record`` when given. Gaps are planned by A* with
+    returns the cheapest plan found (``ops`` itself when none is cheaper).
+    Every plan cheaper than all before goes to ``record`` when given; the
+    walk stops when ``record`` returns a true value. Gaps are planned by A* with
     ``heuristic(sub)`` (default h_max) within ``gap_states`` states, on
     canonical states under ``sym``. Raises :class:`Limit` only for the
     deadline of ``budget``."""
@@ -269,9 +268,7 @@ def improve_periods(
             cur, score = built, sc
             if built.cost < best_cost - 1e-9:
                 best_ops, best_cost = built.ops, built.cost
-                if record is not None:
-                    record(best_ops)
-                if first:
+                if record is not None and record(best_ops):
                     break
     return best_ops
 

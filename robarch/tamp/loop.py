@@ -561,9 +561,11 @@ def plan_tamp(
                 key = tuple(cand)
                 if free_order and var is not None and PERIOD_MOVES and key not in no_periods[1]:
                     # deterministic: on the same task and plan a second walk finds nothing either
-                    new = improve_periods(c, cand, var, budget=budget, rng=random.Random(search_seed), moves=PERIOD_MOVES,
-                                          gap_states=PERIOD_GAP_STATES, sym=sym, heuristic=lambda sub: Relaxed(sub, "add"),
-                                          first=True)
+                    # the walk stops at the first cheaper plan (a walk on plan length instead, as in
+                    # the symbolic anytime search, gave 1319.1 min over the three boxes against 1316.4)
+                    new = improve_periods(c, cand, var, budget=budget, rng=random.Random(search_seed),
+                                          moves=PERIOD_MOVES, gap_states=PERIOD_GAP_STATES, sym=sym,
+                                          heuristic=lambda sub: Relaxed(sub, "add"), record=lambda o: True)
                     if new is cand:
                         no_periods[1].add(key)
                     cand = new

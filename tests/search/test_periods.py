@@ -83,6 +83,8 @@ def test_period_moves_never_return_an_invalid_or_worse_plan(seed, moves, chained
     new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(seed), moves=moves)
     assert replay(c, new)[0]
     assert plan_cost(c, new) <= plan_cost(c, ops)
+    # the same seed gives the same plan
+    assert improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(seed), moves=moves) == new
 
 
 def test_a_period_that_cannot_run_makes_the_candidate_fail_not_the_plan():

@@ -7,7 +7,8 @@ from robarch.design import build_design, load_design
 from robarch.geometry import Workcell
 from robarch.geometry.motions import assembly_approach
 from robarch.search import validate_plan
-from robarch.tamp import TampStatus, plan_document, plan_tamp
+from robarch.search.costs import load_costs
+from robarch.tamp import TampStatus, loop, plan_document, plan_tamp
 from tests.tamp.conftest import trapped_clamp_dict
 
 
@@ -163,3 +164,23 @@ def test_cantibox_e06_is_certified_with_the_minimum_clamp_actions(box, free):
     if free:  # the improvement over free orders moved beams out of the design's order
         order = [a.args[0] for a in res.plan.actions if a.name.startswith("assemble")]
         assert res.statistics.improvements > 0 and order != [b.lower() for b in design.assembly_order]
+
+
+@pytest.mark.slow
+def test_period_moves_let_free_order_reach_18_gripper_actions_on_cantibox_right(monkeypatch):
+    """With durations as costs, the free-order improvement moves beams between
+    gripper periods (robarch.search.periods); without those moves the
+    certified plan keeps 20 gripper actions."""
+    root = Path(__file__).resolve().parents[2]
+    design = load_design(root / "fixtures" / "designs" / "CantiBoxRight.json")
+    costs = load_costs(root / "fixtures" / "durations" / "CantiBoxRight.json")
+    cell = Workcell.from_design(design)
+    runs = {}
+    for moves in (0, loop.PERIOD_MOVES):
+        monkeypatch.setattr(loop, "PERIOD_MOVES", moves)
+        res = plan_tamp(design, "E06", rng=np.random.default_rng(0), free_order=True, costs=costs, timeout=300, cell=cell)
+        assert res.status is TampStatus.SOLVED
+        assert res.certificate.waypoints_checked > 0 and validate_plan(_task_for(res), res.plan).valid
+        runs[moves] = res.plan.counts()
+    assert runs[0]["gripper"] >= 20
+    assert runs[loop.PERIOD_MOVES] == {**runs[loop.PERIOD_MOVES], "assemble": 20, "gripper": 18, "clamp": 56}

@@ -10,11 +10,13 @@ A plan is cut into its *skeleton*, the sequence of periods with their entry
 operator, items and exit operator, and the skeleton is searched locally:
 move an item to another period of the same value, swap two items of such
 periods, or move a period elsewhere in the sequence. A candidate skeleton is
-turned back into a plan by planning every gap between periods anew: A* with
-h_max from the state after one period to the regression of the next (the
-facts its operators need), with every operator that enters a period's value
-left out, so gaps prepare and never do a period's work. A period that loses
-its last item is gone, and with it its entry and exit: one tool change less.
+turned back into a plan gap by gap: a gap keeps the incumbent's operators
+where its period is unchanged and they still prepare it, and is otherwise
+planned anew by A* (h_max, or the heuristic given) from the state after one
+period to the regression of the next (the facts its operators need), with
+every operator that enters a period's value left out, so gaps prepare and
+never do a period's work. A period that loses its last item is gone, and
+with it its entry and exit: one tool change less.
 
 Candidates are accepted when they are no worse, first by cost and then by
 how concentrated the items are (the sum of squared period sizes, which grows
@@ -30,10 +32,10 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 
-from robarch.search.compiled import Compiled, bits
+from robarch.search.compiled import Compiled
 from robarch.search.engine import Budget, Counters, Limit, _run, eager, plan_cost
 from robarch.search.heuristics import Relaxed
-from robarch.search.windows import _Sub, regress
+from robarch.search.windows import _subtask, regress
 
 
 @dataclass(frozen=True, slots=True)
@@ -79,8 +81,8 @@ def skeleton(c: Compiled, ops: list[int], var) -> list[Period] | None:
 
 
 class _Gaps:
-    """Plans for the gaps between periods: A* with h_max, entries into the
-    periods' values left out, results cached."""
+    """Plans for the gaps between periods: A* with ``heuristic`` (h_max by
+    default), entries into the periods' values left out, results cached."""
 
     def __init__(self, c: Compiled, banned: set[int], *, max_states: int, budget: Budget, counters: Counters,
                  sym=None, heuristic=None):
@@ -118,15 +120,7 @@ class _Gaps:
         if s & pos == pos and not s & neg:
             out = ([], s)
         else:
-            sub = object.__new__(_Sub)
-            for name in Compiled.__slots__:
-                setattr(sub, name, getattr(c, name))
-            sub.init = s
-            sub.goal = tuple(bits(pos))
-            sub.goal_mask = pos
-            sub.goal_neg_mask = neg
-            sub.targets = [(pos, neg, None)]
-            sub.reached = None
+            sub = _subtask(c, s, [(pos, neg, None)])
             sub.groups = self.groups
             sub.pre_of = self.pre_of
             sub.no_pre = self.no_pre

@@ -1,6 +1,6 @@
 """Benchmark of the TAMP loop on the CantiBox boxes (not a test).
 
-    .venv/bin/python bench/tamp.py [--boxes Left,Mid,Right] [--timeout 60] [--json] [--no-reuse]
+    .venv/bin/python bench/tamp.py [--boxes Left,Mid,Right] [--timeout 60] [--json] [--no-reuse] [--no-free]
 
 Per box and configuration (E04; E06 fixed order; E06 free order with the
 box's measured durations as costs): wall time of plan_tamp and the CPU time
@@ -54,6 +54,7 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--no-reuse", action="store_true",
                     help="free order samples and tests anew instead of taking the fixed-order run's motions")
+    ap.add_argument("--no-free", action="store_true", help="E04 and E06 fixed order only (quicker)")
     args = ap.parse_args()
     rows = []
     for box in args.boxes.split(","):
@@ -63,8 +64,8 @@ def main() -> int:
         cell = Workcell.from_design(design)
         flow = minutes(flowchart_plan(design), durations)
         reuse: dict | None = None if args.no_reuse else {}
-        for label, exp, free, costs in (("E04", "E04", False, None), ("E06 fixed", "E06", False, None),
-                                        ("E06 free+dur", "E06", True, durations)):
+        configs = (("E04", "E04", False, None), ("E06 fixed", "E06", False, None), ("E06 free+dur", "E06", True, durations))
+        for label, exp, free, costs in configs[:2] if args.no_free else configs:
             t, cpu = time.perf_counter(), time.process_time()
             r = plan_tamp(design, exp, rng=np.random.default_rng(args.seed), free_order=free, costs=costs,
                           timeout=args.timeout, cell=cell, reuse=reuse)

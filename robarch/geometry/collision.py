@@ -29,7 +29,7 @@ import fcl
 import numpy as np
 
 from robarch.design.model import Beam
-from robarch.geometry.robot import RobotModel
+from robarch.geometry.robot import LinkShape, RobotModel
 from robarch.geometry.scene import Scene
 from robarch.geometry.tools import Box, Grasp, ToolModel
 
@@ -108,7 +108,7 @@ class CollisionChecker:
             part.append(s.link)
             name.append(s.link)
             exact.append(s.kind == "box")
-            geom.append(_fcl_geometry(s.kind, s.extents, s.params, s.vertices, s.faces))
+            geom.append(s)  # the FCL geometry is built when a pair first needs it (_geom)
         n_links = len(link)
         for a in self.attached:
             for b in a.boxes:
@@ -118,50 +118,53 @@ class CollisionChecker:
                 part.append(a.id)
                 name.append(f"{a.id}/{b.name}")
                 exact.append(True)
-                geom.append(fcl.Box(*b.extents))
+                geom.append(b)
         self._m_link = np.asarray(link, dtype=int)
         self._m_local = np.asarray(local, dtype=float).reshape(-1, 4, 4)
         self._m_half = np.asarray(half, dtype=float).reshape(-1, 3)
         self._m_part = tuple(part)
         self._m_name = tuple(name)
         self._m_exact = np.asarray(exact, dtype=bool)
-        self._m_geom = tuple(geom)
+        self._m_geom = list(geom)  # LinkShape / Box until _geom builds its FCL geometry
 
-        wb = scene.world_boxes()
-        self._s_obj = tuple(o for o, _, _, _ in wb)
-        self._s_name = tuple(f"{o}/{n}" for o, n, _, _ in wb)
-        self._s_centre = np.asarray([T[:3, 3] for *_, T in wb], dtype=float).reshape(-1, 3)
-        self._s_rot = np.asarray([T[:3, :3] for *_, T in wb], dtype=float).reshape(-1, 3, 3)
-        self._s_half = np.asarray([e / 2 for _, _, e, _ in wb], dtype=float).reshape(-1, 3)
+        wa = [o.world_arrays() for o in scene.objects]  # the scene's world boxes (scene.world_boxes()), cached per object
+        self._s_obj = tuple(o.id for o in scene.objects for _ in o.boxes)
+        self._s_name = tuple(n for w in wa for n in w[0])
+        self._s_centre = np.concatenate([w[1] for w in wa]) if wa else np.zeros((0, 3))
+        self._s_rot = np.concatenate([w[2] for w in wa]) if wa else np.zeros((0, 3, 3))
+        self._s_half = np.concatenate([w[3] for w in wa]) if wa else np.zeros((0, 3))
         self._s_aabb = np.einsum("sij,sj->si", np.abs(self._s_rot), self._s_half)
-        M, S = len(part), len(wb)
+        M, S = len(part), len(self._s_obj)
         mask = np.ones((M, S), dtype=bool)
-        for i in range(M):
-            for j in range(S):
-                if frozenset((part[i], self._s_obj[j])) in self._allowed:
-                    mask[i, j] = False
+        if self._allowed:  # only the names in some allowed pair can be masked
+            named = {x for pr in self._allowed for x in pr}
+            rows = [i for i in range(M) if part[i] in named]
+            cols = [j for j in range(S) if self._s_obj[j] in named]
+            for i in rows:
+                for j in cols:
+                    if frozenset((part[i], self._s_obj[j])) in self._allowed:
+                        mask[i, j] = False
         self._env_mask = mask
-        structural = np.array([_structural(model, li) for li in self._m_link], dtype=bool)
+        of_link = {li: _structural(model, li) for li in set(link)}
+        structural = np.array([of_link[li] for li in link], dtype=bool)
         self._groups = tuple(np.flatnonzero(g) for g in (structural, ~structural) if g.any())
 
-        pa, pb = [], []
+        pairs = np.zeros((0, 2), dtype=int)
         if self_collision:
-            for a, b in model.self_pairs:
-                if frozenset((part[a], part[b])) not in self._allowed:
-                    pa.append(a)
-                    pb.append(b)
-            # attached objects against robot links, except the link they are mounted on
+            # the model's link pairs, then attached objects against robot links, except the link they are mounted on
             mount = ti
-            while mount >= 0 and mount not in {s.link_index for s in model.shapes}:
+            with_shape = {s.link_index for s in model.shapes}
+            while mount >= 0 and mount not in with_shape:
                 mount = model.link_parent[mount]
-            for i in range(n_links, M):
-                for j in range(n_links):
-                    if self._m_link[j] == mount or frozenset((part[i], part[j])) in self._allowed:
-                        continue
-                    pa.append(i)
-                    pb.append(j)
-        self._self_a = np.asarray(pa, dtype=int)
-        self._self_b = np.asarray(pb, dtype=int)
+            links = np.flatnonzero(self._m_link[:n_links] != mount)
+            carried = np.arange(n_links, M)
+            pairs = np.concatenate([np.asarray(model.self_pairs, dtype=int).reshape(-1, 2),
+                                    np.stack([carried.repeat(len(links)), np.tile(links, len(carried))], axis=1)])
+            if self._allowed:
+                keep = [frozenset((part[i], part[j])) not in self._allowed for i, j in pairs]
+                pairs = pairs[np.asarray(keep, dtype=bool)]
+        self._self_a = pairs[:, 0].copy()
+        self._self_b = pairs[:, 1].copy()
 
     # -- world boxes of the robot
     def _robot_boxes(self, Q: np.ndarray) -> np.ndarray:
@@ -192,7 +195,7 @@ class CollisionChecker:
         out = np.zeros(n, dtype=bool)
         c = W[..., :3, 3]
         R = W[..., :3, :3]
-        ha = np.einsum("nmij,mj->nmi", np.abs(R), self._m_half)
+        ha = _aabb_half(R, self._m_half)
         if self._s_centre.shape[0]:
             lo, hi = c - ha, c + ha
             # level 1: each group's union box (gantry structure / arm and attachments) against scene boxes
@@ -200,7 +203,10 @@ class CollisionChecker:
             cand_ns = np.zeros((n, slo.shape[0]), dtype=bool)
             for g in self._groups:
                 glo, ghi = lo[:, g].min(axis=1), hi[:, g].max(axis=1)
-                cand_ns |= _all3((glo[:, None] <= shi[None]) & (ghi[:, None] >= slo[None]))
+                # only the scene boxes that meet the group's box over all N configurations
+                near = np.flatnonzero(_all3((glo.min(axis=0) <= shi) & (ghi.max(axis=0) >= slo)))
+                if near.size:
+                    cand_ns[:, near] |= _all3((glo[:, None] <= shi[near][None]) & (ghi[:, None] >= slo[near][None]))
             ni, si = np.nonzero(cand_ns)
             if ni.size:
                 # level 2: every robot box of those configurations against the candidate scene box
@@ -223,6 +229,10 @@ class CollisionChecker:
             if live.any():
                 idx = np.flatnonzero(live)
                 cl, hl = c[idx], ha[idx]
+                # only the pairs whose boxes over all these configurations meet
+                blo, bhi = (cl - hl).min(axis=0), (cl + hl).max(axis=0)
+                near = np.flatnonzero(_all3((blo[a] <= bhi[b]) & (bhi[a] >= blo[b])))
+                a, b = a[near], b[near]
                 cand = _all3(np.abs(cl[:, a] - cl[:, b]) <= hl[:, a] + hl[:, b])
                 ni, pi = np.nonzero(cand)
                 if ni.size:
@@ -236,35 +246,72 @@ class CollisionChecker:
         return out
 
     # -- named path
-    def check(self, q: np.ndarray) -> tuple[Hit, ...]:
-        """Every colliding pair at one configuration, confirmed with FCL."""
-        q = np.asarray(q, dtype=float).reshape(1, -1)
-        W = self._robot_boxes(q)[0]
-        hits: list[Hit] = []
-        c, R = W[:, :3, 3], W[:, :3, :3]
-        M, S = len(self._m_part), self._s_centre.shape[0]
-        if S:
-            mi, si = np.nonzero(self._env_mask)
-            sat = obb_overlap(c[mi], R[mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si], self.tolerance)
+    def check(self, q: np.ndarray, *, limit: int | None = None) -> tuple[Hit, ...]:
+        """Every colliding pair at one configuration, confirmed with FCL (the first ``limit`` of them:
+        scene pairs first, in robot-box then scene-box order, then self-collision pairs)."""
+        return self.check_many(np.asarray(q, dtype=float).reshape(1, -1), limit=limit)[0]
+
+    def check_many(self, Q: np.ndarray, *, limit: int | None = None) -> list[tuple[Hit, ...]]:
+        """:meth:`check` of every configuration of ``Q`` (N, dof), with one FK and one batched test.
+
+        Only pairs whose world bounding boxes meet are tested (boxes whose bounding boxes are
+        apart do not penetrate: the same pairs as testing every one)."""
+        Q = np.atleast_2d(np.asarray(Q, dtype=float))
+        n = Q.shape[0]
+        W = self._robot_boxes(Q)
+        c, R = W[..., :3, 3], W[..., :3, :3]
+        ha = _aabb_half(R, self._m_half)
+        env: list[list[int]] = [[] for _ in range(n)]
+        if self._s_centre.shape[0]:
+            lo, hi = c - ha, c + ha
+            slo, shi = self._s_centre - self._s_aabb, self._s_centre + self._s_aabb
+            near = _all3((lo[:, :, None] <= shi[None, None]) & (hi[:, :, None] >= slo[None, None])) & self._env_mask[None]
+            ni, mi, si = np.nonzero(near)  # per configuration in robot-box, scene-box order
+            sat = obb_overlap(c[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si], self.tolerance)
             for k in np.flatnonzero(sat):
-                if self._fcl_pair_env(W[mi[k]], mi[k], si[k]):
-                    hits.append(Hit(self._m_part[mi[k]], self._s_obj[si[k]], self._m_name[mi[k]], self._s_name[si[k]]))
-        if self._self_a.size:
+                env[ni[k]].append(k)
+        else:
+            ni = mi = si = np.zeros(0, dtype=int)
+        out: list[list[Hit]] = []
+        for i in range(n):
+            hits: list[Hit] = []
+            for k in env[i]:
+                if limit is not None and len(hits) >= limit:
+                    break
+                m, s_ = mi[k], si[k]
+                if self._fcl_pair_env(W[i, m], m, s_):
+                    hits.append(Hit(self._m_part[m], self._s_obj[s_], self._m_name[m], self._s_name[s_]))
+            out.append(hits)
+        more = np.array([limit is None or len(h) < limit for h in out], dtype=bool)  # self pairs: only where needed
+        if self._self_a.size and more.any():
             a, b = self._self_a, self._self_b
-            sat = obb_overlap(c[a], R[a], self._m_half[a], c[b], R[b], self._m_half[b], self.tolerance)
-            for k in np.flatnonzero(sat):
-                if self._fcl_pair_self(W, a[k], b[k]):
-                    hits.append(Hit(self._m_part[a[k]], self._m_part[b[k]], self._m_name[a[k]], self._m_name[b[k]], True))
-        return tuple(hits)
+            idx = np.flatnonzero(more)
+            nj, pj = np.nonzero(_all3(np.abs(c[idx][:, a] - c[idx][:, b]) <= ha[idx][:, a] + ha[idx][:, b]))
+            nj, aj, bj = idx[nj], a[pj], b[pj]
+            sat_s = obb_overlap(c[nj, aj], R[nj, aj], self._m_half[aj], c[nj, bj], R[nj, bj], self._m_half[bj], self.tolerance)
+            for k in np.flatnonzero(sat_s):
+                i, hits = nj[k], out[nj[k]]
+                if (limit is None or len(hits) < limit) and self._fcl_pair_self(W[i], aj[k], bj[k]):
+                    hits.append(Hit(self._m_part[aj[k]], self._m_part[bj[k]], self._m_name[aj[k]], self._m_name[bj[k]], True))
+        return [tuple(h) for h in out]
+
+    def _geom(self, m: int):
+        """The FCL geometry of robot box ``m`` (built once per checker, on first use)."""
+        g = self._m_geom[m]
+        if isinstance(g, LinkShape):
+            g = self._m_geom[m] = _fcl_geometry(g.kind, g.extents, g.params, g.vertices, g.faces)
+        elif isinstance(g, Box):
+            g = self._m_geom[m] = fcl.Box(*g.extents)
+        return g
 
     def _fcl_pair_env(self, Wm: np.ndarray, m: int, s: int) -> bool:
-        oa = fcl.CollisionObject(self._m_geom[m], fcl.Transform(Wm[:3, :3], Wm[:3, 3]))
+        oa = fcl.CollisionObject(self._geom(m), fcl.Transform(Wm[:3, :3], Wm[:3, 3]))
         ob = fcl.CollisionObject(fcl.Box(*(2 * self._s_half[s])), fcl.Transform(self._s_rot[s], self._s_centre[s]))
         return _fcl_penetrates(oa, ob, self.tolerance)
 
     def _fcl_pair_self(self, W: np.ndarray, a: int, b: int) -> bool:
-        oa = fcl.CollisionObject(self._m_geom[a], fcl.Transform(W[a][:3, :3], W[a][:3, 3]))
-        ob = fcl.CollisionObject(self._m_geom[b], fcl.Transform(W[b][:3, :3], W[b][:3, 3]))
+        oa = fcl.CollisionObject(self._geom(a), fcl.Transform(W[a][:3, :3], W[a][:3, 3]))
+        ob = fcl.CollisionObject(self._geom(b), fcl.Transform(W[b][:3, :3], W[b][:3, 3]))
         return _fcl_penetrates(oa, ob, self.tolerance)
 
     # -- introspection for renderers and cross-checks
@@ -313,6 +360,12 @@ def _fcl_penetrates(oa, ob, tol: float) -> bool:
     return depth > tol
 
 
+def _aabb_half(R: np.ndarray, half: np.ndarray) -> np.ndarray:
+    """Half extents (N, M, 3) of the world bounding boxes of boxes (M,) with rotations R (N, M, 3, 3)."""
+    A = np.abs(R)
+    return A[..., 0] * half[:, 0, None] + A[..., 1] * half[:, 1, None] + A[..., 2] * half[:, 2, None]
+
+
 def _all3(x: np.ndarray) -> np.ndarray:
     return x[..., 0] & x[..., 1] & x[..., 2]
 
@@ -335,7 +388,18 @@ def obb_overlap(ca, Ra, ha, cb, Rb, hb, tol: float = 0.0) -> np.ndarray:
     return out
 
 
+_I1, _I2 = np.array([1, 2, 0]), np.array([2, 0, 1])  # (i + 1) % 3, (i + 2) % 3
+
+
 def _edge_overlap(ha, hb, Rab, A, t) -> np.ndarray:
+    """Smallest overlap over the nine edge-edge axes a_i × b_j (normalised; inf for parallel edges)."""
+    if ha.shape[0] <= 2048:  # all nine axes at once: fewer calls (the same arithmetic, element by element)
+        ra = ha[:, _I1, None] * A[:, _I2, :] + ha[:, _I2, None] * A[:, _I1, :]
+        rb = hb[:, None, _I1] * A[:, :, _I2] + hb[:, None, _I2] * A[:, :, _I1]
+        dist = np.abs(t[:, _I2, None] * Rab[:, _I1, :] - t[:, _I1, None] * Rab[:, _I2, :])
+        ln = np.sqrt(np.maximum(0.0, 1.0 - Rab ** 2))
+        o = np.where(ln > 1e-4, (ra + rb - dist) / np.maximum(ln, 1e-4), np.inf)
+        return o.reshape(-1, 9).min(axis=1, initial=np.inf)
     best = np.full(ha.shape[0], np.inf)
     for i in range(3):
         i1, i2 = (i + 1) % 3, (i + 2) % 3

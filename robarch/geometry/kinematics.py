@@ -60,6 +60,7 @@ class Kinematics:
     base_offset: np.ndarray  # base position at gantry q = 0 (world, mm)
     base_jacobian: np.ndarray  # d(base position)/d(gantry q), (3, G)
     base_rotation: np.ndarray  # base orientation (gantry is translational)
+    interface_in_flange: np.ndarray | None = None  # the model's tool_interface frame in the flange frame
 
     @staticmethod
     def from_model(model: RobotModel) -> "Kinematics":
@@ -97,6 +98,8 @@ class Kinematics:
         flange = model.link_index(model.flange)
         q6 = model.fk(q0)
         T6f = inverse(q6[lk[5]]) @ q6[flange]
+        Ti = model.fk(np.clip(np.zeros(model.dof), model.lower, model.upper))
+        interface = inverse(Ti[flange]) @ Ti[model.link_index(model.tool_interface)]
         return Kinematics(
             model=model,
             arm_joints=arm,
@@ -112,6 +115,7 @@ class Kinematics:
             base_offset=base_offset,
             base_jacobian=J,
             base_rotation=Tb[:3, :3].copy(),
+            interface_in_flange=interface,
         )
 
     # -- frames

@@ -16,6 +16,7 @@ deterministic.
 from __future__ import annotations
 
 import enum
+import itertools
 from collections import Counter
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
@@ -99,6 +100,8 @@ _RANK = {FailureReason.INVALID: 0, FailureReason.UNREACHABLE: 1, FailureReason.I
 
 
 def _interface_in_flange(kin: Kinematics) -> np.ndarray:
+    if kin.interface_in_flange is not None:  # computed once, as below
+        return kin.interface_in_flange
     m = kin.model
     q0 = np.clip(np.zeros(m.dof), m.lower, m.upper)
     T = m.fk(q0)
@@ -134,6 +137,23 @@ def linear_motion(
     first continuous, in-limits, collision-free branch wins.
     """
     return polyline_motion(kin, checker, start_flange, ((direction, distance),), gantry=gantry, step=step, max_joint_step=max_joint_step, label=label, accept=accept)
+
+
+#: a path's collision-free branches are checked 1, then 1 × growth, then growth² ... at a time (1: one per call)
+PATH_BATCH_GROWTH = 2
+
+
+def unwrap_paths(paths: np.ndarray, lo: np.ndarray, hi: np.ndarray, max_joint_step: float) -> tuple[np.ndarray, np.ndarray]:
+    """IK paths (P, n, 6), each waypoint moved by whole turns towards the one before
+    (:func:`~robarch.geometry.kinematics.nearest_equivalent`), all paths at once; and (P,) which
+    of them stay within [lo, hi] and never change a joint by more than ``max_joint_step``."""
+    paths = np.array(paths, dtype=float)
+    steady = np.ones(paths.shape[0], dtype=bool)
+    for i in range(1, paths.shape[1]):
+        paths[:, i] = nearest_equivalent(paths[:, i], paths[:, i - 1], lo, hi)
+        steady &= np.max(np.abs(paths[:, i] - paths[:, i - 1]), axis=1) <= max_joint_step
+    steady &= np.all((paths >= lo - 1e-9) & (paths <= hi + 1e-9), axis=(1, 2))
+    return paths, steady
 
 
 def polyline_waypoints(start_flange: np.ndarray, segments, *, step: float = 25.0) -> np.ndarray:
@@ -189,33 +209,37 @@ def polyline_motion(
     ok = ok.reshape(K, n, 8)
     lo = kin.model.lower[list(kin.arm_joints)]
     hi = kin.model.upper[list(kin.arm_joints)]
-    ends_reachable = 0
-    continuous = 0
     hits: Counter = Counter()
     first_hit_at: dict = {}
+    collided: list[tuple[int, np.ndarray]] = []  # (first colliding waypoint, its configuration) per colliding path
     checks = 0
     rejected: MotionFailure | None = None
     n_rejected = 0
-    for k in range(K):
-        for b in range(8):
-            if not (ok[k, 0, b] and ok[k, -1, b]):
-                continue
-            ends_reachable += 1
-            if not ok[k, :, b].all():
-                continue
-            path = q6[k, :, b].copy()
-            good = True
-            for i in range(1, n):
-                path[i] = nearest_equivalent(path[i], path[i - 1], lo, hi)
-                if np.max(np.abs(path[i] - path[i - 1])) > max_joint_step:
-                    good = False
-                    break
-            if not good or not np.all((path >= lo - 1e-9) & (path <= hi + 1e-9)):
-                continue
-            continuous += 1
-            Q = kin.full_q(G[k], path)
+
+    # the branches that reach every waypoint, unwrapped (all at once), in the joint limits and without jumps
+    ends = ok[:, 0, :] & ok[:, -1, :]  # (K, 8)
+    ends_reachable = int(ends.sum())
+    kk, bb = np.nonzero(ends & ok.all(axis=1))
+    paths, steady = unwrap_paths(q6[kk, :, bb], lo, hi, max_joint_step)
+    continuous = int(steady.sum())
+
+    def branches():
+        """The continuous, in-limits paths (gantry sample, branch, Q) in the order they are tried."""
+        for p in np.flatnonzero(steady):
+            k = int(kk[p])
+            yield k, int(bb[p]), kin.full_q(G[k], paths[p])
+
+    # The paths are taken in order, as one at a time would; their collision checks are batched,
+    # 1, 2, 4, ... paths per call (PATH_BATCH_GROWTH; the same answers; at most the paths of one batch
+    # after the one taken are checked in vain). ``checks`` counts the waypoints of the paths tried up to
+    # the one taken, as one path at a time would.
+    todo = branches()
+    size = 1
+    while batch := list(itertools.islice(todo, size)):
+        size *= PATH_BATCH_GROWTH
+        cb = checker.colliding(np.concatenate([Q for _, _, Q in batch])).reshape(len(batch), n)
+        for (k, b, Q), c in zip(batch, cb):
             checks += n
-            c = checker.colliding(Q)
             if not c.any():
                 att = tuple(a.id for a in checker.attached)
                 if accept is None:
@@ -228,11 +252,14 @@ def polyline_motion(
                 n_rejected += 1
                 continue
             i = int(np.flatnonzero(c)[0])
-            for h in checker.check(Q[i])[:1]:
+            collided.append((i, Q[i]))
+    tried = f"{K} gantry positions × 8 branches"
+    if rejected is None and collided:  # the failure message: what each colliding path hits first, named in one call
+        for (i, _), named in zip(collided, checker.check_many(np.stack([q for _, q in collided]), limit=1)):
+            for h in named:
                 key = (h.robot, h.obstacle, h.self_collision)
                 hits[key] += 1
                 first_hit_at.setdefault(key, i / (n - 1))
-    tried = f"{K} gantry positions × 8 branches"
     if rejected is not None:
         return MotionFailure(rejected.reason, f"{rejected.message} (all {n_rejected} collision-free branch(es) of {tried})",
                              label, rejected.robot_part, rejected.obstacle, n_rejected)
@@ -372,34 +399,50 @@ def escape_motion(
             dirs.append(h)
     worst: tuple[Hit, float, float] | None = None
 
-    def leg(start: np.ndarray, v: np.ndarray) -> np.ndarray:
+    def steps(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The fractions of a leg of gantry travel ``v`` at its waypoints, and its gantry change."""
         L = float(np.linalg.norm(v))
         k = max(1, int(np.ceil(L / step))) if L > 1e-9 else 0
-        if k == 0:
+        return np.linspace(0.0, 1.0, k + 1)[1:, None], Ginv @ v
+
+    def leg(start: np.ndarray, v: np.ndarray, at: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+        t, dg = steps(v) if at is None else at
+        if len(t) == 0:
             return np.zeros((0, q.shape[0]))
-        t = np.linspace(0.0, 1.0, k + 1)[1:, None]
-        out = np.repeat(start[None], k, axis=0)
-        out[:, gj] = start[gj][None] + t * (Ginv @ v)[None]
+        out = np.repeat(start[None], len(t), axis=0)
+        out[:, gj] = start[gj][None] + t * dg[None]
         return out
 
+    up_leg = np.array([0.0, 0.0, up])
+    up_at = steps(up_leg)  # the same rise from every candidate's corner
     cands = []
     for L in lengths:
         for h in ([np.zeros(3)] if L <= 0 else dirs):
             side = leg(q, L * h)
             mid = side[-1] if len(side) else q
-            rise = leg(mid, np.array([0.0, 0.0, up]))
+            rise = leg(mid, up_leg, up_at)
             Q = np.concatenate([q[None], side, rise])
             if all(m.within_limits(x) for x in (Q[-1], mid)):
                 cands.append((L, Q))
     checks = 0
     for chk in (*prefer, checker):
-        # most candidates collide near their start: the first ESCAPE_HEAD waypoints of every candidate in
-        # one batched call, the rest of a candidate only when its head is free (same answers, fewer checks)
-        heads = chk.colliding(np.concatenate([Q[:ESCAPE_HEAD] for _, Q in cands])) if cands else None
-        at = 0
-        for L, Q in cands:
-            head = heads[at : at + min(len(Q), ESCAPE_HEAD)]
-            at += len(head)
+        # most candidates collide near their start: the first ESCAPE_HEAD waypoints of a candidate first,
+        # the rest only when its head is free (same answers, fewer checks). The heads are checked in two
+        # batched calls: the first candidate's (often free), then every other one's; ``q``, where every
+        # candidate starts, once.
+        heads: list = []
+        for ci, (L, Q) in enumerate(cands):
+            if ci == len(heads):
+                if ci == 0:
+                    heads.append(chk.colliding(Q[:ESCAPE_HEAD]))
+                else:
+                    rest = [Q2[1:ESCAPE_HEAD] for _, Q2 in cands[ci:]]
+                    cr = chk.colliding(np.concatenate(rest))
+                    at = 0
+                    for r in rest:
+                        heads.append(np.concatenate([heads[0][:1], cr[at : at + len(r)]]))
+                        at += len(r)
+            head = heads[ci]
             checks += len(head)
             if head.any() or len(Q) <= ESCAPE_HEAD:
                 c = head
@@ -584,7 +627,7 @@ def _clamp_motion(cell, joint_key, rng, *, detach, clamp_id, placement, assemble
             if r.ok:
                 q = r.q if detach else r.q[::-1].copy()
                 free_end = q[-1] if detach else q[0]
-                hits = _strict_hits(cell, scene, [attach_tool(cid, tm)], free_end)
+                hits = checker.check(free_end)  # the path's checker allows no contact: it is the strict one
                 if not hits:
                     legs = [round(float(d), 1) for _, d in retreat]
                     details = {**r.details, "clamp": cid, "side": pl.side, "joint": list(joint.key), "retreat_mm": legs}

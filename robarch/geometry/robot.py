@@ -13,7 +13,7 @@ file order). For the built-in cell that is ``gantry_x, gantry_y, gantry_z``
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -71,6 +71,12 @@ class RobotModel:
     self_pairs: tuple[tuple[int, int], ...]  # shape index pairs checked for self-collision
     flange: str
     tool_interface: str
+    #: per link, which coordinate axis its joint turns about (0, 1, 2; -1 for another axis): derived
+    axis_code: tuple[int, ...] = field(default=(), repr=False)
+
+    def __post_init__(self) -> None:
+        if not self.axis_code:
+            object.__setattr__(self, "axis_code", tuple(_axis_code(a) for a in self.link_axis))
 
     def __repr__(self) -> str:
         return f"RobotModel({self.name!r}, {self.dof} joints, {len(self.link_names)} links, {len(self.shapes)} shapes)"
@@ -115,7 +121,7 @@ class RobotModel:
                 M[:, 0, 0] = M[:, 1, 1] = M[:, 2, 2] = 1.0
                 M[:, :3, 3] = Q[:, j, None] * self.link_axis[i][None]
             else:
-                M[:, :3, :3] = _axis_rotations(self.link_axis[i], Q[:, j])
+                M[:, :3, :3] = _axis_rotations(self.link_axis[i], Q[:, j], self.axis_code[i])
             T[:, i] = base @ M
         return T[0] if single else T
 
@@ -123,24 +129,30 @@ class RobotModel:
         return self.fk(q)[..., self.link_index(name), :, :]
 
 
-def _axis_rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+def _axis_code(axis: np.ndarray) -> int:
+    """0, 1, 2 for the x, y, z axis (to 12 decimals), -1 for any other."""
+    ax = tuple(np.round(axis, 12))
+    return {(1.0, 0.0, 0.0): 0, (0.0, 1.0, 0.0): 1, (0.0, 0.0, 1.0): 2}.get(ax, -1)
+
+
+def _axis_rotations(axis: np.ndarray, angle: np.ndarray, code: int | None = None) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     n = angle.shape[0]
     R = np.zeros((n, 3, 3))
-    ax = tuple(np.round(axis, 12))
-    if ax == (1.0, 0.0, 0.0):
+    code = _axis_code(axis) if code is None else code
+    if code == 0:
         R[:, 0, 0] = 1.0
         R[:, 1, 1] = c
         R[:, 1, 2] = -s
         R[:, 2, 1] = s
         R[:, 2, 2] = c
-    elif ax == (0.0, 1.0, 0.0):
+    elif code == 1:
         R[:, 1, 1] = 1.0
         R[:, 0, 0] = c
         R[:, 0, 2] = s
         R[:, 2, 0] = -s
         R[:, 2, 2] = c
-    elif ax == (0.0, 0.0, 1.0):
+    elif code == 2:
         R[:, 2, 2] = 1.0
         R[:, 0, 0] = c
         R[:, 0, 1] = -s

@@ -41,6 +41,19 @@ class SceneObject:
     boxes: tuple[Box, ...]  # in the object frame
     type: str | None = None
     joint: tuple[str, str] | None = None  # clamps at a joint
+    _world: tuple | None = field(default=None, init=False, repr=False, compare=False)
+
+    def world_arrays(self) -> tuple[tuple[str, ...], np.ndarray, np.ndarray, np.ndarray]:
+        """Its boxes in the world: ``id/box`` names, centres (K, 3), rotations (K, 3, 3), half extents (K, 3);
+        computed once (the object is immutable)."""
+        if self._world is None:
+            T = [self.pose @ b.pose for b in self.boxes]
+            world = (tuple(f"{self.id}/{b.name}" for b in self.boxes),
+                     np.asarray([t[:3, 3] for t in T], dtype=float).reshape(-1, 3),
+                     np.asarray([t[:3, :3] for t in T], dtype=float).reshape(-1, 3, 3),
+                     np.asarray([b.extents / 2 for b in self.boxes], dtype=float).reshape(-1, 3))
+            object.__setattr__(self, "_world", world)
+        return self._world
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -154,6 +167,9 @@ class Workcell:
     model: RobotModel
     kin: Kinematics
     tool_models: Mapping[str, ToolModel] = field(default_factory=default_tool_models)
+    #: scene objects that depend on the design only (assembled beams, stored tools, the environment),
+    #: built once per cell by :meth:`scene`
+    _objects: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @staticmethod
     def from_design(
@@ -320,24 +336,33 @@ class Workcell:
         """
         clamps = dict(clamps or {})
         carried = set(on_robot)
+        memo = self._objects
         objs: list[SceneObject] = []
         for bid in assembled:
-            b = self.design.beam(bid)
-            objs.append(SceneObject(bid, "beam", "assembled", beam_pose(b), (beam_box(b),)))
+            o = memo.get(("assembled", bid))
+            if o is None:
+                b = self.design.beam(bid)
+                o = memo[("assembled", bid)] = SceneObject(bid, "beam", "assembled", beam_pose(b), (beam_box(b),))
+            objs.append(o)
         if at_pickup is not None:
             b = self.design.beam(at_pickup)
             objs.append(SceneObject(b.id, "beam", "pickup", self.pickup_pose(b.id), (beam_box(b),)))
         for t in self.design.tools:
             if t.id in carried:
                 continue
-            tm = self.tool_model(t.id)
             if t.id in clamps:
+                tm = self.tool_model(t.id)
                 pl = clamps[t.id]
                 objs.append(SceneObject(t.id, "tool", "at_joint", pl.jaw @ tm.attach_in_jaw, tm.boxes, t.type, pl.joint))
             else:
-                objs.append(SceneObject(t.id, "tool", "stored", frame_matrix(t.storage), tm.boxes, t.type))
+                o = memo.get(("stored", t.id))
+                if o is None:
+                    o = memo[("stored", t.id)] = SceneObject(t.id, "tool", "stored", frame_matrix(t.storage), self.tool_model(t.id).boxes, t.type)
+                objs.append(o)
         if environment:
-            objs.extend(self.environment())
+            if "environment" not in memo:
+                memo["environment"] = self.environment()
+            objs.extend(memo["environment"])
         return Scene(tuple(objs))
 
     def environment(self) -> tuple[SceneObject, ...]:

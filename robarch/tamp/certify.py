@@ -123,8 +123,20 @@ def _pair_inputs(model, attached, Q: np.ndarray, scene: Scene, allowed):
     sc = np.asarray([T[:3, 3] for *_, T in wb])
     sr = np.asarray([T[:3, :3] for *_, T in wb])
     sh = np.asarray([e / 2 for _, _, e, _ in wb])
-    mask = np.array([[frozenset((p, o)) in allowed_set for o in objs] for p in parts])  # (M, S)
+    mask = np.zeros((len(parts), len(objs)), dtype=bool)  # (M, S)
+    if allowed_set:  # only the names in some allowed pair
+        named = {x for pr in allowed_set for x in pr}
+        cols = [j for j, o in enumerate(objs) if o in named]
+        for i, p in enumerate(parts):
+            if p in named:
+                for j in cols:
+                    mask[i, j] = frozenset((p, objs[j])) in allowed_set
     return parts, half, W, objs, sc, sr, sh, mask
+
+
+#: fractions of the way from an object's lowest pair bound to its best gap so far: the pairs below are
+#: evaluated in a round of their own, before the rest (fewer pairs in full: 336k → 197k on CantiBoxLeft E06)
+CLEARANCE_ROUNDS = (0.1, 0.3)
 
 
 def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
@@ -136,7 +148,9 @@ def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[st
     the separation of the robot box's world bounding box along the object box's face
     axis ``i`` bounds the pair's separation along that axis, hence its gap, from below; the pair with the smallest bound gives an upper bound of the
     object's minimum, and only pairs whose bound is below it are evaluated in full.
-    The values are those of evaluating every pair (:func:`_clearance_reference`).
+    The pairs are evaluated in rounds, lowest bounds first (:data:`CLEARANCE_ROUNDS`), so that
+    the bar drops before most pairs are looked at. The values are those of evaluating every
+    pair (:func:`_clearance_reference`).
     """
     boxes = _pair_inputs(model, attached, Q, scene, allowed)
     if boxes is None:
@@ -149,10 +163,13 @@ def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[st
     Wf = W.reshape(-1, 4, 4)  # pair index k = n * M + m
     c = Wf[:, :3, 3]
     haw = np.einsum("kij,kj->ki", np.abs(Wf[:, :3, :3]), np.tile(half, (N, 1)))  # world AABB half extents (N*M, 3)
-    t = np.matmul(c[None] - sc[:, None], sr)  # (S, N*M, 3): robot box centres in each object box's frame
-    reach = np.matmul(haw[None], np.abs(sr))  # (S, N*M, 3): that AABB's half extent along each object box axis
-    lb = (np.abs(t) - sh[:, None] - reach).max(axis=2)  # (S, N*M)
-    lb = np.where(np.tile(mask.T, (1, N)), np.inf, lb)  # allowed contacts: not a pair
+    # along each object box axis (column i * S + s: axis i of box s): the robot box centre's offset, less the
+    # object box's half extent and the robot box AABB's half extent along that axis; the largest over i bounds the gap
+    axes = sr.transpose(1, 2, 0).reshape(3, 3 * S)
+    t = c @ axes - np.einsum("sj,sji->is", sc, sr).reshape(1, -1)  # (N*M, 3S)
+    sep = np.abs(t) - haw @ np.abs(axes) - sh.T.reshape(1, -1)
+    lb = np.ascontiguousarray(sep.reshape(N * M, 3, S).max(axis=1).T)  # (S, N*M)
+    lb[np.tile(mask.T, (1, N))] = np.inf  # allowed contacts: not a pair
     hm = np.tile(half, (N, 1))
 
     def gaps(si, ki):
@@ -169,13 +186,23 @@ def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[st
         if first[u] < 0 or lb_box[s_] < lb_box[first[u]]:
             first[u] = s_
     has = first >= 0
-    ub = np.full(U, np.inf)
+    best = np.full(U, np.inf)
     fs = first[has]
-    ub[has] = gaps(fs, k_box[fs])
-    si, ki = np.nonzero(lb < ub[obj_of][:, None])
-    best = ub.copy()
+    best[has] = gaps(fs, k_box[fs])
+    low = np.zeros(U)  # per object, the smallest bound (objects without pairs have no candidates)
+    low[has] = lb_box[fs]
+    si, ki = np.nonzero(lb < best[obj_of][:, None])
+    bound, ou = lb[si, ki], obj_of[si]
+    # the pairs whose bounds are lowest first (per object, below CLEARANCE_ROUNDS of the way from its lowest
+    # bound to its best gap so far): their gaps lower the bar, and the pairs left with a bound above it drop out
+    for f in CLEARANCE_ROUNDS:
+        now = bound < (low + f * (best - low))[ou]
+        if now.any():
+            np.minimum.at(best, ou[now], gaps(si[now], ki[now]))
+        rest = ~now & (bound < best[ou])
+        si, ki, bound, ou = si[rest], ki[rest], bound[rest], ou[rest]
     if si.size:
-        np.minimum.at(best, obj_of[si], gaps(si, ki))
+        np.minimum.at(best, ou, gaps(si, ki))
     return {o: max(float(best[u]), 0.0) for u, o in enumerate(uniq) if has[u]}
 
 

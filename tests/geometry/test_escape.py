@@ -117,3 +117,65 @@ def test_escape_waypoints_are_evenly_spaced_gantry_steps(lap_cell):
     steps = np.linalg.norm(np.diff(e.q[:, g], axis=0), axis=1)
     assert steps.max() <= 100.0 + 1e-6 and _arm_still(cell, e.q)
     assert np.array_equal(e.q[0], de.q[-1])
+
+
+def _same_result(a, b, *, checks=True):
+    assert a.ok == b.ok
+    if a.ok:
+        assert np.array_equal(a.q, b.q) and a.branch == b.branch and (not checks or a.checks == b.checks)
+        assert {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in a.details.items()} == \
+               {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in b.details.items()}
+    else:
+        assert (a.reason, a.message, a.robot_part, a.obstacle) == (b.reason, b.message, b.robot_part, b.obstacle)
+
+
+def _roof(cell):
+    de = _detach(cell)
+    end = de.q[len(de.q) - de.details["escape_waypoints"] - 1]
+    T = cell.model.fk(end)[cell.model.link_index(cell.model.tool_interface)]
+    roof = SceneObject("roof", "beam", "assembled", pose(None, (T[0, 3], T[1, 3], T[2, 3] + 1200.0)),
+                       (box("box", (0, 0, 0), (1200, 12000, 100)),))
+    lid = SceneObject("lid", "beam", "assembled", pose(None, (T[0, 3], T[1, 3], T[2, 3] + 900.0)),
+                      (box("box", (0, 0, 0), (6000, 6000, 100)),))
+    return end, roof, lid
+
+
+@pytest.mark.parametrize("head", [1, 3, 1000])
+def test_escape_checks_its_candidates_head_first_with_the_answers_of_checking_each_whole(lap_cell, monkeypatch, head):
+    """ESCAPE_HEAD only orders the work (head of every candidate, then the rest of one): any head length
+    gives the same escape, or the same failure."""
+    import robarch.geometry.motions as motions
+
+    cell = lap_cell
+    end, roof, lid = _roof(cell)
+    sideways = [np.array(v, float) for v in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0))]
+    cases = [((), ()), ((roof,), ()), ((lid,), ()), ((), (roof,)), ((), (lid,))]
+
+    def run():
+        out = []
+        for obstacles, more in cases:
+            prefer = (_strict(cell, more),) if more else ()
+            out.append(escape_motion(cell.kin, _strict(cell, obstacles), end, directions=sideways, prefer=prefer,
+                                     clear_z=structure_top(cell) + ESCAPE_CLEARANCE))
+        return out
+
+    want = run()
+    assert want[0].ok and any(not w.ok for w in want) and any(w.ok and w.details["escape_mm"][0] > 0 for w in want)
+    monkeypatch.setattr(motions, "ESCAPE_HEAD", head)
+    for a, b in zip(want, run()):
+        _same_result(a, b, checks=False)  # the counts differ: a head that collides stops the count there
+
+
+@pytest.mark.parametrize("growth", [1, 3])
+def test_a_retreat_takes_the_branch_one_path_at_a_time_would_take(lap_cell, monkeypatch, growth):
+    """PATH_BATCH_GROWTH only batches the checks of a path's branches: the same motion, count and failure."""
+    import robarch.geometry.motions as motions
+
+    cell = lap_cell
+    _, roof, lid = _roof(cell)
+    want = [_detach(cell), _detach(cell, obstacles=[roof]), _detach(cell, obstacles=[lid])]
+    monkeypatch.setattr(motions, "PATH_BATCH_GROWTH", growth)
+    got = [_detach(cell), _detach(cell, obstacles=[roof]), _detach(cell, obstacles=[lid])]
+    assert want[0].ok and want[1].ok
+    for a, b in zip(want, got):
+        _same_result(a, b)

@@ -32,7 +32,7 @@ class Compiled:
     __slots__ = (
         "task", "n_facts", "n_ops", "pre", "pre_neg", "add", "delete", "cost",
         "pre_mask", "neg_mask", "add_mask", "keep_mask", "init", "goal", "goal_mask",
-        "goal_neg_mask", "pre_of", "groups", "no_pre", "unit", "add_set", "delete_set",
+        "goal_neg_mask", "pre_of", "runs", "no_pre", "unit", "add_set", "delete_set",
     )
 
     def __init__(self, task: Task, costs: list[float] | None = None):
@@ -69,20 +69,52 @@ class Compiled:
         groups: dict[int, list] = {}
         for o, op in enumerate(ops):
             f = max(op.pre, key=lambda x: (count[x], -x)) if op.pre else -1
-            groups.setdefault(f, []).append((o, self.pre_mask[o], self.neg_mask[o]))
-        self.groups = [((1 << f) if f >= 0 else 0, tuple(g)) for f, g in sorted(groups.items())]
+            p, n = self.pre_mask[o], self.neg_mask[o]
+            if p & n:
+                continue  # requires a fact both true and false: never applicable
+            # one test per operator: its precondition facts set, its negated ones clear
+            groups.setdefault(f, []).append((o, p | n, p))
+        # the operators of a group in order, cut into runs that share a
+        # precondition fact besides the group's, so one test skips a run
+        self.runs = []
+        for f, g in sorted(groups.items()):
+            fm = (1 << f) if f >= 0 else 0
+            self.runs.append((fm, tuple(_runs(g, fm))))
 
     def is_goal(self, s: int) -> bool:
         return s & self.goal_mask == self.goal_mask and not s & self.goal_neg_mask
 
     def applicable(self, s: int) -> list[int]:
         out = []
-        for fm, group in self.groups:
+        add = out.append
+        for fm, runs in self.runs:
             if s & fm == fm:
-                for o, p, n in group:
-                    if s & p == p and not s & n:
-                        out.append(o)
+                for cm, group in runs:
+                    if s & cm == cm:
+                        for o, m, p in group:
+                            if s & m == p:
+                                add(o)
         return out
 
     def apply(self, s: int, o: int) -> int:
         return (s & self.keep_mask[o]) | self.add_mask[o]
+
+
+def _runs(group, fm: int):
+    """Consecutive stretches of ``group`` ((op, mask, pre) triples) whose
+    preconditions share a fact besides ``fm``: (shared mask, stretch)."""
+    out: list = []
+    cur: list = []
+    common = 0
+    for item in group:
+        pre = item[2] & ~fm
+        if cur and common & pre:
+            common &= pre
+            cur.append(item)
+        else:
+            if cur:
+                out.append((common, tuple(cur)))
+            cur, common = [item], pre
+    if cur:
+        out.append((common, tuple(cur)))
+    return out

@@ -94,7 +94,8 @@ class _Gaps:
         self.counters = counters
         self.cache: dict[tuple[int, int, int], tuple[list[int], int] | None] = {}
         # successor generation and the heuristic's exploration both without the banned operators
-        self.groups = [(fm, tuple(x for x in group if x[0] not in banned)) for fm, group in c.groups]
+        self.runs = [(fm, tuple((cm, tuple(x for x in run if x[0] not in banned)) for cm, run in runs))
+                     for fm, runs in c.runs]
         self.pre_of = [[o for o in ops if o not in banned] for ops in c.pre_of]
         self.no_pre = [o for o in c.no_pre if o not in banned]
         self.targets: dict[tuple[int, ...], tuple[int, int]] = {}
@@ -121,7 +122,7 @@ class _Gaps:
             out = ([], s)
         else:
             sub = _subtask(c, s, [(pos, neg, None)])
-            sub.groups = self.groups
+            sub.runs = self.runs
             sub.pre_of = self.pre_of
             sub.no_pre = self.no_pre
             try:

@@ -21,6 +21,8 @@ import math
 from robarch.search.compiled import Compiled, bits
 
 INF = math.inf
+#: red-black heuristic: black-variable paths kept per heuristic instance before the cache is cleared
+PATH_CACHE = 200_000
 
 
 class Relaxed:
@@ -328,10 +330,27 @@ class RedBlack:
         #: the cost every transition has, when they all cost the same (> 0)
         self.uniform = tcosts.pop() if len(tcosts) == 1 and min(tcosts) > 0 else 0
         self.black_goal = [g for g in c.goal if (self.black_mask >> g) & 1]
+        #: the red facts any transition requires: all that a path depends on
+        self.transition_mask = 0
+        for o, _, _ in self.var.transitions:
+            self.transition_mask |= self.red_pre[o]
+        #: paths found, by (value, targets, the red facts transitions require)
+        self.paths: dict = {}
 
     def _path(self, R: int, b: int, targets):
         """Cheapest transition sequence from value ``b`` to one of ``targets``
-        using transitions whose red preconditions hold in ``R``."""
+        using transitions whose red preconditions hold in ``R`` (cached: the
+        answer depends on ``R`` only through :attr:`transition_mask`)."""
+        key = (b, frozenset(targets), R & self.transition_mask)
+        found = self.paths.get(key)
+        if found is None:
+            if len(self.paths) >= PATH_CACHE:
+                self.paths.clear()
+            d, path = self._search_path(R, b, targets)
+            found = self.paths[key] = (d, None if path is None else tuple(path))
+        return found
+
+    def _search_path(self, R: int, b: int, targets):
         out = self.out
         if self.uniform:
             # all transitions cost the same: breadth-first by layers, nodes in

@@ -112,3 +112,28 @@ def test_clamp_domain_default_plans(box):
     assert counts["gripper"] <= 28
     # about 50-120 evaluations with lookahead (300-1100 before it)
     assert r.statistics.evaluated < 300
+
+
+def test_cached_black_paths_give_the_same_values_and_preferred_operators():
+    """The red-black heuristic caches black-variable paths by (value, targets,
+    the red facts transitions need); a heuristic that searches every path
+    anew must agree on every state of a CantiBox search."""
+    dom = parse_domain_file(DATA / "clamps_domain.pddl")
+    prob = parse_problem_file(DATA / "cantibox_mid_e05.pddl", domain=dom)
+    c = Compiled(ground(dom, prob))
+    cached = RedBlack(c)
+    plain = RedBlack(c)
+    plain._path = lambda R, b, targets: plain._search_path(R, b, targets)
+    s = c.init
+    seen = 0
+    for _ in range(60):  # a greedy walk with every successor evaluated
+        succ = [c.apply(s, o) for o in c.applicable(s)]
+        for t in [s, *succ]:
+            h1, p1 = cached(t)
+            h2, p2 = plain(t)
+            assert (h1, p1, cached.last_plan) == (h2, p2, list(plain.last_plan))
+            seen += 1
+        if not succ:
+            break
+        s = min(succ, key=lambda t: (cached(t)[0], t))
+    assert seen > 200 and cached.paths

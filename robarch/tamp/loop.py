@@ -548,7 +548,7 @@ def plan_tamp(
             return cur["task"], cur["plan"], cur["cert"]
 
         size = improve_states[0]
-        no_periods: list = [None, set()]  # a task and the plans on which period moves found nothing in it
+        periods_task, no_periods = None, set()  # the plans on which period moves found nothing in that task
         while size <= improve_states[1] and not out_of_time():
             ts = time.perf_counter()
             c, var, ops, sym = views()
@@ -556,18 +556,18 @@ def plan_tamp(
             try:
                 cand = eliminate_actions(c, ops)
                 cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
-                if no_periods[0] is not cur["task"]:
-                    no_periods[:] = [cur["task"], set()]
+                if periods_task is not cur["task"]:
+                    periods_task, no_periods = cur["task"], set()
                 key = tuple(cand)
-                if free_order and var is not None and PERIOD_MOVES and key not in no_periods[1]:
-                    # deterministic: on the same task and plan a second walk finds nothing either
-                    # the walk stops at the first cheaper plan (a walk on plan length instead, as in
-                    # the symbolic anytime search, gave 1319.1 min over the three boxes against 1316.4)
+                if free_order and var is not None and PERIOD_MOVES and key not in no_periods:
+                    # the walk stops at the first cheaper plan; it is deterministic, so one that found
+                    # nothing is not repeated on the same task and plan (walking on plan length, as the
+                    # symbolic anytime search does, gave 1319.1 min over the three boxes against 1316.4)
                     new = improve_periods(c, cand, var, budget=budget, rng=random.Random(search_seed),
                                           moves=PERIOD_MOVES, gap_states=PERIOD_GAP_STATES, sym=sym,
                                           heuristic=lambda sub: Relaxed(sub, "add"), record=lambda o: True)
                     if new is cand:
-                        no_periods[1].add(key)
+                        no_periods.add(key)
                     cand = new
                 cand = neighbourhood_search(c, cand, max_states=size, budget=budget, sym=sym)
                 cand = eliminate_actions(c, cand)

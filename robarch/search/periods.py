@@ -271,6 +271,8 @@ def improve_periods(
 def _neighbour(periods: list[Period], rng: random.Random) -> tuple[list[Period], int] | None:
     """A random neighbouring skeleton and the first index where it differs."""
     n = len(periods)
+    if n < 2:
+        return None
     kind = rng.randrange(3)
     if kind == 2:  # move a period elsewhere in the sequence
         a = rng.randrange(n)

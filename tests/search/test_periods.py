@@ -1,6 +1,7 @@
 """Plan improvement by moving work between the periods of the black variable."""
 
 import random
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -18,7 +19,7 @@ from robarch.search.heuristics import Relaxed
 from robarch.search.invariants import black_variable
 from robarch.search.periods import _build, _from_plan, _Gaps, improve_periods, skeleton
 from robarch.search.symmetry import find_symmetries
-from tests.search.test_redblack import EMPTY, HA, HB, _tools_task
+from tests.search.test_redblack import D1, D3, EMPTY, HA, HB, _tools_task
 
 ROOT = Path(__file__).parents[2]
 DATA = Path(__file__).parent / "data"
@@ -61,6 +62,17 @@ def test_independent_work_of_one_tool_is_gathered_into_one_period():
     assert len(new) == 7 and plan_cost(c, new) == 7  # one pick and put of A less
     assert kept and kept[-1] == new
     assert len(skeleton(c, new, var)) == 2
+
+
+def test_periods_of_one_tool_merge_into_one_and_the_walk_goes_on():
+    t = _tools_task(False)
+    ops = _ops(t, "(pick a)", "(job 1)", "(put a)", "(pick a)", "(job 3)", "(put a)")
+    # a task whose goal only needs jobs 1 and 3: the two periods of tool A become one
+    t1 = replace(t, goal=(D1, D3, EMPTY))
+    c1 = Compiled(t1)
+    new = improve_periods(c1, ops, black_variable(c1), budget=Budget(None, None), rng=random.Random(0), moves=50)
+    assert replay(c1, new)[0] and len(new) == 4
+    assert len(skeleton(c1, new, black_variable(c1))) == 1
 
 
 def test_work_that_must_wait_for_another_tool_stays_in_its_own_period():

@@ -99,6 +99,7 @@ class _Gaps:
         self.pre_of = [[o for o in ops if o not in banned] for ops in c.pre_of]
         self.no_pre = [o for o in c.no_pre if o not in banned]
         self.targets: dict[tuple[int, ...], tuple[int, int]] = {}
+        self.invariant: dict[tuple[int, int], bool] = {}
 
     def target(self, period: Period | None) -> tuple[int, int]:
         """The facts that must (and must not) hold for ``period`` to run; the
@@ -111,9 +112,23 @@ class _Gaps:
             t = self.targets[key] = regress(self.c, period.ops, (0, 0))
         return t
 
+    def _sym_for(self, pos: int, neg: int):
+        """``sym`` when every symmetry maps the target onto itself (then a state
+        stands for its orbit without losing paths), else None: an orbit search
+        towards a target that names one of interchangeable objects takes
+        detours (gripper: carrying ball 3 found after moving balls 1 and 2)."""
+        if self.sym is None:
+            return None
+        key = (pos, neg)
+        ok = self.invariant.get(key)
+        if ok is None:
+            ok = self.invariant[key] = all(p(pos) == pos and p(neg) == neg for p in self.sym.elements)
+        return self.sym if ok else None
+
     def plan(self, s: int, pos: int, neg: int) -> tuple[list[int], int] | None:
-        """Cheapest operators from ``s`` to a state with ``pos`` true and
-        ``neg`` false, and that state; None when not found within the budget."""
+        """Operators from ``s`` to a state with ``pos`` true and ``neg`` false
+        (the cheapest when the heuristic is admissible), and that state; None
+        when not found within the budget."""
         key = (s, pos, neg)
         if key in self.cache:
             return self.cache[key]
@@ -127,7 +142,7 @@ class _Gaps:
             sub.no_pre = self.no_pre
             try:
                 found = eager(sub, self.heuristic(sub), budget=Budget(self.budget.deadline, self.max_states),
-                              counters=self.counters, sym=self.sym)
+                              counters=self.counters, sym=self._sym_for(pos, neg))
             except Limit as exc:
                 if exc.kind == "time":
                     raise
@@ -138,7 +153,9 @@ class _Gaps:
                 r = s
                 for o in found.ops:
                     r = c.apply(r, o)
-                out = (found.ops, r)
+                # with ``sym`` the path is retraced in real states and may end in a symmetric
+                # image of the target: only a path that reaches the target itself counts
+                out = (found.ops, r) if r & pos == pos and not r & neg else None
         self.cache[key] = out
         return out
 
@@ -236,7 +253,7 @@ def improve_periods(
     Every plan cheaper than all before goes to ``record`` when given; the
     walk stops when ``record`` returns a true value. Gaps are planned by A* with
     ``heuristic(sub)`` (default h_max) within ``gap_states`` states, on
-    canonical states under ``sym``. Raises :class:`Limit` only for the
+    canonical states under ``sym`` where the gap's target is symmetric. Raises :class:`Limit` only for the
     deadline of ``budget``."""
     counters = counters if counters is not None else Counters()
     if var is None:

@@ -140,3 +140,46 @@ def test_period_moves_merge_the_single_beam_periods_of_a_cantibox_plan():
     out = Plan(tuple(Action(t.operators[o].name, t.operators[o].args) for o in new), None)
     assert validate_plan((d, p), out).valid
     assert len(new) == 94 and out.counts() == {"assemble": 20, "gripper": 18, "clamp": 56}
+
+
+def _gripper():
+    from robarch.pddl import parse_domain_file, parse_problem_file
+    from tests.search.test_windows import DATA as WDATA
+
+    d = parse_domain_file(WDATA / "gripper_domain.pddl")
+    p = parse_problem_file(WDATA / "gripper_problem.pddl", domain=d)
+    return ground(d, p)
+
+
+def test_gaps_use_orbits_only_towards_symmetric_targets():
+    """Gripper's balls and hands are interchangeable: towards "carry b3 left"
+    an orbit search would detour (it finds the state after picking b3 equal
+    to the one after picking b1); towards "every ball in room B" it is exact."""
+    t = _gripper()
+    c = Compiled(t)
+    sym = find_symmetries(t, c)
+    gaps = _Gaps(c, set(), max_states=1000, budget=Budget(None, None), counters=Counters(), sym=sym,
+                 heuristic=lambda sub: Relaxed(sub, "add"))
+    fact = 1 << t.facts.index("(carry b3 left)")
+    ops, s = gaps.plan(c.init, fact, 0)
+    assert [str(t.operators[o]) for o in ops] == ["(pick b3 rooma left)"] and s & fact
+    assert gaps._sym_for(fact, 0) is None and gaps._sym_for(c.goal_mask, c.goal_neg_mask) is sym
+    ops, s = gaps.plan(c.init, c.goal_mask, c.goal_neg_mask)
+    assert c.is_goal(s) and len(ops) == 11  # the optimum: two trips of pick, pick, move, drop, drop, one move back
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 10_000))
+def test_period_moves_with_symmetries_return_valid_plans_on_gripper(seed):
+    """Gripper's black variable is a hand; its periods carry one ball each and
+    the gap targets name balls and hands (not symmetric)."""
+    from tests.search.test_windows import _one_ball_at_a_time
+
+    t = _gripper()
+    c = Compiled(t)
+    var = black_variable(c)
+    sym = find_symmetries(t, c)
+    ops = _one_ball_at_a_time(t)
+    new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(seed), moves=40, sym=sym,
+                          heuristic=lambda sub: Relaxed(sub, "add"))
+    assert replay(c, new)[0] and plan_cost(c, new) <= plan_cost(c, ops)

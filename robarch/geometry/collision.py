@@ -69,6 +69,21 @@ class Hit:
         return f"{what}: {self.robot} ({self.robot_box}) with {self.obstacle} ({self.obstacle_box})"
 
 
+def allowed_mask(parts, objs, allowed) -> np.ndarray:
+    """(len(parts), len(objs)) booleans: True where the (robot part, scene object) pair is in
+    ``allowed`` (a set of frozenset pairs), i.e. may touch. Only names in some allowed pair are
+    looked at."""
+    mask = np.zeros((len(parts), len(objs)), dtype=bool)
+    if allowed:
+        named = {x for pr in allowed for x in pr}
+        cols = [j for j, o in enumerate(objs) if o in named]
+        for i, p in enumerate(parts):
+            if p in named:
+                for j in cols:
+                    mask[i, j] = frozenset((p, objs[j])) in allowed
+    return mask
+
+
 class CollisionChecker:
     """Collision queries for one robot, one scene and a fixed set of attached objects.
 
@@ -127,24 +142,10 @@ class CollisionChecker:
         self._m_exact = np.asarray(exact, dtype=bool)
         self._m_geom = list(geom)  # LinkShape / Box until _geom builds its FCL geometry
 
-        wa = [o.world_arrays() for o in scene.objects]  # the scene's world boxes (scene.world_boxes()), cached per object
-        self._s_obj = tuple(o.id for o in scene.objects for _ in o.boxes)
-        self._s_name = tuple(n for w in wa for n in w[0])
-        self._s_centre = np.concatenate([w[1] for w in wa]) if wa else np.zeros((0, 3))
-        self._s_rot = np.concatenate([w[2] for w in wa]) if wa else np.zeros((0, 3, 3))
-        self._s_half = np.concatenate([w[3] for w in wa]) if wa else np.zeros((0, 3))
+        # the scene's world boxes (scene.world_boxes()), from arrays cached per object
+        self._s_obj, self._s_name, self._s_centre, self._s_rot, self._s_half = scene.world_arrays()
         self._s_aabb = np.einsum("sij,sj->si", np.abs(self._s_rot), self._s_half)
-        M, S = len(part), len(self._s_obj)
-        mask = np.ones((M, S), dtype=bool)
-        if self._allowed:  # only the names in some allowed pair can be masked
-            named = {x for pr in self._allowed for x in pr}
-            rows = [i for i in range(M) if part[i] in named]
-            cols = [j for j in range(S) if self._s_obj[j] in named]
-            for i in rows:
-                for j in cols:
-                    if frozenset((part[i], self._s_obj[j])) in self._allowed:
-                        mask[i, j] = False
-        self._env_mask = mask
+        self._env_mask = ~allowed_mask(part, self._s_obj, self._allowed)
         of_link = {li: _structural(model, li) for li in set(link)}
         structural = np.array([of_link[li] for li in link], dtype=bool)
         self._groups = tuple(np.flatnonzero(g) for g in (structural, ~structural) if g.any())
@@ -157,7 +158,7 @@ class CollisionChecker:
             while mount >= 0 and mount not in with_shape:
                 mount = model.link_parent[mount]
             links = np.flatnonzero(self._m_link[:n_links] != mount)
-            carried = np.arange(n_links, M)
+            carried = np.arange(n_links, len(part))
             pairs = np.concatenate([np.asarray(model.self_pairs, dtype=int).reshape(-1, 2),
                                     np.stack([carried.repeat(len(links)), np.tile(links, len(carried))], axis=1)])
             if self._allowed:

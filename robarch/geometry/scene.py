@@ -85,6 +85,17 @@ class Scene:
         """(object id, box name, extents, world pose) of every box."""
         return [(o.id, b.name, b.extents, o.pose @ b.pose) for o in self.objects for b in o.boxes]
 
+    def world_arrays(self) -> tuple[tuple[str, ...], tuple[str, ...], np.ndarray, np.ndarray, np.ndarray]:
+        """Every box in the world, from the objects' cached arrays: object ids, ``id/box`` names,
+        centres (S, 3), rotations (S, 3, 3), half extents (S, 3)."""
+        wa = [o.world_arrays() for o in self.objects]
+        objs = tuple(o.id for o in self.objects for _ in o.boxes)
+        names = tuple(n for w in wa for n in w[0])
+        if not wa:
+            return objs, names, np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3))
+        return (objs, names, np.concatenate([w[1] for w in wa]), np.concatenate([w[2] for w in wa]),
+                np.concatenate([w[3] for w in wa]))
+
 
 @dataclass(frozen=True, slots=True, eq=False)
 class ClampPlacement:

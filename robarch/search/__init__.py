@@ -131,7 +131,6 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
     windows always use ``views[0]``. Plans from any view are kept only when
     they are cheaper under the task's own costs (``record``).
     """
-    from robarch.search.heuristics import Relaxed
     from robarch.search.periods import improve_periods
     from robarch.search.windows import OperatorImages, improve_visit_windows, improve_windows
 
@@ -168,8 +167,7 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
             # walk on plan length reached Left's 425.4 min in 1.8 s, the walk on
             # durations stopped at 430.4 min after 1000 moves
             improve_periods(views[0][0], best(), var, budget=Budget(deadline, None), rng=rng, moves=moves,
-                            gap_states=ANYTIME_GAP_STATES, counters=counters, record=record, sym=sym,
-                            heuristic=lambda sub: Relaxed(sub, "add"))
+                            gap_states=ANYTIME_GAP_STATES, counters=counters, record=record, sym=sym)
             size = ANYTIME_VISIT_STATES << r
             rb_size = ANYTIME_VISIT_RB_STATES << r
             note(f"anytime: windows over visits of the black variable, {rb_size} (rb) and {size} (h_max) states each, plan of cost {plan_cost(c, best()):g}")

@@ -12,7 +12,7 @@ move an item to another period of the same value, swap two items of such
 periods, or move a period elsewhere in the sequence. A candidate skeleton is
 turned back into a plan gap by gap: a gap keeps the incumbent's operators
 where its period is unchanged and they still prepare it, and is otherwise
-planned anew by A* (h_max, or the heuristic given) from the state after one
+planned anew by A* (h_add by default: both callers use it) from the state after one
 period to the regression of the next (the facts its operators need), with
 every operator that enters a period's value left out, so gaps prepare and
 never do a period's work. A period that loses its last item is gone, and
@@ -81,14 +81,14 @@ def skeleton(c: Compiled, ops: list[int], var) -> list[Period] | None:
 
 
 class _Gaps:
-    """Plans for the gaps between periods: A* with ``heuristic`` (h_max by
+    """Plans for the gaps between periods: A* with ``heuristic`` (h_add by
     default), entries into the periods' values left out, results cached."""
 
     def __init__(self, c: Compiled, banned: set[int], *, max_states: int, budget: Budget, counters: Counters,
                  sym=None, heuristic=None):
         self.c = c
         self.sym = sym
-        self.heuristic = heuristic or (lambda sub: Relaxed(sub, "max"))
+        self.heuristic = heuristic or (lambda sub: Relaxed(sub, "add"))
         self.max_states = max_states
         self.budget = budget
         self.counters = counters
@@ -252,7 +252,7 @@ def improve_periods(
     returns the cheapest plan found (``ops`` itself when none is cheaper).
     Every plan cheaper than all before goes to ``record`` when given; the
     walk stops when ``record`` returns a true value. Gaps are planned by A* with
-    ``heuristic(sub)`` (default h_max) within ``gap_states`` states, on
+    ``heuristic(sub)`` (default h_add) within ``gap_states`` states, on
     canonical states under ``sym`` where the gap's target is symmetric. Raises :class:`Limit` only for the
     deadline of ``budget``."""
     counters = counters if counters is not None else Counters()

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robarch.geometry import Attached, CollisionChecker, Scene
-from robarch.geometry.collision import obb_penetration
+from robarch.geometry.collision import allowed_mask, obb_penetration
 from robarch.pddl.ast import Domain
 from robarch.plans import Plan
 from robarch.tamp.streams import GeometryStreams, Motion
@@ -114,24 +114,12 @@ def _pair_inputs(model, attached, Q: np.ndarray, scene: Scene, allowed):
     """What the clearance computations pair up, or None for an empty scene: the robot's box
     parts, half extents and world poses (N, M, 4, 4); each scene box's object, centre,
     rotation and half extents; and the (M, S) mask of allowed (robot part, object) contacts."""
-    wb = scene.world_boxes()
-    if not wb:
+    objs, _, sc, sr, sh = scene.world_arrays()
+    if not objs:
         return None
-    allowed_set = {frozenset(p) for p in allowed}
     parts, half, W = _robot_boxes(model, attached, Q)
-    objs = [o for o, _, _, _ in wb]
-    sc = np.asarray([T[:3, 3] for *_, T in wb])
-    sr = np.asarray([T[:3, :3] for *_, T in wb])
-    sh = np.asarray([e / 2 for _, _, e, _ in wb])
-    mask = np.zeros((len(parts), len(objs)), dtype=bool)  # (M, S)
-    if allowed_set:  # only the names in some allowed pair
-        named = {x for pr in allowed_set for x in pr}
-        cols = [j for j, o in enumerate(objs) if o in named]
-        for i, p in enumerate(parts):
-            if p in named:
-                for j in cols:
-                    mask[i, j] = frozenset((p, objs[j])) in allowed_set
-    return parts, half, W, objs, sc, sr, sh, mask
+    mask = allowed_mask(parts, objs, {frozenset(p) for p in allowed})  # (M, S)
+    return parts, half, W, list(objs), sc, sr, sh, mask
 
 
 #: fractions of the way from an object's lowest pair bound to its best gap so far: the pairs below are

@@ -49,7 +49,6 @@ from robarch.plans import Action, Plan
 from robarch.search import Status, solve, validate_plan
 from robarch.search.compiled import Compiled
 from robarch.search.engine import Budget, Limit, eliminate_actions, neighbourhood_search, plan_cost, relocate_blocks
-from robarch.search.heuristics import Relaxed
 from robarch.search.invariants import black_variable
 from robarch.search.periods import improve_periods
 from robarch.search.symmetry import find_symmetries
@@ -565,7 +564,7 @@ def plan_tamp(
                     # symbolic anytime search does, gave 1319.1 min over the three boxes against 1316.4)
                     new = improve_periods(c, cand, var, budget=budget, rng=random.Random(search_seed),
                                           moves=PERIOD_MOVES, gap_states=PERIOD_GAP_STATES, sym=sym,
-                                          heuristic=lambda sub: Relaxed(sub, "add"), record=lambda o: True)
+                                          record=lambda o: True)
                     if new is cand:
                         no_periods.add(key)
                     cand = new

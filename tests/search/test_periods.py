@@ -15,7 +15,6 @@ from robarch.plans import Action, Plan, read_sas_plan
 from robarch.search import validate_plan
 from robarch.search.compiled import Compiled
 from robarch.search.engine import Budget, Counters, plan_cost, replay
-from robarch.search.heuristics import Relaxed
 from robarch.search.invariants import black_variable
 from robarch.search.periods import _build, _from_plan, _Gaps, improve_periods, skeleton
 from robarch.search.symmetry import find_symmetries
@@ -135,7 +134,7 @@ def test_period_moves_merge_the_single_beam_periods_of_a_cantibox_plan():
     assert replay(c, ops)[0] and len(ops) == 96
     assert sorted(len(x.items) for x in skeleton(c, ops, var)) == [1, 1, 2, 2, 2, 2, 2, 2, 2, 4]
     new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(1), moves=600, sym=sym,
-                          gap_states=300, heuristic=lambda sub: Relaxed(sub, "add"))
+                          gap_states=300)
     assert replay(c, new)[0]
     out = Plan(tuple(Action(t.operators[o].name, t.operators[o].args) for o in new), None)
     assert validate_plan((d, p), out).valid
@@ -158,8 +157,7 @@ def test_gaps_use_orbits_only_towards_symmetric_targets():
     t = _gripper()
     c = Compiled(t)
     sym = find_symmetries(t, c)
-    gaps = _Gaps(c, set(), max_states=1000, budget=Budget(None, None), counters=Counters(), sym=sym,
-                 heuristic=lambda sub: Relaxed(sub, "add"))
+    gaps = _Gaps(c, set(), max_states=1000, budget=Budget(None, None), counters=Counters(), sym=sym)
     fact = 1 << t.facts.index("(carry b3 left)")
     ops, s = gaps.plan(c.init, fact, 0)
     assert [str(t.operators[o]) for o in ops] == ["(pick b3 rooma left)"] and s & fact
@@ -180,6 +178,5 @@ def test_period_moves_with_symmetries_return_valid_plans_on_gripper(seed):
     var = black_variable(c)
     sym = find_symmetries(t, c)
     ops = _one_ball_at_a_time(t)
-    new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(seed), moves=40, sym=sym,
-                          heuristic=lambda sub: Relaxed(sub, "add"))
+    new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(seed), moves=40, sym=sym)
     assert replay(c, new)[0] and plan_cost(c, new) <= plan_cost(c, ops)

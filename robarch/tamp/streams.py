@@ -359,7 +359,7 @@ class GeometryStreams:
         lowest = T[2, 3] - float(np.abs(T[2, :3]) @ half)
         return lowest <= tolerance
 
-    def _assembly_prep(self, beam_id: str, gtype: str) -> _SamplerPrep | Failure:
+    def _assembly_prep(self, beam_id: str, gtype: str, max_grasps: int | None = None) -> _SamplerPrep | Failure:
         cell, design = self.cell, self.cell.design
         beam = design.beam(beam_id)
         label = f"assemble {beam_id}"
@@ -381,7 +381,7 @@ class GeometryStreams:
         grasps = cell.grasps(beam_id, gtype, offsets=self.grasp_offsets)
         # every face at the centre first, then the offsets (the geometry's order within each)
         grasps = sorted(grasps, key=lambda g: self.grasp_offsets.index(g.offset) if g.offset in self.grasp_offsets else 99)
-        for g in grasps[: self.max_grasps]:
+        for g in grasps[: max_grasps or self.max_grasps]:
             att = (attach_tool(gid, gm), attach_beam(beam, gm, g))
             end = flange_for_interface(cell.kin, TB @ inverse(g.beam_in_tool))
             # the held beam may touch its neighbours (final pose); the approach's start, where the
@@ -446,7 +446,7 @@ class GeometryStreams:
         return r
 
     def _generate(self, stream: str, inputs: tuple[str, ...], prep: _SamplerPrep | Failure, rng: np.random.Generator,
-                  first: Trajectory | None = None) -> Iterator[Motion]:
+                  first: Trajectory | None = None, level: int = 1) -> Iterator[Motion]:
         if isinstance(prep, Failure):
             self.failures.append(Failure(stream, inputs, prep.label, prep.reason, prep.message))
             self.counters.sampler_failures += 1
@@ -454,11 +454,12 @@ class GeometryStreams:
         k = 0
         misses = 0
         limit = self.patience * len(prep.attached)
+        n_gantry = self.n_gantry << (max(1, level) - 1)  # level L: 2^(L-1) x the gantry samples per try
         while misses < limit:
             if first is not None:  # found already (the placement probe): yield it before sampling more
                 r, first, v = first, None, 0
             else:
-                r = self._try(prep, k, rng)
+                r = self._try(prep, k, rng, n_gantry)
                 v = k % len(prep.attached)
                 k += 1
             if not r.ok:
@@ -477,12 +478,14 @@ class GeometryStreams:
             yield m
 
     # -- the samplers (stream callables)
-    def sample_assembly(self, beam: str, grippertype: str) -> Iterator[Motion]:
+    # ``level`` (the TAMP loop's sampling level, 1 first): a sampler asked again after it ran out at a
+    # lower level gets 2^(level-1) x the gantry samples per try and level x ``max_grasps`` grasps
+    def sample_assembly(self, beam: str, grippertype: str, *, level: int = 1) -> Iterator[Motion]:
         rng = np.random.default_rng(self.rng.integers(0, 2**63))
-        prep = self._assembly_prep(self.did(beam), self.did(grippertype))
-        return self._generate("sample_assembly_motion", (beam, grippertype), prep, rng)
+        prep = self._assembly_prep(self.did(beam), self.did(grippertype), self.max_grasps * max(1, level))
+        return self._generate("sample_assembly_motion", (beam, grippertype), prep, rng, level=level)
 
-    def _sample_clamp(self, stream: str, clamptype: str, beam1: str, beam2: str, detach: bool) -> Iterator[Motion]:
+    def _sample_clamp(self, stream: str, clamptype: str, beam1: str, beam2: str, detach: bool, level: int = 1) -> Iterator[Motion]:
         rng = np.random.default_rng(self.rng.integers(0, 2**63))
         joint = self.cell.joint((self.did(beam1), self.did(beam2)))
         ctype = self.did(clamptype)
@@ -491,18 +494,18 @@ class GeometryStreams:
             prep: _SamplerPrep | Failure = Failure("", (), f"clamp {joint.earlier}-{joint.later}", FailureReason.INVALID.value, f"no clamp of type {ctype} in the design")
         else:
             pl = self.placement(joint.key)
-            probed = self._probed.get((joint.key, detach))
+            probed = self._probed.get((joint.key, detach)) if level <= 1 else None
             if probed is not None:
                 prep, first = probed
                 return self._generate(stream, (clamptype, beam1, beam2), prep, rng, first)
             prep = self._clamp_prep(joint, cids[0], pl, detach=detach)
-        return self._generate(stream, (clamptype, beam1, beam2), prep, rng)
+        return self._generate(stream, (clamptype, beam1, beam2), prep, rng, level=level)
 
-    def sample_attach(self, clamptype: str, beam1: str, beam2: str) -> Iterator[Motion]:
-        return self._sample_clamp("sample_attach_motion", clamptype, beam1, beam2, False)
+    def sample_attach(self, clamptype: str, beam1: str, beam2: str, *, level: int = 1) -> Iterator[Motion]:
+        return self._sample_clamp("sample_attach_motion", clamptype, beam1, beam2, False, level)
 
-    def sample_detach(self, clamptype: str, beam1: str, beam2: str) -> Iterator[Motion]:
-        return self._sample_clamp("sample_detach_motion", clamptype, beam1, beam2, True)
+    def sample_detach(self, clamptype: str, beam1: str, beam2: str, *, level: int = 1) -> Iterator[Motion]:
+        return self._sample_clamp("sample_detach_motion", clamptype, beam1, beam2, True, level)
 
     # -- the tests
     def _collides(self, traj_name: str, key: tuple[str, ...]) -> bool:

@@ -146,8 +146,6 @@ def load_action_map(path: str | Path) -> ActionMap:
         raise InputError([located(str(path), "an action-map file", "no such file")]) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError([Problem(str(path), f"cannot read action-map file: {exc}")]) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError([Problem(f"{path}:{exc.lineno}:{exc.colno}", f"invalid JSON: {exc.msg}")], str(path)) from None
-    return parse_action_map(data, str(path))
+    from robarch.io import parse_json
+
+    return parse_action_map(parse_json(text, str(path)), str(path))

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from robarch.errors import InputError, Problem, located
+from robarch.io import read_json
 
 FORMAT = "robarch.durations/1"
 _KEYS = {"format", "design", "units", "description", "durations_s", "robot_actions_s"}
@@ -94,14 +95,4 @@ def parse_durations(data: Any, source: str = "<durations>") -> Durations:
 def load_durations(path: str | Path) -> Durations:
     """Read and check a durations file."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError([located(str(path), "a durations file", "no such file")]) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError([Problem(str(path), f"cannot read durations file: {exc}")]) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError([Problem(f"{path}:{exc.lineno}:{exc.colno}", f"invalid JSON: {exc.msg}")], str(path)) from None
-    return parse_durations(data, str(path))
+    return parse_durations(read_json(path, what="durations file"), str(path))

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from robarch.errors import InputError, Problem, located
+from robarch.io import parse_json
 from robarch.plans import Action, Plan, read_sas_plan
 
 
@@ -64,11 +65,7 @@ def read_plan_text(text: str, source: str = "<plan>") -> Plan:
     """sas_plan text, or JSON when the text starts with ``{`` or ``[``."""
     stripped = text.lstrip()
     if stripped.startswith(("{", "[")):
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise InputError([Problem(f"{source}:{exc.lineno}:{exc.colno}", f"invalid JSON: {exc.msg}")], source) from None
-        return parse_plan_json(data, source)
+        return parse_plan_json(parse_json(text, source), source)
     return read_sas_plan(text, source)
 
 
@@ -96,8 +93,8 @@ def plan_experiment(path: str | Path) -> str | None:
     if not text.lstrip().startswith("{"):
         return None
     try:
-        data = json.loads(text)
-    except json.JSONDecodeError:
+        data = parse_json(text, str(path))
+    except InputError:
         return None
     exp = data.get("experiment") if isinstance(data, dict) else None
     return exp.upper() if isinstance(exp, str) and exp.upper() in {"E01", "E02", "E03", "E04", "E05", "E06"} else None

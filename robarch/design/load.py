@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -24,6 +25,8 @@ from robarch.design.model import (
     unit,
 )
 from robarch.errors import InputError, Problem
+from robarch.io import json_path, read_json
+from robarch.io import parse_json as _parse_json
 
 DEFAULT_PICKUP = Frame((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
 
@@ -34,34 +37,77 @@ def schema() -> dict[str, Any]:
     return json.loads(resources.files("robarch.design").joinpath("schema.json").read_text())
 
 
-def json_path(parts: list[Any] | tuple[Any, ...]) -> str:
-    out = ""
-    for p in parts:
-        if isinstance(p, int):
-            out += f"[{p}]"
-        else:
-            out += ("." if out else "") + str(p)
-    return out or "$"
-
-
 def parse_json(text: str, source: str) -> Any:
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError(
-            [Problem(f"{source}:{exc.lineno}:{exc.colno}", f"invalid JSON: {exc.msg}")], source
-        ) from None
+    """JSON through robarch's safe reader (robarch.io.parse_json); value problems by bare JSON path."""
+    return _parse_json(text, source, path_prefix="")
+
+
+#: the largest absolute coordinate, length or section size of a design (mm): 1 km, well beyond any cell
+#: and far inside what float64 geometry (FCL, numpy) computes with sub-micrometre precision
+COORD_LIMIT = 1e6
+
+
+def _number_problems(data: Any) -> list[Problem]:
+    """Non-finite numbers by JSON path (a document built in code may hold them; jsonschema lets NaN
+    through every bound)."""
+    problems: list[Problem] = []
+    stack: list[tuple[Any, tuple[Any, ...]]] = [(data, ())]
+    while stack:
+        node, path = stack.pop()
+        if isinstance(node, dict):
+            stack.extend((v, (*path, k)) for k, v in node.items())
+        elif isinstance(node, (list, tuple)):
+            stack.extend((v, (*path, i)) for i, v in enumerate(node))
+        elif isinstance(node, float) and not math.isfinite(node):
+            found = "NaN" if node != node else ("Infinity" if node > 0 else "-Infinity")
+            problems.append(Problem(json_path(list(path)), f"expected a finite number, found {found}"))
+    problems.sort(key=lambda p: p.where)
+    return problems
+
+
+def _strict_pattern(validator, pattern, instance, schema):
+    """JSON Schema's ``pattern`` with ECMA-262 semantics for ``$``: the end of the string. Python's
+    ``$`` also matches before a final newline, which let ids like ``"b1\\n"`` through."""
+    import re
+
+    from jsonschema.exceptions import ValidationError
+
+    if not isinstance(instance, str):
+        return
+    rx = pattern[:-1] + r"\Z" if pattern.endswith("$") and not pattern.endswith("\\$") else pattern
+    if not re.search(rx, instance):
+        yield ValidationError(f"expected a name matching {pattern}, found {instance!r}")
+
+
+def _range_message(err) -> str:
+    v = err.instance
+    shown = f"{v:g}" if isinstance(v, float) else (str(v) if len(str(v)) <= 24 else f"an integer of {len(str(v))} digits")
+    lo = err.schema.get("minimum", err.schema.get("exclusiveMinimum"))
+    hi = err.schema.get("maximum")
+    if lo is not None and hi is not None:
+        return f"expected a number within [{lo:g}, {hi:g}], found {shown}"
+    if hi is not None:
+        return f"expected a number <= {hi:g}, found {shown}"
+    op = ">" if "exclusiveMinimum" in err.schema else ">="
+    return f"expected a number {op} {lo:g}, found {shown}"
+
+
+@lru_cache(maxsize=1)
+def _validator_class():
+    import jsonschema
+
+    return jsonschema.validators.extend(jsonschema.Draft202012Validator, {"pattern": _strict_pattern})
 
 
 def _schema_problems(data: Any) -> list[Problem]:
-    import jsonschema
-
-    validator = jsonschema.Draft202012Validator(schema())
+    validator = _validator_class()(schema())
     problems = []
     for err in sorted(validator.iter_errors(data), key=lambda e: (list(map(str, e.absolute_path)), e.message)):
         where = json_path(list(err.absolute_path))
         if err.validator == "oneOf" and where.startswith("beams"):
             msg = "expected either 'start' and 'end' (optional 'up') or 'frame' and 'length'"
+        elif err.validator in ("minimum", "maximum", "exclusiveMinimum"):
+            msg = _range_message(err)
         elif err.validator == "additionalProperties":
             msg = err.message.replace("Additional properties are not allowed", "unknown key")
         else:
@@ -133,7 +179,7 @@ def build_design(data: dict[str, Any], source: str | None = None) -> Design:
     """
     from robarch.design.validate import check_design
 
-    problems = _schema_problems(data)
+    problems = _number_problems(data) or _schema_problems(data)
     if problems:
         raise InputError(problems, source)
 
@@ -200,13 +246,7 @@ def _with_warnings(design: Design, warnings: tuple[Problem, ...]) -> Design:
 def load_design(path: str | Path) -> Design:
     """Read, validate and build a design from a JSON file."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError([Problem(str(path), "expected a design file, found no such file")]) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError([Problem(str(path), f"cannot read design file: {exc}")]) from None
-    data = parse_json(text, str(path))
+    data = read_json(path, what="design file", path_prefix="")
     if not isinstance(data, dict):
         raise InputError([Problem("$", f"expected a JSON object, found {type(data).__name__}")], str(path))
     return build_design(data, str(path))

@@ -3,7 +3,6 @@ and finding its design file."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from robarch.errors import InputError, Problem, located
@@ -19,10 +18,9 @@ def read_plan_input(path: str | Path) -> tuple[PlanInput, dict]:
     text = read_plan_source(path)
     if not text.lstrip().startswith(("{", "[")):
         return PlanInput(read_sas_plan(text, str(path)), (), {"plan": path.name}), {}
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError([Problem(f"{path}:{exc.lineno}:{exc.colno}", f"invalid JSON: {exc.msg}")]) from None
+    from robarch.io import parse_json
+
+    data = parse_json(text, str(path))
     if isinstance(data, dict) and "actions" not in data and isinstance(data.get("plan"), list):
         data = {**data, "actions": data["plan"]}  # `robarch plan --json` output
     plan = parse_plan_json(data, str(path))

@@ -12,10 +12,9 @@ from robarch.errors import InputError, Problem
 
 
 def parse_costs(text: str, source: str = "costs.json") -> dict[str, float]:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError([Problem(f"{source}:{exc.lineno}:{exc.colno}", f"expected JSON, found a syntax error: {exc.msg}")], source) from None
+    from robarch.io import parse_json
+
+    data = parse_json(text, source)
     path = ""
     if isinstance(data, dict) and "durations_s" in data:
         data, path = data["durations_s"], "durations_s"

@@ -107,9 +107,11 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
                    seed=seed, costs=costs, progress=progress)
     times.update(dict(result.statistics.times))
     times["total"] = time.perf_counter() - t_start
-    code = {Status.SOLVED: exitcodes.OK, Status.SOLVED_OPTIMALLY: exitcodes.OK, Status.UNSOLVABLE: exitcodes.UNSOLVABLE}.get(
-        result.status, exitcodes.LIMIT)
+    from robarch.plans import status_of
+
     plan = result.plan
+    status = status_of(result.status, has_plan=plan is not None)
+    code = exitcodes.code_for_status(status)
     extra = {
         "configuration": result.configuration,
         "domain": domain.name,
@@ -126,11 +128,11 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
         doc = plan_document(
             plan, design=design.name if design else None,
             design_file=str(Path(inputs[0]).resolve()) if design else None, experiment=experiment,
-            status=result.status.name.lower(), seed=seed, statistics=statistics, **extra)
+            status=status, seed=seed, statistics=statistics, **extra)
         doc["cost"] = plan.cost if plan.cost is not None else len(plan)
         doc["plan"] = [str(a) for a in plan.actions]
     else:
-        doc = {"format": "robarch.plan/1", "status": result.status.name.lower(), "actions": None, "counts": None,
+        doc = {"format": "robarch.plan/1", "status": status, "actions": None, "counts": None,
                "cost": None, "plan": None, "statistics": statistics, **extra}
     if plan is not None and out:
         from robarch.io import write_file

@@ -26,9 +26,9 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
 
     from robarch.design import load_design
     from robarch.io import write_file
-    from robarch.plans import write_sas_plan
+    from robarch.plans import status_of, write_sas_plan
     from robarch.search.costs import load_costs
-    from robarch.tamp import TampStatus, plan_document, plan_tamp
+    from robarch.tamp import plan_document, plan_tamp
 
     t0 = time.perf_counter()
     design = load_design(design_path)
@@ -49,10 +49,11 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
     result = plan_tamp(design, experiment, rng=np.random.default_rng(seed), free_order=free_order, costs=cost_map,
                        timeout=timeout, search_seed=0, progress=progress)
     elapsed = time.perf_counter() - t0
-    code = {TampStatus.SOLVED: exitcodes.OK, TampStatus.UNSOLVABLE: exitcodes.UNSOLVABLE}.get(result.status, exitcodes.LIMIT)
+    status = status_of(result.status, has_plan=result.plan is not None)
+    code = exitcodes.code_for_status(status)
     if not result.solved:
         doc = {"format": "robarch.plan/1", "design": result.design, "experiment": result.experiment,
-               "free_order": result.free_order, "seed": seed, "status": result.status.value,
+               "free_order": result.free_order, "seed": seed, "status": status,
                "diagnosis": result.diagnosis.to_dict() if result.diagnosis else None,
                "statistics": result.statistics.as_dict()}
         if as_json:

@@ -1,6 +1,7 @@
 """One object owns terminal output: rich consoles for stdout and stderr,
-honouring ``NO_COLOR`` and non-TTY streams, and the mapping from library
-errors to one clear message and a documented exit code."""
+honouring ``NO_COLOR`` and non-TTY streams, verbosity (``-q``/``-v``), and the
+turning of library errors into one clear message and the exit code of
+:mod:`cli.exitcodes`."""
 
 from __future__ import annotations
 
@@ -13,11 +14,18 @@ from typing import Any, Callable
 import click
 
 from cli import exitcodes
-from robarch.errors import InputError, RobarchError
+from cli.interrupt import STOP
+from robarch.errors import RobarchError
 
 
 class Terminal:
-    """stdout and stderr consoles, created on first use (rich costs ~80 ms to import)."""
+    """stdout and stderr consoles, created on first use (rich costs ~80 ms to import).
+
+    ``verbosity``: -1 quiet (errors and results only), 0 normal, 1 verbose (the
+    detailed log)."""
+
+    def __init__(self, verbosity: int = 0) -> None:
+        self.verbosity = verbosity
 
     @functools.cached_property
     def out(self):
@@ -31,6 +39,12 @@ class Terminal:
 
         return Console(stderr=True, soft_wrap=True, highlight=False)
 
+    @property
+    def plain(self) -> bool:
+        """Plain lines on stderr: not a terminal, NO_COLOR set, TERM=dumb, or -q."""
+        return (self.verbosity < 0 or bool(os.environ.get("NO_COLOR")) or os.environ.get("TERM") == "dumb"
+                or not sys.stderr.isatty())
+
     def json(self, data: Any) -> None:
         click.echo(json.dumps(data, indent=2, sort_keys=False))
 
@@ -38,39 +52,52 @@ class Terminal:
         self.err.print(f"[bold red]error[/]: {message}", markup=True, highlight=False)
 
     def warning(self, message: str) -> None:
-        self.err.print(f"[yellow]warning[/]: {message}", markup=True, highlight=False)
+        if self.verbosity >= 0:
+            self.err.print(f"[yellow]warning[/]: {message}", markup=True, highlight=False)
+
+    def info(self, message: str) -> None:
+        """A line on stderr unless -q."""
+        if self.verbosity >= 0:
+            self.err.print(message, markup=False, highlight=False)
+
+
+def _problems(exc: RobarchError):
+    return getattr(exc, "problems", None) or ()
 
 
 def guarded(fn: Callable[..., int | None]) -> Callable[..., None]:
     """Run a command body; turn robarch errors into messages and exit codes.
 
-    The body returns an exit code (or None for 0). ``InputError`` prints one
-    line per problem and exits 2; other ``RobarchError`` exit 2 as well with
-    their message. Anything else is a bug: exit 1 with a short note.
+    The body gets a :class:`Terminal` (built from the ``verbosity`` keyword,
+    popped here) and returns an exit code (or None for 0). Errors with located
+    problems print one line per problem; every error's code comes from
+    :func:`cli.exitcodes.code_for_error`. ``KeyboardInterrupt`` that reaches
+    here means nothing was written: exit 130 (143 for SIGTERM). Anything else
+    is a bug: exit 1 with a short note.
     """
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> None:
-        term = Terminal()
+        verbosity = kwargs.pop("verbose", 0) - kwargs.pop("quiet", 0)
+        term = Terminal(max(-1, min(1, verbosity)))
         try:
+            STOP.check()
             code = fn(term, *args, **kwargs)
-        except InputError as exc:
-            for problem in exc.problems:
-                if problem.severity == "warning":
-                    term.warning(f"{problem.where}: {problem.message}")
+        except RobarchError as exc:
+            problems = _problems(exc)
+            for problem in problems:
+                if getattr(problem, "severity", "error") == "warning":
+                    term.warning(str(problem.where) + ": " + problem.message)
                 else:
                     term.error(f"{problem.where}: {problem.message}")
-            sys.exit(exitcodes.BAD_INPUT)
-        except RobarchError as exc:
-            term.error(str(exc))
-            sys.exit(getattr(exc, "exit_code", exitcodes.BAD_INPUT))
-        except click.exceptions.Exit:
-            raise
-        except click.ClickException:
+            if not problems:
+                term.error(str(exc))
+            sys.exit(exitcodes.code_for_error(exc))
+        except (click.exceptions.Exit, click.ClickException):
             raise
         except KeyboardInterrupt:
-            term.error("interrupted")
-            sys.exit(130)
+            term.error(f"interrupted ({STOP.name}); nothing written")
+            sys.exit(STOP.nothing_written_code())
         except Exception as exc:  # a bug: say so briefly; ROBARCH_DEBUG=1 shows the traceback
             if os.environ.get("ROBARCH_DEBUG"):
                 raise

@@ -31,8 +31,15 @@ class RobarchError(Exception):
     """Base class of every error robarch raises on purpose."""
 
 
+class InternalError(RobarchError):
+    """A bug in robarch (a failed internal check), never bad input.
+
+    Library modules subclass it for their own consistency checks; the command
+    line always exits 1 for it (cli/exitcodes.py)."""
+
+
 class InputError(RobarchError):
-    """Bad input: one or more located problems. Exit code 2 on the CLI."""
+    """Bad input: one or more located problems."""
 
     def __init__(self, problems: list[Problem] | tuple[Problem, ...], source: str | None = None):
         self.problems = tuple(problems)
@@ -43,3 +50,11 @@ class InputError(RobarchError):
 def located(where: str, expected: str, found: str) -> Problem:
     """A problem phrased as 'expected X, found Y' at ``where``."""
     return Problem(where, f"expected {expected}, found {found}")
+
+
+class UnwritableOutput(RobarchError):
+    """An output path (``option`` names the option, e.g. ``--out``) cannot be written."""
+
+    def __init__(self, option: str, path: str, reason: str):
+        self.option, self.path, self.reason = option, path, reason
+        super().__init__(f"cannot write {option} {path}: {reason}")

@@ -99,6 +99,39 @@ def read_sas_plan(text: str, source: str = "<plan>") -> Plan:
 
 PLAN_FORMAT = "robarch.plan/1"
 
+#: the one status vocabulary of plan documents and of the command line's exit codes
+#: (cli/exitcodes.py): a plan (solved, solved_optimally, stopped_early) or none
+STATUSES = ("solved", "solved_optimally", "stopped_early", "unsolvable_proven", "unsolvable_incomplete",
+            "time_limit", "memory_limit")
+PLAN_STATUSES = frozenset({"solved", "solved_optimally", "stopped_early"})
+
+#: (enum class name, member name) -> document status; search.Status and tamp.TampStatus
+_STATUS_OF = {
+    ("Status", "SOLVED"): "solved",
+    ("Status", "SOLVED_OPTIMALLY"): "solved_optimally",
+    ("Status", "UNSOLVABLE"): "unsolvable_proven",  # the search space was exhausted
+    ("Status", "TIME_LIMIT"): "time_limit",
+    ("Status", "MEMORY_LIMIT"): "memory_limit",
+    ("TampStatus", "SOLVED"): "solved",
+    ("TampStatus", "UNSOLVABLE"): "unsolvable_incomplete",  # "unsolvable at the sampling budget"
+    ("TampStatus", "UNSOLVABLE_PROVEN"): "unsolvable_proven",
+    ("TampStatus", "UNSOLVABLE_INCOMPLETE"): "unsolvable_incomplete",
+    ("TampStatus", "TIME_LIMIT"): "time_limit",
+    ("TampStatus", "INTERRUPTED"): "stopped_early",
+}
+
+
+def status_of(status: object, *, has_plan: bool) -> str:
+    """The document status of a planner's status (``robarch.search.Status`` or
+    ``robarch.tamp.TampStatus``); a run that ended on a limit or an interrupt with
+    a plan in hand is ``stopped_early``."""
+    out = _STATUS_OF[(type(status).__name__, getattr(status, "name", ""))]
+    if has_plan and out not in PLAN_STATUSES:
+        return "stopped_early"
+    if not has_plan and out in PLAN_STATUSES:
+        raise ValueError(f"status {out!r} without a plan")
+    return out
+
 
 def plan_document(plan: Plan, *, design: str | None, experiment: str | None, status: str, seed: int = 0,
                   free_order: bool = False, design_file: str | None = None, statistics: dict | None = None,

@@ -45,12 +45,7 @@ ZONES: Mapping[str, float] = {"transit": 50.0, "approach": 5.0, "precise": 1.0}
 
 
 class ExportError(RobarchError):
-    """A plan cannot be turned into a robot program: located problems (movement ids, plan steps).
-
-    ``exit_code`` 12 (invalid plan) on the command line.
-    """
-
-    exit_code = 12
+    """A plan cannot be turned into a robot program: located problems (movement ids, plan steps)."""
 
     def __init__(self, problems: list[Problem] | tuple[Problem, ...]):
         self.problems = tuple(problems)
@@ -58,9 +53,7 @@ class ExportError(RobarchError):
 
 
 class UnsupportedRobot(RobarchError):
-    """A writer cannot drive this robot (e.g. URScript and external axes). Exit code 2."""
-
-    exit_code = 2
+    """A writer cannot drive this robot (e.g. URScript and external axes)."""
 
 
 @dataclass(frozen=True, slots=True)

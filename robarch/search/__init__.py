@@ -27,7 +27,7 @@ import random
 import time
 from typing import Callable, Mapping
 
-from robarch.errors import RobarchError
+from robarch.errors import InternalError
 from robarch.pddl.ground import Task
 from robarch.plans import Action, Plan
 from robarch.search.compiled import Compiled
@@ -90,10 +90,8 @@ __all__ = [
 ]
 
 
-class InvalidPlanError(RobarchError):
+class InvalidPlanError(InternalError):
     """A plan the planner produced failed validation: a bug, never bad input."""
-
-    exit_code = 1
 
 
 def _to_plan(task: Task, c: Compiled, ops: list[int], unit: bool) -> Plan:
@@ -179,8 +177,9 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
                                   rb_states=rb_size, record=keep, failed=failed, sym=sym,
                                   images=images, counters=counters, make_rb=make_uh, visits=ANYTIME_VISITS)
         size = ANYTIME_WINDOW_STATES << (r // 2)
+        # windows regress the plan's suffix through STRIPS operators only
         note(f"anytime: {ANYTIME_WINDOWS} windows re-planned within {size} states each, plan of cost {plan_cost(c, best()):g}")
-        for _ in range(ANYTIME_WINDOWS):
+        for _ in range(ANYTIME_WINDOWS if not c.general else 0):
             new = improve_windows(cv, best(), make_h, var=var, budget=Budget(deadline, None), rng=rng, attempts=1,
                                   max_states=size, sym=sym, images=images, counters=counters)
             record(new)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from robarch.plans import PLAN_FORMAT, plan_document as _document
+from robarch.plans import PLAN_FORMAT, plan_document as _document, status_of
 from robarch.tamp.loop import TampResult
 
 __all__ = ["PLAN_FORMAT", "plan_document"]
@@ -18,7 +18,7 @@ def plan_document(result: TampResult, *, seed: int, design_file: str | None = No
         trajectories.append(m.trajectory.to_dict() if m else None)
     return _document(
         result.plan, design=result.design, design_file=design_file, experiment=result.experiment,
-        free_order=result.free_order, seed=seed, status=result.status.value,
+        free_order=result.free_order, seed=seed, status=status_of(result.status, has_plan=True),
         statistics=result.statistics.as_dict(), trajectories=trajectories,
         certificate=result.certificate.to_dict() if result.certificate else None,
     )

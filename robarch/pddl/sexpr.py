@@ -15,6 +15,11 @@ from robarch.errors import InputError, Problem
 
 _TOKEN = re.compile(r";[^\n]*|\(|\)|[^\s();]+")
 
+#: deepest nesting of lists read; every later stage (normalisation, grounding) recurses once per
+#: level, so deeper input is refused here, located, instead of a RecursionError later.
+#: Real domains nest under 20.
+MAX_DEPTH = 100
+
 
 class Node:
     """A symbol (``text`` set, ``items`` None) or a list (``items`` set)."""
@@ -55,8 +60,9 @@ class Node:
         return "(" + " ".join(repr(i) for i in self.items) + ")"
 
 
-def parse_sexprs(text: str, source: str) -> list[Node]:
-    """All top-level S-expressions of ``text``; raises InputError on unbalanced parentheses."""
+def parse_sexprs(text: str, source: str, *, max_depth: int = MAX_DEPTH) -> list[Node]:
+    """All top-level S-expressions of ``text``; raises InputError on unbalanced parentheses
+    and on lists nested deeper than ``max_depth``."""
     line_starts = [0]
     for m in re.finditer("\n", text):
         line_starts.append(m.end())
@@ -73,6 +79,9 @@ def parse_sexprs(text: str, source: str) -> list[Node]:
             continue
         line, col = loc(m.start())
         if tok == "(":
+            if len(stack) >= max_depth:
+                raise InputError([Problem(f"{source}:{line}:{col}",
+                                          f"expected lists nested at most {max_depth} deep, found deeper nesting")], source)
             stack.append(Node(None, [], line, col, source))
         elif tok == ")":
             if not stack:

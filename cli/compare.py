@@ -175,6 +175,9 @@ def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], du
         fmt = Path(chart).suffix.lower().lstrip(".")
         if fmt not in ("png", "svg"):
             raise InputError([Problem("--chart", f"expected a .png or .svg file name, found '{chart}'")])
+        from cli.outputs import check_file
+
+        check_file("--chart", chart)
     loaded = [load_design(p) for p in designs]
     for d in loaded:
         for w in d.warnings:

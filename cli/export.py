@@ -31,6 +31,11 @@ FORMATS = ("json", "rapid", "urscript", "krl", "report")
 @guarded
 def command(term: Terminal, plan, fmt, out, design, seed, render, as_json) -> int:
     """Write robot programs (JSON, ABB RAPID, URScript, KUKA KRL) or a report from a plan."""
+    from cli.outputs import check_dir
+
+    check_dir("--out", out)
+    if render:
+        check_dir("--render", render)
     from robarch.design import load_design
     from robarch.export import ExpandOptions, expand
     from robarch.export.planfile import find_design, read_plan_input

@@ -19,6 +19,10 @@ EXPERIMENT_CHOICES = ("E01", "E02", "E03", "E04", "E05", "E06", "all")
 @guarded
 def command(term: Terminal, design: str, experiment: str, out: str, free_order: bool, as_json: bool) -> int:
     """Write domain.pddl, problem.pddl (and stream.pddl for E04/E06) for DESIGN."""
+    from cli.outputs import check_dir
+
+    if out != "-":
+        check_dir("--out", out)
     from robarch.design import load_design
     from robarch.generate import EXPERIMENTS, generate
     from robarch.io import write_tree

@@ -49,6 +49,12 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
     DOMAIN PROBLEM are PDDL files; a single DESIGN (JSON) needs --experiment
     (E01, E02, E03 or E05). The plan goes to stdout (or --out) in sas_plan form.
     """
+    from cli.outputs import check_dir, check_file
+
+    if out:
+        check_file("--out", out)
+    if render_dir:
+        check_dir("--render", render_dir)
     from robarch.errors import InputError, Problem
     from robarch.pddl import ground, parse_domain, parse_domain_file, parse_problem, parse_problem_file
     from robarch.plans import write_sas_plan

@@ -16,6 +16,7 @@ STOPPED_EARLY = 3
 UNSOLVABLE = 10
 LIMIT = 11
 INVALID_PLAN = 12
+SOME_FAILED = 13
 INTERRUPTED = 130
 TERMINATED = 143
 
@@ -28,6 +29,7 @@ CODES: dict[int, tuple[str, str]] = {
     UNSOLVABLE: ("unsolvable", "proven unsolvable: no plan exists"),
     LIMIT: ("limit", "no plan: a limit was reached (time, memory, sampling budget); not a proof"),
     INVALID_PLAN: ("invalid-plan", "a given plan does not replay on its problem (compare, export)"),
+    SOME_FAILED: ("some-failed", "batch: every run recorded, at least one did not solve (see the summary)"),
     INTERRUPTED: ("interrupted", "interrupted by SIGINT (Ctrl-C) before anything was written"),
     TERMINATED: ("terminated", "terminated by SIGTERM before anything was written"),
 }

@@ -243,10 +243,18 @@ def _with_warnings(design: Design, warnings: tuple[Problem, ...]) -> Design:
     return dataclasses.replace(design, warnings=warnings)
 
 
-def load_design(path: str | Path) -> Design:
-    """Read, validate and build a design from a JSON file."""
+def load_design(path: str | Path, *, mapping: dict[str, Any] | None = None) -> Design:
+    """Read, validate and build a design from a JSON file.
+
+    A compas_timber ``TimberModel`` file (told by its ``dtype``) is converted
+    first (:mod:`robarch.design.compas`; ``mapping`` overrides its defaults).
+    """
     path = Path(path)
     data = read_json(path, what="design file", path_prefix="")
     if not isinstance(data, dict):
         raise InputError([Problem("$", f"expected a JSON object, found {type(data).__name__}")], str(path))
+    from robarch.design import compas
+
+    if compas.is_model(data):
+        return compas.build_from_model(data, source=str(path), mapping=mapping)
     return build_design(data, str(path))

@@ -8,6 +8,7 @@ from pathlib import Path
 import click
 
 from cli import exitcodes
+from cli.batch import batch_hook
 from cli.terminal import Terminal, guarded
 
 EXPERIMENTS = ("E01", "E02", "E03", "E04", "E05", "E06")
@@ -132,7 +133,7 @@ def print_tables(term: Terminal, comparison) -> None:
 
 
 @click.command("compare")
-@click.argument("designs", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.argument("designs", nargs=-1, required=True, type=click.Path())  # a batch folder: cli/batch.py
 @click.option("--plan", "plans", multiple=True, metavar="FILE",
               help="Plan to price (sas_plan text or robarch JSON); one per design, in design order; "
                    "repeat for more plan rows.")
@@ -151,6 +152,7 @@ def print_tables(term: Terminal, comparison) -> None:
 @click.option("--chart", type=click.Path(dir_okay=False), metavar="FILE.png|svg",
               help="Write a stacked bar chart per plan and action group.")
 @guarded
+@batch_hook("compare")
 def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], durations: tuple[str, ...],
             experiment: str, action_map: str | None, domains: tuple[str, ...], problems: tuple[str, ...],
             no_validate: bool, as_json: bool, chart: str | None) -> int:

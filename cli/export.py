@@ -13,13 +13,14 @@ from __future__ import annotations
 
 import click
 
+from cli.batch import batch_hook
 from cli.terminal import Terminal, guarded
 
 FORMATS = ("json", "rapid", "urscript", "krl", "report")
 
 
 @click.command("export")
-@click.argument("plan", type=click.Path(dir_okay=False))
+@click.argument("plan", type=click.Path())  # a batch folder: cli/batch.py
 @click.option("--format", "-f", "fmt", type=click.Choice(FORMATS), required=True, help="Output format.")
 @click.option("--out", "-o", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
 @click.option("--design", "-d", "design", type=click.Path(dir_okay=False),
@@ -29,6 +30,7 @@ FORMATS = ("json", "rapid", "urscript", "krl", "report")
               help="Also write a PNG per beam and a .glb of the finished structure into this folder.")
 @click.option("--json", "as_json", is_flag=True, help="Print the files written and the counts as JSON.")
 @guarded
+@batch_hook("export")
 def command(term: Terminal, plan, fmt, out, design, seed, render, as_json) -> int:
     """Write robot programs (JSON, ABB RAPID, URScript, KUKA KRL) or a report from a plan."""
     from cli.outputs import check_dir

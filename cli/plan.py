@@ -15,6 +15,7 @@ from pathlib import Path
 import click
 
 from cli import exitcodes
+from cli.batch import batch_hook
 from cli.terminal import Terminal, guarded
 
 SEARCH_CHOICES = ("lazy-gbfs", "gbfs", "wastar", "lazy-wastar", "astar")
@@ -37,11 +38,12 @@ TAMP_EXPERIMENTS = ("E04", "E06")
               help="JSON mapping action names to costs (e.g. durations in seconds), flat or under 'durations_s'.")
 @click.option("--timeout", type=click.FloatRange(min=0.0, min_open=True), default=None, help="Seconds before giving up (anytime: the budget).")
 @click.option("--seed", type=int, default=0, show_default=True, help="0 keeps operator order; others shuffle successors reproducibly.")
-@click.option("--out", "-o", "out", type=click.Path(dir_okay=False), help="Write the plan in sas_plan form to this file.")
+@click.option("--out", "-o", "out", type=click.Path(), help="Write the plan in sas_plan form to this file (a batch: the folder).")
 @click.option("--json", "as_json", is_flag=True, help="Print plan, counts by action kind and statistics as JSON.")
 @click.option("--free-order", is_flag=True, help="E06: drop the design's fixed assembly order.")
 @click.option("--render", "render_dir", type=click.Path(file_okay=False), help="E04/E06: write a scene per plan step here.")
 @guarded
+@batch_hook("plan")
 def command(term: Terminal, inputs, experiment, search, heuristic, weight, optimal, anytime, costs_file, timeout, seed, out,
             as_json, free_order, render_dir) -> int:
     """Plan with the built-in heuristic search planner.

@@ -204,6 +204,7 @@ def solve(
     improve: bool = True,
     max_states: int | None = 5_000_000,
     progress: Callable[[str], None] | None = None,
+    on_plan: Callable[[Plan], None] | None = None,
     symmetry: bool = True,
     lookahead: bool = True,
 ) -> SearchResult:
@@ -215,7 +216,9 @@ def solve(
     optimal A* expand each orbit of interchangeable objects once (see
     :mod:`robarch.search.symmetry`). ``lookahead`` lets ``lazy-gbfs`` follow
     the heuristic's red-black or relaxed plan from every evaluated state
-    (:func:`robarch.search.engine.lookahead`).
+    (:func:`robarch.search.engine.lookahead`). ``on_plan`` is called with
+    each new best plan as it is found (not yet validated; the final plan is),
+    so a caller keeps its best plan when the search is interrupted.
     """
     start = time.perf_counter()
     deadline = start + timeout if timeout is not None else None
@@ -273,6 +276,8 @@ def solve(
             best = ops
             improvements.append((time.perf_counter() - start, plan_cost(c, ops), len(ops)))
             note(f"plan found: cost {plan_cost(c, ops):g}, {len(ops)} steps, {time.perf_counter() - start:.2f} s")
+            if on_plan is not None:
+                on_plan(_to_plan(task, c, ops, unit))
 
     if task.unsolvable:
         status = Status.UNSOLVABLE
@@ -307,6 +312,8 @@ def solve(
                     lower_bound = plan_cost(c, best)
                     improvements.append((time.perf_counter() - start, lower_bound, len(best)))
                     status = Status.SOLVED_OPTIMALLY
+                    if on_plan is not None:
+                        on_plan(_to_plan(task, c, best, unit))
                 else:
                     record(out.ops)
                     status = Status.SOLVED

@@ -10,7 +10,7 @@ from robarch.pddl.ast import (
     StreamFile,
     TypedName,
 )
-from robarch.pddl.ground import Grounder, GroundingError, Operator, Task, ground
+from robarch.pddl.ground import Axiom, CondEffect, Grounder, GroundingBug, GroundingError, Operator, Task, derived_closure, ground
 from robarch.pddl.reader import (
     SUPPORTED_REQUIREMENTS,
     parse_domain,
@@ -41,8 +41,12 @@ __all__ = [
     "StreamDef",
     "StreamFile",
     "TypedName",
+    "Axiom",
+    "CondEffect",
     "Grounder",
+    "GroundingBug",
     "GroundingError",
+    "derived_closure",
     "Operator",
     "Task",
     "ground",

@@ -179,6 +179,17 @@ class ActionDef:
 
 
 @dataclass(frozen=True, slots=True)
+class DerivedDef:
+    """A derived predicate rule ``(:derived (name ?x ...) formula)`` (an axiom):
+    the atom holds in a state exactly when some rule for it has a true body."""
+
+    name: str
+    params: tuple[TypedName, ...]
+    body: Formula
+    where: str = field(default="", compare=False)
+
+
+@dataclass(frozen=True, slots=True)
 class Domain:
     """A PDDL domain as read, with its source and located warnings."""
 
@@ -192,6 +203,15 @@ class Domain:
     source: str = field(default="domain.pddl", compare=False)
     #: located warnings found while reading (undeclared features, ...)
     warnings: tuple[Problem, ...] = field(default=(), compare=False)
+    #: derived predicate rules (their predicates are among ``predicates``)
+    derived: tuple[DerivedDef, ...] = ()
+
+    @property
+    def type_predicates(self) -> frozenset[str]:
+        """Type names usable as unary predicates (those not declared as predicates):
+        ``(aircraft ?x)`` holds when ``?x`` is of type aircraft, as in Fast Downward."""
+        declared = {p.name for p in self.predicates}
+        return frozenset(t.name for t in self.types if t.name not in declared) | (frozenset() if OBJECT in declared else frozenset({OBJECT}))
 
     def action(self, name: str) -> ActionDef:
         for a in self.actions:

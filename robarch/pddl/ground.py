@@ -10,7 +10,14 @@ Quantifiers are expanded over the objects of their types with static atoms
 folded away on the way; what remains is brought into disjunctive normal
 form and each disjunct becomes one ground operator with positive and
 negative preconditions. Conditional effects whose conditions stay fluent
-are compiled away by splitting the operator.
+are kept in the operator (:class:`CondEffect`, conditions read in the state
+before the action, an add beating a delete of the same fact), as Fast
+Downward's translator keeps them, so an action with many of them stays one
+operator. Type names used as unary predicates are static atoms of the
+objects of the type. Derived predicates (``:derived``) are grounded by the
+same reachability join into :class:`Axiom` rules, stratified into layers:
+a state's derived facts are the least fixpoint of each layer in turn, a
+negated derived fact in a body being one of a lower layer.
 
 :class:`Grounder` keeps the normalised schemas, so grounding the same
 domain and problem again with extra initial facts (what the TAMP loop does
@@ -24,7 +31,7 @@ from collections import deque
 from dataclasses import dataclass, field, replace
 from typing import Iterable, Mapping
 
-from robarch.errors import InputError, Problem, RobarchError
+from robarch.errors import InputError, InternalError, Problem, RobarchError
 from robarch.pddl.ast import (
     OBJECT,
     AddEffect,
@@ -49,11 +56,38 @@ from robarch.pddl.normalize import conjuncts, lift_exists, nnf
 #: names of artificial operators (goal disjunctions); never shown in plans
 GOAL_OPERATOR = "__reach_goal"
 MAX_DISJUNCTS = 4096
-MAX_CONDITIONAL_SPLIT = 256
 
 
 class GroundingError(RobarchError):
     """The task is too large or uses a construct the grounder cannot compile."""
+
+
+class GroundingBug(InternalError):
+    """An inconsistency inside the grounder: a bug, never bad input (exit 1)."""
+
+
+@dataclass(frozen=True, slots=True)
+class CondEffect:
+    """A conditional effect of an operator: when the facts ``pre`` are true and
+    ``pre_neg`` false in the state the operator is applied in, ``add`` and
+    ``delete`` happen too."""
+
+    pre: tuple[int, ...]
+    pre_neg: tuple[int, ...]
+    add: tuple[int, ...]
+    delete: tuple[int, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Axiom:
+    """A ground derived-predicate rule: ``head`` holds when ``pre`` are true and
+    ``pre_neg`` false; rules of ``layer`` k read facts derived in layers < k
+    negatively (stratification) and their own layer only positively."""
+
+    head: int
+    pre: tuple[int, ...]
+    pre_neg: tuple[int, ...]
+    layer: int = 0
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,6 +103,8 @@ class Operator:
     delete: tuple[int, ...]
     cost: float = 1.0
     artificial: bool = False
+    #: conditional effects (empty for STRIPS operators)
+    conditional: tuple[CondEffect, ...] = ()
 
     def __str__(self) -> str:
         return "(" + " ".join((self.name, *self.args)) + ")"
@@ -97,6 +133,18 @@ class Task:
     atoms: tuple[tuple[str, tuple[str, ...]], ...] = ()
     #: static atoms true in every state (folded away from the operators)
     static: frozenset = field(default=frozenset(), compare=False, hash=False)
+    #: derived-predicate rules; their heads are the derived facts, never in ``init``
+    #: as given (:func:`derived_closure` computes them for a state)
+    axioms: tuple[Axiom, ...] = ()
+
+    @property
+    def derived(self) -> frozenset[int]:
+        return frozenset(a.head for a in self.axioms)
+
+    @property
+    def general(self) -> bool:
+        """Whether the task has conditional effects or axioms (not plain STRIPS)."""
+        return bool(self.axioms) or any(op.conditional for op in self.operators)
 
     def fact_id(self, text: str) -> int:
         return self.facts.index(text)
@@ -146,6 +194,7 @@ class _Schema:
     effects: list
     cost: object  # float | FunctionTerm | None
     free: list  # params not occurring in any join atom
+    axiom: bool = False  # a derived-predicate rule (its one effect is the head)
 
 
 def _flatten_effect(e, variables=(), condition=None, out=None, costs=None):
@@ -227,7 +276,9 @@ class Grounder:
         self.type_sets = {t: frozenset(v) for t, v in self.type_objects.items()}
         self._guards: dict[int, tuple] = {}  # id(Forall) -> (Forall, guard or None), see _guard
 
-        self.predicates = {p.name: p.arity for p in domain.predicates}
+        self.predicates = {t: 1 for t in domain.type_predicates} | {p.name: p.arity for p in domain.predicates}
+        #: type names standing for unary predicates: static atoms of their objects
+        self.type_atoms = [(t, (o,)) for t in sorted(domain.type_predicates) for o in self.type_objects.get(t, [])]
         problems = []
         for a in problem.init:
             if a.predicate not in self.predicates:
@@ -251,6 +302,15 @@ class Grounder:
             params, conj = lift_exists(action.parameters, nnf(action.precondition))
             self.schemas.append(_Schema(action.name, params, len(action.parameters), [], [], [], set(), effects, costs[0] if costs else None, []))
             self.schemas[-1].residual = conj  # split below, once statics are known
+        self.derived_preds = {d.name for d in domain.derived}
+        for d in domain.derived:
+            head = Atom(d.name, tuple(p.name for p in d.params))
+            params, conj = lift_exists(d.params, nnf(d.body))
+            self.fluent.add(d.name)
+            self.schemas.append(_Schema(f"__derive {d.name}", params, len(d.params), [], [], [], set(), [_EffectEntry((), None, head, True)],
+                                        None, [], axiom=True))
+            self.schemas[-1].residual = conj
+        self.layers = _stratify(domain)
         for s in self.schemas:
             conj = s.residual
             s.residual = []
@@ -291,8 +351,10 @@ class Grounder:
     def ground(self, extra_init: Iterable = ()) -> Task:
         """Ground with the problem's initial state plus ``extra_init`` (atoms or
         ``(predicate, args)`` pairs, e.g. facts certified by streams)."""
-        init_keys: list[_Key] = []
+        init_keys: list[_Key] = list(self.type_atoms)
         for a in self.problem.init:
+            if a.predicate in self.derived_preds:
+                continue  # derived facts follow from the rules, never from :init
             init_keys.append((a.predicate, a.args))
         for a in extra_init:
             if isinstance(a, Atom):
@@ -570,6 +632,7 @@ class Grounder:
             raise TypeError(f)
 
         ops: dict[tuple, Operator] = {}
+        axioms: dict[tuple, Axiom] = {}
         for si, s in enumerate(self.schemas):
             for b in reached[si]:
                 parts = [ground_f(c, b) for c in s.join] + [ground_f(c, b) for c in s.residual]
@@ -579,19 +642,30 @@ class Grounder:
                 disjuncts = _dnf(pre_f)
                 if not disjuncts:
                     continue
+                if s.axiom:
+                    e = s.effects[0]
+                    k = (e.atom.predicate, tuple(b.get(a, a) for a in e.atom.args))
+                    head = fid.get(k)
+                    if head is None:  # cannot happen: a fired rule's head is reached
+                        raise GroundingBug(f"internal: unreachable derived fact {k}")
+                    layer = self.layers[e.atom.predicate]
+                    for pos, neg in disjuncts:
+                        ax = Axiom(head, tuple(sorted(pos)), tuple(sorted(neg)), layer)
+                        axioms.setdefault((ax.head, ax.pre, ax.pre_neg), ax)
+                    continue
                 adds: set[int] = set()
                 dels: set[int] = set()
                 conditional: list = []
                 for e in s.effects:
                     for nb in self._bindings(e.variables, b):
+                        cond = True if e.condition is None else ground_f(e.condition, nb)
+                        if cond is False:
+                            continue
                         k = (e.atom.predicate, tuple(nb.get(a, a) for a in e.atom.args))
                         i = fid.get(k)
                         if i is None:
                             if e.add:  # cannot happen: reachable adds are in reach
-                                raise GroundingError(f"internal: unreachable add effect {k}")
-                            continue
-                        cond = True if e.condition is None else ground_f(e.condition, nb)
-                        if cond is False:
+                                raise GroundingBug(f"internal: unreachable add effect {k} of action '{s.name}'")
                             continue
                         if cond is True:
                             (adds if e.add else dels).add(i)
@@ -600,11 +674,10 @@ class Grounder:
                 cost = self._cost(s, b)
                 own = tuple(b[p.name] for p in s.params[: s.n_own])
                 for pos, neg in disjuncts:
-                    for pos2, neg2, a2, d2 in _split_conditional(pos, neg, conditional):
-                        add = adds | a2
-                        dele = (dels | d2) - add
-                        op = Operator(s.name, own, tuple(sorted(pos2)), tuple(sorted(neg2)), tuple(sorted(add)), tuple(sorted(dele)), cost)
-                        ops.setdefault((op.name, op.args, op.pre, op.pre_neg, op.add, op.delete), op)
+                    add, dele, cond_effects = _conditional(pos, neg, adds, dels, conditional)
+                    op = Operator(s.name, own, tuple(sorted(pos)), tuple(sorted(neg)), tuple(sorted(add)), tuple(sorted(dele)), cost,
+                                  conditional=cond_effects)
+                    ops.setdefault((op.name, op.args, op.pre, op.pre_neg, op.add, op.delete, op.conditional), op)
 
         goal_g = ground_f(self.goal, {})
         unsolvable = False
@@ -623,10 +696,12 @@ class Grounder:
             atoms.append(("__goal_reached", ()))
             for n, (pos, neg) in enumerate(goal_disj):
                 op = Operator(GOAL_OPERATOR, (str(n),), tuple(sorted(pos)), tuple(sorted(neg)), (g,), (), 0.0, True)
-                ops[(op.name, op.args, op.pre, op.pre_neg, op.add, op.delete)] = op
+                ops[(op.name, op.args, op.pre, op.pre_neg, op.add, op.delete, op.conditional)] = op
             goal_pos = (g,)
         init = frozenset(fid[k] for k in init_keys if k in fid)
-        operators = tuple(sorted(ops.values(), key=lambda o: (o.name, o.args, o.pre, o.pre_neg, o.add, o.delete)))
+        operators = tuple(sorted(ops.values(), key=lambda o: (o.name, o.args, o.pre, o.pre_neg, o.add, o.delete, o.conditional)))
+        derived_ids = {a.head for a in axioms.values()}
+        init = frozenset(i for i in init if i not in derived_ids)
         return Task(
             self.problem.name,
             tuple(facts),
@@ -639,6 +714,7 @@ class Grounder:
             warnings=tuple(self.warnings),
             atoms=tuple(atoms),
             static=static,
+            axioms=tuple(sorted(axioms.values(), key=lambda a: (a.layer, a.head, a.pre, a.pre_neg))),
         )
 
     def _cost(self, s: _Schema, b: dict) -> float:
@@ -719,32 +795,101 @@ def _minimise(ds):
     return out
 
 
-def _negate(g):
-    if g[0] == "l":
-        return ("l", g[1], not g[2])
-    return ("or" if g[0] == "and" else "and", [_negate(p) for p in g[1]])
-
-
-def _split_conditional(pos, neg, conditional):
-    """Compile fluent conditional effects away: one operator per combination of
-    which conditions hold (each combination's condition added to the precondition)."""
-    variants = [(frozenset(pos), frozenset(neg), frozenset(), frozenset())]
-    # group effects sharing a condition
+def _conditional(pos, neg, adds: set, dels: set, conditional: list):
+    """Unconditional adds and deletes, and the conditional effects of one
+    operator with precondition ``pos``/``neg``: effects sharing a condition
+    grouped, each condition as one :class:`CondEffect` per disjunct of its DNF,
+    condition literals the precondition already fixes dropped, disjuncts the
+    precondition contradicts dropped, and an effect whose condition the
+    precondition implies made unconditional."""
+    add, dele = set(adds), set(dels)
     groups: dict = {}
     for cond, i, is_add in conditional:
-        groups.setdefault(repr(cond), [cond, set(), set()])
-        groups[repr(cond)][1 if is_add else 2].add(i)
+        g = groups.setdefault(repr(cond), [cond, set(), set()])
+        g[1 if is_add else 2].add(i)
+    found: dict = {}
     for cond, gadd, gdel in groups.values():
-        nxt = []
-        for p, n, a, d in variants:
-            for cp, cn in _dnf(("and", [cond] + [("l", x, True) for x in p] + [("l", x, False) for x in n])):
-                nxt.append((cp, cn, a | gadd, d | gdel))
-            for cp, cn in _dnf(("and", [_negate(cond)] + [("l", x, True) for x in p] + [("l", x, False) for x in n])):
-                nxt.append((cp, cn, a, d))
-        variants = nxt
-        if len(variants) > MAX_CONDITIONAL_SPLIT:
-            raise GroundingError(f"conditional effects split one action into more than {MAX_CONDITIONAL_SPLIT} operators")
-    return variants
+        for cp, cn in _dnf(cond):
+            if cp & neg or cn & pos:
+                continue  # never true when the operator applies
+            cp, cn = cp - pos, cn - neg
+            if not cp and not cn:
+                add |= gadd
+                dele |= gdel
+                continue
+            key = (tuple(sorted(cp)), tuple(sorted(cn)))
+            cur = found.setdefault(key, [set(), set()])
+            cur[0] |= gadd
+            cur[1] |= gdel
+    dele -= add
+    out = []
+    for (cp, cn), (a, d) in sorted(found.items()):
+        a, d = a - add, d - dele - a  # already unconditional; an add beats a delete
+        if a or d:
+            out.append(CondEffect(cp, cn, tuple(sorted(a)), tuple(sorted(d))))
+    return add, dele, tuple(out)
+
+
+def _polarities(f, positive: bool, out: list) -> None:
+    """(predicate, positive) of every atom of an NNF formula."""
+    if isinstance(f, Atom):
+        out.append((f.predicate, positive))
+    elif isinstance(f, Not):
+        _polarities(f.part, not positive, out)
+    elif isinstance(f, (And, Or)):
+        for p in f.parts:
+            _polarities(p, positive, out)
+    elif isinstance(f, (Exists, Forall)):
+        _polarities(f.part, positive, out)
+
+
+def _stratify(domain: Domain) -> dict[str, int]:
+    """Layer of each derived predicate: at least that of every derived predicate
+    its rules read, above that of every one they read negated. A located
+    InputError when the rules read a predicate negated through itself."""
+    derived = {d.name for d in domain.derived}
+    deps: dict[str, list] = {p: [] for p in derived}
+    where: dict[str, str] = {}
+    for d in domain.derived:
+        where.setdefault(d.name, d.where)
+        lits: list = []
+        _polarities(nnf(d.body), True, lits)
+        deps[d.name].extend((q, pos) for q, pos in lits if q in derived)
+    layer = {p: 0 for p in derived}
+    for _ in range(len(derived) + 1):
+        changed = False
+        for p in sorted(derived):
+            for q, pos in deps[p]:
+                need = layer[q] + (0 if pos else 1)
+                if layer[p] < need:
+                    layer[p] = need
+                    changed = True
+        if not changed:
+            return layer
+        if max(layer.values()) > len(derived):
+            break
+    bad = sorted(p for p in derived if layer[p] >= len(derived))
+    name = bad[0] if bad else sorted(derived)[0]
+    raise InputError([Problem(where.get(name, domain.source), f"expected stratified derived predicates, found '{name}' depending on its own negation")],
+                     domain.source)
+
+
+def derived_closure(axioms, facts: set[int]) -> set[int]:
+    """``facts`` (basic facts of a state) with the derived facts the axioms give, layer by layer."""
+    out = set(facts) - {a.head for a in axioms}
+    by_layer: dict[int, list] = {}
+    for a in axioms:
+        by_layer.setdefault(a.layer, []).append(a)
+    for k in sorted(by_layer):
+        rules = by_layer[k]
+        changed = True
+        while changed:
+            changed = False
+            for a in rules:
+                if a.head not in out and all(p in out for p in a.pre) and not any(p in out for p in a.pre_neg):
+                    out.add(a.head)
+                    changed = True
+    return out
 
 
 def ground(domain: Domain, problem: PddlProblem, *, extra_init: Iterable = ()) -> Task:

@@ -23,6 +23,7 @@ from robarch.pddl.ast import (
     AndEffect,
     Atom,
     DelEffect,
+    DerivedDef,
     Domain,
     Effect,
     Exists,
@@ -59,6 +60,7 @@ SUPPORTED_REQUIREMENTS = frozenset(
         ":conditional-effects",
         ":action-costs",
         ":adl",
+        ":derived-predicates",
     }
 )
 #: requirements accepted with a warning: only ``total-cost`` is supported of them
@@ -69,7 +71,6 @@ UNSUPPORTED_REQUIREMENTS = frozenset(
         ":durative-actions",
         ":duration-inequalities",
         ":continuous-effects",
-        ":derived-predicates",
         ":timed-initial-literals",
         ":preferences",
         ":constraints",
@@ -410,6 +411,7 @@ def parse_domain(text: str, source: str = "domain.pddl") -> Domain:
     predicates: list[PredicateDef] = []
     functions: list[PredicateDef] = []
     action_nodes: list[Node] = []
+    derived_nodes: list[Node] = []
     seen_sections: dict[str, Node] = {}
     for sec in sections:
         key = _section(r, sec, "domain")
@@ -451,8 +453,10 @@ def parse_domain(text: str, source: str = "domain.pddl") -> Domain:
                 i += 1
         elif key == ":action":
             action_nodes.append(sec)
-        elif key in (":derived", ":durative-action"):
-            r.fail(sec, "':action' (derived predicates and durative actions are not supported)", f"'{key}'")
+        elif key == ":derived":
+            derived_nodes.append(sec)
+        elif key == ":durative-action":
+            r.fail(sec, "':action' (durative actions are not supported)", f"'{key}'")
         else:
             r.fail(sec.items[0], "a domain section (:requirements, :types, :constants, :predicates, :functions, :action)", f"'{key}'")
 
@@ -464,6 +468,8 @@ def parse_domain(text: str, source: str = "domain.pddl") -> Domain:
                 type_names.add(parent)
                 types.append(TypeDef(parent, (OBJECT,)))
     pred_arity = {p.name: p.arity for p in predicates}
+    # a type name may stand for a unary predicate, as Fast Downward reads it
+    scope_preds = {t: 1 for t in type_names} | pred_arity
     fn_arity = {f.name: f.arity for f in functions}
     const_names = {c.name for c in constants}
     for p in predicates:
@@ -478,7 +484,12 @@ def parse_domain(text: str, source: str = "domain.pddl") -> Domain:
 
     actions = []
     for sec in action_nodes:
-        actions.append(_action(r, sec, pred_arity, fn_arity, const_names, type_names))
+        actions.append(_action(r, sec, scope_preds, fn_arity, const_names, type_names))
+    derived = tuple(_derived(r, sec, scope_preds, {p.name: p for p in predicates}, const_names, type_names) for sec in derived_nodes)
+    derived_names = {d.name for d in derived}
+    for a in actions:
+        for name in sorted(_effect_predicates(a.effect) & derived_names):
+            r.errors.append(Problem(a.where, f"expected effects on basic predicates only, found derived predicate '{name}' changed by action '{a.name}'"))
     names = [a.name for a in actions]
     for a in actions:
         if names.count(a.name) > 1:
@@ -487,7 +498,50 @@ def parse_domain(text: str, source: str = "domain.pddl") -> Domain:
     _warn_undeclared(r, reqs)
     if r.errors:
         raise InputError([*r.errors, *r.warnings], source)
-    return Domain(name, reqs, tuple(types), tuple(constants), tuple(predicates), tuple(functions), tuple(actions), source, tuple(r.warnings))
+    return Domain(name, reqs, tuple(types), tuple(constants), tuple(predicates), tuple(functions), tuple(actions), source,
+                  tuple(r.warnings), derived)
+
+
+def _derived(r: _Reader, sec: Node, preds, declared, consts, type_names) -> DerivedDef:
+    """``(:derived (name ?x - t ...) formula)``: the predicate must be declared."""
+    items = sec.items
+    if len(items) != 3:
+        r.fail(sec, "'(:derived (predicate ?x ...) formula)'")
+    head = r.lst(items[1], "'(predicate ?x ...)' after ':derived'")
+    if not head:
+        r.fail(items[1], "'(predicate ?x ...)' after ':derived'")
+    name = r.symbol(head[0], "a predicate name")
+    r.context.append(f"in derived predicate '{name}'")
+    typed = r.typed_list(head[1:], variables=True, what="derived predicate parameters")
+    params = tuple(t for t, _ in typed)
+    pdef = declared.get(name)
+    if pdef is None:
+        r.error(head[0], f"expected a predicate declared in :predicates, found '{name}'")
+    elif pdef.arity != len(params):
+        r.error(items[1], f"expected {pdef.arity} parameter(s) of '{name}', found {len(params)}")
+    for t, node in typed:
+        for ty in t.types:
+            if ty not in type_names:
+                r.error(node, f"expected a declared type, found '{ty}' for parameter '{t.name}'")
+    body = _formula(r, items[2], _Scope(preds, {p.name for p in params}, None))
+    r.context.pop()
+    for term in _terms_of(body):
+        if not term.startswith("?") and term not in consts:
+            r.errors.append(Problem(sec.where, f"expected a declared constant, found '{term}' in derived predicate '{name}'"))
+    return DerivedDef(name, params, body, sec.where)
+
+
+def _effect_predicates(e) -> set[str]:
+    if isinstance(e, (AddEffect, DelEffect)):
+        return {e.atom.predicate}
+    if isinstance(e, AndEffect):
+        out: set[str] = set()
+        for p in e.parts:
+            out |= _effect_predicates(p)
+        return out
+    if isinstance(e, (ForallEffect, When)):
+        return _effect_predicates(e.part)
+    return set()
 
 
 def _action(r: _Reader, sec: Node, preds, fns, consts, type_names) -> ActionDef:
@@ -619,7 +673,7 @@ def parse_problem(text: str, source: str = "problem.pddl", *, domain: Domain | N
     preds: dict[str, int] | None = None
     object_names = {o.name for o in objects}
     if domain is not None:
-        preds = {p.name: p.arity for p in domain.predicates}
+        preds = {t: 1 for t in domain.type_predicates} | {p.name: p.arity for p in domain.predicates}
         object_names |= {c.name for c in domain.constants}
         type_names = {OBJECT} | {t.name for t in domain.types}
         for o in objects:

@@ -104,6 +104,9 @@ def write_domain(d: Domain) -> str:
     if d.functions:
         fs = " ".join("(" + f.name + (" " + write_typed(f.params) if f.params else "") + ")" for f in d.functions)
         lines.append(f"  (:functions {fs})")
+    for x in d.derived:
+        params = write_typed(x.params)
+        lines.append(f"  (:derived ({x.name}{' ' + params if params else ''}) {write_formula(x.body)})")
     for a in d.actions:
         lines.append(f"  (:action {a.name}")
         lines.append(f"    :parameters ({write_typed(a.parameters)})")

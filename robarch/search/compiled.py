@@ -2,6 +2,15 @@
 
 Applicability is two mask tests, successor states are two bit operations;
 heuristics read the same precomputed integer arrays.
+
+Tasks with conditional effects or axioms (``general``) take a slower
+:meth:`Compiled.apply`: the conditions are read in the state before the
+operator, and the derived facts are recomputed layer by layer afterwards.
+Code that inlines the two bit operations checks ``general`` first. For the
+delete-relaxation heuristics each conditional effect and each axiom is one
+more *relaxed operator* (``rx_*`` arrays; ``rx_owner`` names the real
+operator, -1 for an axiom, which costs nothing); a STRIPS task's relaxed
+operators are its operators.
 """
 
 from __future__ import annotations
@@ -33,6 +42,8 @@ class Compiled:
         "task", "n_facts", "n_ops", "pre", "pre_neg", "add", "delete", "cost",
         "pre_mask", "neg_mask", "add_mask", "keep_mask", "init", "goal", "goal_mask",
         "goal_neg_mask", "pre_of", "runs", "no_pre", "unit", "add_set", "delete_set",
+        "general", "cond", "layers", "derived_mask",
+        "rx_pre", "rx_add", "rx_owner", "rx_pre_of", "rx_no_pre", "rx_n", "has_cond",
     )
 
     def __init__(self, task: Task, costs: list[float] | None = None):
@@ -53,7 +64,16 @@ class Compiled:
         self.add_mask = [mask(op.add) for op in ops]
         full = (1 << self.n_facts) - 1
         self.keep_mask = [full & ~mask(op.delete) for op in ops]
-        self.init = mask(task.init)
+        # conditional effects: [(pre mask, neg mask, add mask, delete mask), ...] per operator
+        self.cond = [[(mask(e.pre), mask(e.pre_neg), mask(e.add), mask(e.delete)) for e in op.conditional] for op in ops]
+        self.has_cond = any(op.conditional for op in ops)
+        layers: dict[int, list] = {}
+        for a in task.axioms:
+            layers.setdefault(a.layer, []).append((1 << a.head, mask(a.pre), mask(a.pre_neg)))
+        self.layers = [layers[k] for k in sorted(layers)]
+        self.derived_mask = mask(a.head for a in task.axioms)
+        self.general = self.has_cond or bool(self.layers)
+        self.init = self.close(mask(task.init))
         self.goal = task.goal
         self.goal_mask = mask(task.goal)
         self.goal_neg_mask = mask(task.goal_neg)
@@ -62,6 +82,27 @@ class Compiled:
             for f in op.pre:
                 self.pre_of[f].append(o)
         self.no_pre = [o for o, op in enumerate(ops) if not op.pre]
+        if not self.general:
+            self.rx_pre, self.rx_add, self.rx_owner = self.pre, self.add, list(range(self.n_ops))
+            self.rx_pre_of, self.rx_no_pre = self.pre_of, self.no_pre
+        else:
+            self.rx_pre, self.rx_add, self.rx_owner = list(self.pre), list(self.add), list(range(self.n_ops))
+            for o, op in enumerate(ops):
+                for e in op.conditional:
+                    if e.add:
+                        self.rx_pre.append(tuple(sorted(set(op.pre) | set(e.pre))))
+                        self.rx_add.append(e.add)
+                        self.rx_owner.append(o)
+            for a in task.axioms:
+                self.rx_pre.append(a.pre)
+                self.rx_add.append((a.head,))
+                self.rx_owner.append(-1)
+            self.rx_pre_of = [[] for _ in range(self.n_facts)]
+            for k, p in enumerate(self.rx_pre):
+                for f in p:
+                    self.rx_pre_of[f].append(k)
+            self.rx_no_pre = [k for k, p in enumerate(self.rx_pre) if not p]
+        self.rx_n = len(self.rx_pre)
         # successor generation: each operator is filed under its most widely
         # shared precondition fact (robot_empty, a tool at the robot, ...), so a
         # state skips whole groups with one mask test
@@ -97,7 +138,31 @@ class Compiled:
         return out
 
     def apply(self, s: int, o: int) -> int:
-        return (s & self.keep_mask[o]) | self.add_mask[o]
+        if not self.general:
+            return (s & self.keep_mask[o]) | self.add_mask[o]
+        a = self.add_mask[o]
+        d = 0
+        for pm, nm, am, dm in self.cond[o]:
+            if s & pm == pm and not s & nm:
+                a |= am
+                d |= dm
+        t = (s & self.keep_mask[o] & ~d) | a
+        return self.close(t) if self.layers else t
+
+    def close(self, s: int) -> int:
+        """``s`` with its derived facts recomputed (stratified fixpoint, layer by layer)."""
+        if not self.layers:
+            return s
+        s &= ~self.derived_mask
+        for rules in self.layers:
+            changed = True
+            while changed:
+                changed = False
+                for hm, pm, nm in rules:
+                    if not s & hm and s & pm == pm and not s & nm:
+                        s |= hm
+                        changed = True
+        return s
 
 
 def _runs(group, fm: int):

@@ -147,7 +147,7 @@ def eager(
                 exc.lower_bound = best_f if astar else None
                 raise
         for o in _successors(c, s, rng):
-            t = (s & keep[o]) | addm[o]
+            t = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
             counters.generated += 1
             g2 = gs + cost[o]
             if g2 >= bound:
@@ -207,7 +207,7 @@ def lookahead(c: Compiled, s: int, plan: list[int], changes=None) -> tuple[int, 
             continue
         p = pm[o]
         if s & p == p and not s & nm[o]:
-            t = (s & keep[o]) | addm[o]
+            t = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
             del todo[i]
             if t != s:
                 s = t
@@ -328,7 +328,7 @@ def lazy_greedy(
                     # goes first (lowest key, before every sibling)
                     prev, r, g3 = sid, s, gs
                     for o in path:
-                        r = (r & keep[o]) | addm[o]
+                        r = (c.apply(r, o) if c.general else (r & keep[o]) | addm[o])
                         g3 += cost[o]
                         states.append(r)
                         g.append(g3)
@@ -339,7 +339,7 @@ def lazy_greedy(
                     push(open_pref, (-INF, -tick, prev))
                     tick += 1
         for o in succ:
-            t = (s & keep[o]) | addm[o]
+            t = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
             g2 = gs + cost[o]
             if g2 >= bound:
                 continue
@@ -371,7 +371,7 @@ def replay(c: Compiled, ops: list[int]) -> tuple[bool, int]:
         p = pm[o]
         if s & p != p or s & nm[o]:
             return False, s
-        s = (s & c.keep_mask[o]) | c.add_mask[o]
+        s = c.apply(s, o)
     return c.is_goal(s), s
 
 
@@ -402,14 +402,14 @@ def eliminate_actions(c: Compiled, ops: list[int]) -> list[int]:
                 p = pm[o]
                 if s & p == p and not s & nm[o]:
                     kept.append(o)
-                    s = (s & keep[o]) | addm[o]
+                    s = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
                 else:
                     removed_cost += cost[o]
             if c.is_goal(s) and (removed_cost > 0 or len(kept) < len(ops) - i - 1):
                 ops = ops[:i] + kept
                 changed = True
             else:
-                before = (before & keep[ops[i]]) | addm[ops[i]]
+                before = (c.apply(before, ops[i]) if c.general else (before & keep[ops[i]]) | addm[ops[i]])
                 i += 1
     return ops
 
@@ -432,7 +432,7 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
     s = c.init
     plan_states = [s]
     for o in ops:
-        s = (s & keep[o]) | addm[o]
+        s = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
         plan_states.append(s)
     # canonical key -> a real state of that orbit
     visited: dict[int, int] = {}
@@ -448,7 +448,7 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
         r = visited[k]
         out = []
         for o in applicable(r):
-            t = (r & keep[o]) | addm[o]
+            t = (c.apply(r, o) if c.general else (r & keep[o]) | addm[o])
             kt = canon(t) if canon else t
             if kt not in visited:
                 visited[kt] = t
@@ -491,7 +491,7 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
         if edges is None:
             edges = []
             for o in applicable(r):
-                t = (r & keep[o]) | addm[o]
+                t = (c.apply(r, o) if c.general else (r & keep[o]) | addm[o])
                 edges.append((o, canon(t) if canon else t))
         for o, kt in edges:
             if kt not in visited:
@@ -633,5 +633,5 @@ def _run(c: Compiled, ops: list[int], s: int) -> int | None:
         p = pm[o]
         if s & p != p or s & nm[o]:
             return None
-        s = (s & keep[o]) | addm[o]
+        s = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
     return s

@@ -8,6 +8,16 @@ applicable operators as *preferred*. LM-cut repeatedly computes ``h_max``,
 cuts the justification graph in front of the goal zone and discounts the
 cut's cheapest operator; it is admissible.
 
+On tasks with conditional effects or axioms the relaxed explorations run
+over the task's relaxed operators (:class:`~robarch.search.compiled.Compiled`
+``rx_*``): one per operator, one more per conditional effect (the
+operator's precondition and the effect's condition, the operator's cost)
+and one per axiom (cost 0); h_FF counts each real operator of its relaxed
+plan once. h_max stays admissible that way; LM-cut is computed on it only
+when there are no conditional effects (axioms are zero-cost operators, which
+keeps it admissible) and is h_max otherwise (a conditional effect split off
+as its own operator could be cut, and paid for, twice).
+
 Every heuristic is a callable ``h(state) -> (value, preferred)`` where value
 is ``math.inf`` for a recognised dead end and preferred is a list of
 operator ids (empty when the heuristic has none).
@@ -38,19 +48,23 @@ class Relaxed:
         self.name = mode
         #: the last evaluation's relaxed plan in relaxed-cost order (FF only), for lookahead
         self.last_plan: list[int] = []
-        self.cost = [1.0] * c.n_ops if unit else list(c.cost)
+        base = [1.0] * c.n_ops if unit else list(c.cost)
+        self.owner = c.rx_owner
+        self.cost = base if not c.general else [0.0 if o < 0 else base[o] for o in c.rx_owner]
         self.int_costs = all(float(x).is_integer() for x in self.cost)
         if self.int_costs:
             self.cost = [int(x) for x in self.cost]
-        self.pre_count = [len(p) for p in c.pre]
+        self.pre_count = [len(p) for p in c.rx_pre]
         self.inf = [INF] * c.n_facts
         self.is_goal = [False] * c.n_facts
         for g in c.goal:
             self.is_goal[g] = True
         self.n_goals = len(c.goal)
-        self.pre_of = c.pre_of
-        self.add = c.add
-        self.pre = c.pre
+        self.pre_of = c.rx_pre_of
+        self.add = c.rx_add
+        self.pre = c.rx_pre
+        self.no_pre = c.rx_no_pre
+        self.general = c.general
         self.neg_mask = c.neg_mask
         self.pre_mask = c.pre_mask
 
@@ -59,7 +73,7 @@ class Relaxed:
         cost = self.inf[:]
         supp = [-1] * self.c.n_facts
         unsat = self.pre_count[:]
-        acc = [0] * self.c.n_ops if self.mode != "max" else None
+        acc = [0] * self.c.rx_n if self.mode != "max" else None
         ocost = self.cost
         add = self.add
         pre_of = self.pre_of
@@ -69,7 +83,7 @@ class Relaxed:
         for f in bits(s):
             cost[f] = 0
             heap.append((0, f))
-        for o in self.c.no_pre:
+        for o in self.no_pre:
             v = ocost[o]
             for e in add[o]:
                 if v < cost[e]:
@@ -140,8 +154,16 @@ class Relaxed:
                 if p not in seen and not (s >> p) & 1:
                     seen.add(p)
                     todo.append(p)
-        h = sum(self.cost[o] for o in marked)
-        self.last_plan = sorted(marked, key=lambda o: (max((cost[p] for p in pre[o]), default=0), o))
+        order = sorted(marked, key=lambda o: (max((cost[p] for p in pre[o]), default=0), o))
+        if self.general:
+            # relaxed operators to the real ones, each counted once; axioms dropped
+            owner = self.owner
+            order = [o for o in dict.fromkeys(owner[k] for k in order) if o >= 0]
+            marked = set(order)
+            h = sum(self.cost[o] for o in marked)  # a real operator's first relaxed operator has its cost
+        else:
+            h = sum(self.cost[o] for o in marked)
+        self.last_plan = order
         pm, nm = self.pre_mask, self.neg_mask
         preferred = [o for o in marked if s & pm[o] == pm[o] and not s & nm[o]]
         preferred.sort()
@@ -155,15 +177,18 @@ class LMCut:
 
     def __init__(self, c: Compiled, *, unit: bool = False):
         self.c = c
-        n, m = c.n_facts, c.n_ops
+        #: h_max stands in on tasks with conditional effects (see the module docstring)
+        self.fallback = Relaxed(c, "max", unit=unit) if c.has_cond else None
+        n, m = c.n_facts, c.rx_n
         self.T = n  # artificial fact true in every state
         self.G = n + 1  # artificial goal fact
         self.nf = n + 2
         self.gop = m  # artificial goal operator
         self.no = m + 1
-        self.pre = [tuple(p) if p else (self.T,) for p in c.pre] + [tuple(c.goal) if c.goal else (self.T,)]
-        self.add = [tuple(a) for a in c.add] + [(self.G,)]
-        base = [1.0] * m if unit else list(c.cost)
+        self.pre = [tuple(p) if p else (self.T,) for p in c.rx_pre] + [tuple(c.goal) if c.goal else (self.T,)]
+        self.add = [tuple(a) for a in c.rx_add] + [(self.G,)]
+        base = [1.0] * c.n_ops if unit else list(c.cost)
+        base = [0.0 if o < 0 else base[o] for o in c.rx_owner]
         self.base_cost = base + [0.0]
         self.pre_of = [[] for _ in range(self.nf)]
         for o, p in enumerate(self.pre):
@@ -201,6 +226,8 @@ class LMCut:
         return hm, pcf
 
     def __call__(self, s: int):
+        if self.fallback is not None:
+            return self.fallback(s)
         s_facts = bits(s) + [self.T]
         cost = self.base_cost[:]
         h = 0.0

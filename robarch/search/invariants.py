@@ -102,7 +102,12 @@ def variable_of(c: Compiled, group: frozenset[int]) -> Variable:
 
 def black_variable(c: Compiled) -> Variable | None:
     """The exactly-one group with at least three values that most operators
-    mention (ties: the smallest fact ids), or ``None``."""
+    mention (ties: the smallest fact ids), or ``None``; ``None`` too on a
+    task with conditional effects or axioms (the groups are found from the
+    unconditional effects only, and the red-black heuristic and the plan
+    moves along the variable assume STRIPS operators)."""
+    if c.general:
+        return None
     best = None
     best_key = None
     for g in exactly_one_groups(c):

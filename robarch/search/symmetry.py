@@ -121,10 +121,11 @@ def find_symmetries(task: Task, c: Compiled | None = None, *, max_group: int = 5
 
     Returns an empty :class:`Symmetries` (falsy) when there are none, when the
     task has artificial operators or no atom table, or when the group would
-    have more than ``max_group`` elements. At most ``max_checks`` candidate
+    have more than ``max_group`` elements, or with conditional effects or
+    axioms (their images are not checked). At most ``max_checks`` candidate
     swaps are tested in full (each costs one pass over facts and operators).
     """
-    if not task.atoms or any(op.artificial for op in task.operators):
+    if not task.atoms or task.general or any(op.artificial for op in task.operators):
         return Symmetries((), ())
     c = c if c is not None else Compiled(task)
     objects: set[str] = set()
@@ -200,11 +201,11 @@ def retrace(c: Compiled, sym: Symmetries, canon_path: list[int]) -> list[int]:
     for nxt in canon_path[1:]:
         best = None
         for o in c.applicable(s):
-            t = (s & keep[o]) | addm[o]
+            t = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
             if sym.canon(t) == nxt and (best is None or cost[o] < cost[best]):
                 best = o
         if best is None:
             raise AssertionError("symmetric path cannot be retraced")
         out.append(best)
-        s = (s & keep[best]) | addm[best]
+        s = (c.apply(s, best) if c.general else (s & keep[best]) | addm[best])
     return out

@@ -4,8 +4,11 @@ Two replays share one result type. On a grounded :class:`Task` the plan's
 actions are matched to ground operators by name and arguments. On a
 ``(domain, problem)`` pair the lifted definitions are evaluated directly,
 with full first-order semantics (quantifiers over the objects of their
-types, conditional effects), independently of the grounder: that is the
-check every returned plan goes through in the tests.
+types, conditional effects, type names as unary predicates, derived
+predicates by a stratified fixpoint of their rules after every step),
+independently of the grounder: that is the check every returned plan goes
+through in the tests. On a Task, conditional effects are read in the state
+before the step and the axioms give the derived facts after it.
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ from robarch.pddl.ast import (
     PddlProblem,
     When,
 )
-from robarch.pddl.ground import Task
+from robarch.pddl.ground import Task, derived_closure
 from robarch.pddl.normalize import substitute
 from robarch.plans import Action, Plan
 
@@ -74,7 +77,8 @@ def _validate_task(task: Task, plan: Plan) -> ValidationResult:
     for op in task.operators:
         if not op.artificial:
             by_name.setdefault((op.name, op.args), []).append(op)
-    state = set(task.init)
+    axioms = task.axioms
+    state = derived_closure(axioms, set(task.init)) if axioms else set(task.init)
     cost = 0.0
     for i, a in enumerate(plan.actions):
         cands = by_name.get((a.name, tuple(a.args)))
@@ -97,8 +101,18 @@ def _validate_task(task: Task, plan: Plan) -> ValidationResult:
             else:
                 msg = f"precondition (not {task.facts[bad[0]]}) does not hold"
             return ValidationResult(False, i, a, msg)
-        state.difference_update(chosen.delete)
+        if chosen.conditional:
+            fired = [e for e in chosen.conditional if all(p in state for p in e.pre) and not any(p in state for p in e.pre_neg)]
+            for e in fired:
+                state.difference_update(e.delete)
+            state.difference_update(chosen.delete)
+            for e in fired:
+                state.update(e.add)
+        else:
+            state.difference_update(chosen.delete)
         state.update(chosen.add)
+        if axioms:
+            state = derived_closure(axioms, state)
         cost += chosen.cost
     goal_ok = [g for g in task.goal if g not in state]
     goal_bad = [g for g in task.goal_neg if g in state]
@@ -142,6 +156,11 @@ class _World:
             for t in tys:
                 self.type_objects.setdefault(t, []).append(o.name)
         self.type_objects[OBJECT] = list(self.objects)
+        self.type_predicates = domain.type_predicates
+        self.type_sets = {t: frozenset(v) for t, v in self.type_objects.items()}
+        self.derived = domain.derived
+        self.derived_names = {d.name for d in domain.derived}
+        self.layers = _layers(domain) if domain.derived else {}
         self.numeric = {(n.function.name, n.function.args): n.value for n in problem.numeric_init}
 
     def of_types(self, types):
@@ -157,7 +176,9 @@ class _World:
             args = tuple(b.get(a, a) for a in f.args)
             if f.predicate == "=":
                 return args[0] == args[1]
-            return (f.predicate, args) in state
+            if (f.predicate, args) in state:
+                return True
+            return f.predicate in self.type_predicates and len(args) == 1 and args[0] in self.type_sets.get(f.predicate, ())
         if isinstance(f, Not):
             return not self.holds(f.part, b, state)
         if isinstance(f, And):
@@ -172,6 +193,25 @@ class _World:
             names = [v.name for v in f.variables]
             return quant(self.holds(f.part, {**b, **dict(zip(names, combo))}, state) for combo in itertools.product(*pools))
         raise TypeError(f)
+
+    def close(self, state: set) -> set:
+        """``state`` with its derived atoms recomputed: each layer of rules to a fixpoint."""
+        if not self.derived:
+            return state
+        out = {a for a in state if a[0] not in self.derived_names}
+        for layer in sorted(set(self.layers.values())):
+            rules = [d for d in self.derived if self.layers[d.name] == layer]
+            changed = True
+            while changed:
+                changed = False
+                for d in rules:
+                    names = [p.name for p in d.params]
+                    for combo in itertools.product(*(self.of_types(p.types) for p in d.params)):
+                        atom = (d.name, combo)
+                        if atom not in out and self.holds(d.body, dict(zip(names, combo)), out):
+                            out.add(atom)
+                            changed = True
+        return out
 
     def effects(self, e, b, state, adds, dels, costs):
         if isinstance(e, AddEffect):
@@ -211,9 +251,15 @@ def _conjuncts(f):
     return [f]
 
 
+def _layers(domain: Domain) -> dict[str, int]:
+    from robarch.pddl.ground import _stratify
+
+    return _stratify(domain)
+
+
 def _validate_lifted(domain: Domain, problem: PddlProblem, plan: Plan) -> ValidationResult:
     w = _World(domain, problem)
-    state = {(a.predicate, a.args) for a in problem.init}
+    state = w.close({(a.predicate, a.args) for a in problem.init})
     actions = {a.name: a for a in domain.actions}
     metric = problem.metric is not None
     total = 0.0
@@ -234,7 +280,7 @@ def _validate_lifted(domain: Domain, problem: PddlProblem, plan: Plan) -> Valida
                     return ValidationResult(False, i, a, f"precondition {_ground_text(c, b)} does not hold")
         adds, dels, costs = set(), set(), []
         w.effects(act.effect, b, state, adds, dels, costs)
-        state = (state - dels) | adds
+        state = w.close((state - dels) | adds)
         total += (sum(costs) if costs else 0.0) if metric else 1.0
     if not w.holds(problem.goal, {}, state):
         unmet = tuple(_ground_text(c, {}) for c in _conjuncts(problem.goal) if not w.holds(c, {}, state))

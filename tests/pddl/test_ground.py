@@ -91,19 +91,22 @@ def test_equality_and_negated_statics():
     assert _ops(t) == ["(connect a c)", "(connect b a)", "(connect b c)", "(connect c a)", "(connect c b)"]
 
 
-def test_conditional_effects_are_compiled():
+def test_conditional_effects_stay_in_one_operator():
     d = parse_domain_file(DATA / "briefcase_domain.pddl")
     p = parse_problem_file(DATA / "briefcase_problem.pddl", domain=d)
     t = ground(d, p)
-    assert not t.unit_cost
+    assert not t.unit_cost and t.general
     moves = [o for o in t.operators if o.name == "move" and o.args == ("home", "office")]
-    # three portables whose (in ?p) is fluent: 2**3 variants
-    assert len(moves) == 8
-    assert all(o.cost == 7 for o in moves)
-    carrying_all = [o for o in moves if len(o.pre) == 4]
-    assert len(carrying_all) == 1
-    assert sorted(t.facts[i] for i in carrying_all[0].add) == [
-        "(at briefcase-keys office)", "(at dictionary office)", "(at paycheck office)", "(at-bc office)"]
+    # three portables whose (in ?p) is fluent: one operator with three conditional effects
+    assert len(moves) == 1
+    (move,) = moves
+    assert move.cost == 7
+    assert [t.facts[i] for i in move.add] == ["(at-bc office)"]
+    assert sorted((t.facts[e.pre[0]], t.facts[e.add[0]], t.facts[e.delete[0]]) for e in move.conditional) == [
+        ("(in briefcase-keys)", "(at briefcase-keys office)", "(at briefcase-keys home)"),
+        ("(in dictionary)", "(at dictionary office)", "(at dictionary home)"),
+        ("(in paycheck)", "(at paycheck office)", "(at paycheck home)"),
+    ]
     takeout = [o for o in t.operators if o.name == "take-out"]
     assert {o.cost for o in takeout} == {1.0}
 

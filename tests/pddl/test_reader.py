@@ -126,14 +126,14 @@ def test_unknown_object_in_problem_is_located():
 
 
 def test_unsupported_requirements_listed_up_front():
-    text = "(define (domain d) (:requirements :strips :durative-actions :derived-predicates) (:predicates (p)))"
+    text = "(define (domain d) (:requirements :strips :durative-actions :timed-initial-literals) (:predicates (p)))"
     with pytest.raises(InputError) as info:
         parse_domain(text)
     problems = info.value.problems
     assert len(problems) == 2
     assert problems[0].where == "domain.pddl:1:43"
     assert "unsupported requirement :durative-actions" in problems[0].message
-    assert "not supported here: :durative-actions, :derived-predicates" in problems[0].message
+    assert "not supported here: :durative-actions, :timed-initial-literals" in problems[0].message
 
 
 def test_unknown_requirement_is_a_warning():

@@ -1,0 +1,5 @@
+(define (problem doors-1) (:domain doors)
+  (:objects r1 r2 r3 r4 - room d12 d23 d34 - door)
+  (:init (at r1) (open d12) (links d12 r1 r2) (links d23 r2 r3) (links d34 r3 r4)
+         (key-at d23 r2) (key-at d34 r1))
+  (:goal (and (visited r4) (at r1) (not (isolated r3)))))

@@ -1,0 +1,5 @@
+(define (problem taxi-1) (:domain taxi)
+  (:objects s1 s2 s3 s4 - segment p1 p2 - plane)
+  (:init (at p1 s1) (at p2 s4) (next s1 s2) (next s2 s3) (next s3 s4) (next s4 s3) (next s3 s2) (next s2 s1)
+         (blocks s2 s1) (blocks s3 s4))
+  (:goal (and (at p1 s3) (parked p2))))

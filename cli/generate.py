@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import click
 
 from cli.terminal import Terminal, guarded
@@ -13,27 +15,51 @@ EXPERIMENT_CHOICES = ("E01", "E02", "E03", "E04", "E05", "E06", "all")
 @click.argument("design", type=click.Path(dir_okay=False))
 @click.option("--experiment", "-e", type=click.Choice(EXPERIMENT_CHOICES, case_sensitive=False), default="all",
               show_default=True, help="Experiment to generate, or all six (one sub-folder each).")
-@click.option("--out", "-o", required=True, help="Output folder, or '-' to print the files on stdout.")
+@click.option("--out", "-o", help="Output folder, or '-' to print the files on stdout (required unless --design-out).")
 @click.option("--free-order", is_flag=True, help="E06 only: drop the design's fixed assembly order.")
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON summary of what was written.")
+@click.option("--design-out", type=click.Path(dir_okay=False),
+              help="Also write the design as robarch.design/1 JSON (for a compas_timber model: the converted design).")
+@click.option("--mapping", type=click.Path(dir_okay=False),
+              help="compas_timber models: JSON overriding the conversion defaults (docs/design-format.md).")
 @guarded
-def command(term: Terminal, design: str, experiment: str, out: str, free_order: bool, as_json: bool) -> int:
-    """Write domain.pddl, problem.pddl (and stream.pddl for E04/E06) for DESIGN."""
-    from cli.outputs import check_dir
+def command(term: Terminal, design: str, experiment: str, out: str | None, free_order: bool, as_json: bool,
+            design_out: str | None, mapping: str | None) -> int:
+    """Write domain.pddl, problem.pddl (and stream.pddl for E04/E06) for DESIGN.
 
-    if out != "-":
+    DESIGN is a robarch.design/1 file or a compas_timber model saved with
+    compas.json_dump; --design-out writes the design robarch read from it.
+    """
+    from cli.outputs import check_dir, check_file
+    from robarch.errors import InputError, Problem
+
+    if out is None and design_out is None:
+        raise InputError([Problem("--out", "expected --out DIR (or '-'), --design-out FILE or both; found neither")])
+    if out not in (None, "-"):
         check_dir("--out", out)
+    if design_out:
+        check_file("--design-out", design_out)
     from robarch.design import load_design
+    from robarch.design.compas import design_document
     from robarch.generate import EXPERIMENTS, generate
-    from robarch.io import write_tree
+    from robarch.io import read_json, write_file, write_tree
 
-    d = load_design(design)
+    maps = read_json(mapping, what="mapping file", path_prefix="") if mapping else None
+    if maps is not None and not isinstance(maps, dict):
+        raise InputError([Problem("$", f"expected a JSON object, found {type(maps).__name__}")], mapping)
+    d = load_design(design, mapping=maps)
     for w in d.warnings:
         term.warning(str(w))
+    if design_out:
+        write_file(design_out, json.dumps(design_document(design, mapping=maps), indent=2) + "\n")
+        if out is None:
+            if not as_json:
+                term.err.print(f"wrote {design_out} ({len(d.beams)} beams, {len(d.joints)} joints)", markup=False, highlight=False)
+            else:
+                term.json({"design": d.name, "design_out": design_out, "beams": len(d.beams), "joints": len(d.joints)})
+            return 0
     wanted = EXPERIMENTS if experiment.lower() == "all" else (experiment.upper(),)
     if free_order and wanted != ("E06",):
-        from robarch.errors import InputError, Problem
-
         raise InputError([Problem("--free-order", "expected --experiment E06 with --free-order")])
     results = [generate(d, e, free_order=free_order) for e in wanted]
     files: dict[str, str] = {}

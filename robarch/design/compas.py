@@ -524,3 +524,13 @@ def _design_name(source: str) -> str:
     if not stem or not stem[0].isalpha():
         stem = "model_" + stem
     return stem if _NAME.match(stem) else "model"
+
+
+def design_document(path, *, mapping: Mapping[str, Any] | None = None) -> dict:
+    """The design document robarch reads from ``path``: the file itself, or a model's converted design."""
+    from robarch.io import read_json
+
+    data = read_json(path, what="design file", path_prefix="")
+    if is_model(data):
+        return to_design(data, source=str(path), mapping=mapping)
+    return data

@@ -3,12 +3,14 @@
 Top level: format, design, robot (joint names and types, which joints are the
 gantry's), units, speed classes, home, the plan's metadata, and ``beams``: per
 beam its robot actions, each with its movements. A motion's ``trajectory``
-follows compas_fab's ``JointTrajectory`` data layout (``points`` with
-``joint_values``/``joint_types``/``velocities``/``accelerations``/``effort``/
-``time_from_start`` {secs, nsecs}, ``joint_names``, ``start_configuration``,
-``fraction``, ``attached_collision_meshes``) in compas_fab's SI units
-(metres for prismatic joints, radians), so ``JointTrajectory.from_data`` reads
-it; every other length in the file is millimetres.
+is compas_fab 2.x ``JointTrajectory`` data (``points`` with
+``joint_values``/``joint_types``/``joint_names``/``velocities``/``accelerations``/
+``effort``/``time_from_start`` {secs, nsecs}; ``joint_names``,
+``start_configuration``, ``start_state``, ``fraction``, ``planning_time``,
+``attributes``) in compas_fab's SI units (metres for prismatic joints,
+radians), with its dtype beside it in ``trajectory_dtype``, so
+``JointTrajectory.__from_data__`` and ``compas.json_loads`` read it; every
+other length in the file is millimetres.
 """
 
 from __future__ import annotations
@@ -23,6 +25,10 @@ from robarch.export.timing import motion_seconds, path_length, segment_times, wa
 from robarch.export.validate import validate
 
 FORMAT = "robarch.program/1"
+#: compas's dtype of a movement's ``trajectory`` data (``compas.json_loads`` needs it beside the data)
+TRAJECTORY_DTYPE = "compas_fab.robots/JointTrajectory"
+#: shortest time between two waypoints (s): keeps time_from_start strictly increasing where two waypoints coincide
+MIN_SEGMENT_S = 0.001
 # compas Joint type codes
 REVOLUTE, PRISMATIC = 0, 2
 
@@ -42,28 +48,54 @@ def _configuration(program: Program, q: np.ndarray) -> dict:
     return {"joint_values": _si(program, q), "joint_types": types, "joint_names": list(program.joint_names)}
 
 
+def _rates(x: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Per-waypoint rates of ``x`` (K, dof) over times ``t`` (K,): central differences inside, zero at both ends
+    (a motion starts and ends at rest), zero across a segment of zero duration."""
+    out = np.zeros_like(x)
+    if len(x) > 2:
+        dt = t[2:] - t[:-2]
+        safe = np.where(dt > 0, dt, 1.0)
+        out[1:-1] = np.where((dt > 0)[:, None], (x[2:] - x[:-2]) / safe[:, None], 0.0)
+    return out
+
+
 def joint_trajectory(program: Program, m: Movement) -> dict:
-    """compas_fab ``JointTrajectory`` data of a motion (SI units)."""
+    """compas_fab 2.x ``JointTrajectory`` data of a motion (SI units).
+
+    ``JointTrajectory.__from_data__(d)`` reads it as it is, and
+    ``compas.json_loads`` reads ``{"dtype": TRAJECTORY_DTYPE, "data": d}``. Times
+    come from the speed classes of the timing model (:func:`robarch.export.timing.segment_times`):
+    the first point at 0 s (the ROS/compas_fab convention), the others strictly
+    later; velocities and accelerations are central differences of the joint values
+    (zero at the motion's ends, where the robot is at rest).
+    """
     types = [PRISMATIC if p else REVOLUTE for p in program.model.joint_prismatic]
-    dof = len(types)
-    t = np.concatenate([[0.0], np.cumsum(segment_times(program, m.q, m.speed))])
+    names = list(program.joint_names)
+    q_si = np.array([_si(program, q) for q in m.q], dtype=float)
+    seg = segment_times(program, m.q, m.speed)
+    t = np.concatenate([[0.0], np.cumsum(np.maximum(seg, MIN_SEGMENT_S))])
+    vel = _rates(q_si, t)
+    acc = _rates(vel, t)
     points = []
-    for q, ts in zip(m.q, t):
+    for k, ts in enumerate(t):
         ns = int(round(float(ts) * 1e9))
         points.append({
-            "joint_values": _si(program, q),
+            "joint_values": [float(v) for v in q_si[k]],
             "joint_types": types,
-            "velocities": [0.0] * dof,
-            "accelerations": [0.0] * dof,
-            "effort": [0.0] * dof,
+            "joint_names": names,
+            "velocities": [rounded(v, 6) for v in vel[k]],
+            "accelerations": [rounded(v, 6) for v in acc[k]],
+            "effort": [0.0] * len(types),
             "time_from_start": {"secs": ns // 1_000_000_000, "nsecs": ns % 1_000_000_000},
         })
     return {
         "points": points,
-        "joint_names": list(program.joint_names),
+        "joint_names": names,
         "start_configuration": _configuration(program, m.q[0]),
+        "start_state": None,
         "fraction": 1.0,
-        "attached_collision_meshes": [],
+        "planning_time": -1,
+        "attributes": {"robarch_movement": m.id, "speed": m.speed},
     }
 
 
@@ -74,6 +106,7 @@ def _movement(program: Program, m: Movement) -> dict:
         d["zone_mm"] = rounded(m.zone, 1)
         d["target"] = _frame(m.target)
         d["path_length_mm"] = rounded(path_length(program, m.q), 1)
+        d["trajectory_dtype"] = TRAJECTORY_DTYPE
         d["trajectory"] = joint_trajectory(program, m)
     if m.io:
         d["io"] = [{"kind": e.kind, "signal": e.signal, "value": rounded(e.value, 3)} for e in m.io]

@@ -61,15 +61,55 @@ def test_json_layout_is_compas_fab_joint_trajectory(mini_program):
     mv = doc["beams"][0]["actions"][0]["movements"][1]
     assert mv["id"] == "A0_M1" and mv["kind"] == "linear"
     traj = mv["trajectory"]
-    assert set(traj) == {"points", "joint_names", "start_configuration", "fraction", "attached_collision_meshes"}
+    assert mv["trajectory_dtype"] == "compas_fab.robots/JointTrajectory"
+    assert set(traj) == {"points", "joint_names", "start_configuration", "start_state", "fraction", "planning_time",
+                         "attributes"}
     p = traj["points"][-1]
-    assert set(p) == {"joint_values", "joint_types", "velocities", "accelerations", "effort", "time_from_start"}
+    assert set(p) == {"joint_values", "joint_types", "joint_names", "velocities", "accelerations", "effort",
+                      "time_from_start"}
     assert traj["joint_names"][:3] == ["gantry_x", "gantry_y", "gantry_z"] and p["joint_types"][:4] == [2, 2, 2, 0]
     # SI units in the trajectory: metres for the gantry; the movement's own numbers are mm
     m = mini_program.actions[0].movements[1]
     np.testing.assert_allclose(p["joint_values"][:3], m.q[-1, :3] / 1000.0, atol=1e-6)
     np.testing.assert_allclose(mv["target"]["point"], m.target[:3, 3], atol=1e-3)
     assert p["time_from_start"]["secs"] * 1e9 + p["time_from_start"]["nsecs"] > 0
+
+
+def _ns(point) -> int:
+    return point["time_from_start"]["secs"] * 1_000_000_000 + point["time_from_start"]["nsecs"]
+
+
+def test_json_trajectories_are_timed_with_velocities(mini_program):
+    doc = json.loads(WRITERS["json"](mini_program)["Mini.program.json"])
+    moves = [m for b in doc["beams"] for a in b["actions"] for m in a["movements"] if "trajectory" in m]
+    assert moves
+    for mv in moves:
+        pts = mv["trajectory"]["points"]
+        times = [_ns(p) for p in pts]
+        assert times[0] == 0 and all(b > a for a, b in zip(times, times[1:])), mv["id"]
+        assert pts[0]["velocities"] == [0.0] * len(pts[0]["velocities"]) == pts[-1]["velocities"]
+        if len(pts) > 2:  # central differences of the joint values inside the motion
+            t = np.array(times, dtype=float) / 1e9
+            q = np.array([p["joint_values"] for p in pts])
+            np.testing.assert_allclose(pts[1]["velocities"], (q[2] - q[0]) / (t[2] - t[0]), atol=2e-6)
+
+
+def test_json_trajectories_load_in_compas_fab(mini_program):
+    compas = pytest.importorskip("compas", reason="compas_fab is a test extra")
+    trajectory = pytest.importorskip("compas_fab.robots", reason="compas_fab is a test extra")
+    doc = json.loads(WRITERS["json"](mini_program)["Mini.program.json"])
+    for b in doc["beams"]:
+        for a in b["actions"]:
+            for mv in a["movements"]:
+                if "trajectory" not in mv:
+                    continue
+                t = trajectory.JointTrajectory.__from_data__(mv["trajectory"])
+                t2 = compas.json_loads(json.dumps({"dtype": mv["trajectory_dtype"], "data": mv["trajectory"]}))
+                assert isinstance(t2, trajectory.JointTrajectory)
+                assert t.joint_names == mv["trajectory"]["joint_names"] == list(t.points[0].joint_names)
+                for p, d in zip(t.points, mv["trajectory"]["points"]):
+                    np.testing.assert_allclose(p.joint_values, d["joint_values"], atol=0)
+                assert t.time_from_start > 0
 
 
 def test_krl_uses_external_axes_and_short_names(mini_program):

@@ -88,6 +88,8 @@ class MotionFailure:
     robot_part: str | None = None
     obstacle: str | None = None
     attempts: int = 0
+    #: where a motion between two given configurations failed: "start" or "goal" in collision, else None
+    at: str | None = None
 
     ok = False
 
@@ -827,6 +829,7 @@ def transit_motion(
                 label,
                 first.robot if first else None,
                 first.obstacle if first else None,
+                at="start" if res.status is PlanStatus.START_IN_COLLISION else "goal",
             )
         return MotionFailure(FailureReason.NO_PATH, f"RRT-Connect: {res.status.value} ({res.iterations} iterations)", label, attempts=res.iterations)
     path = shortcut(res.path, extend_fn=extend_fn, collision_fn=collision_fn, rng=rng, iterations=smooth_iterations)

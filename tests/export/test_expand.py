@@ -105,7 +105,7 @@ def test_plan_trajectory_is_used_when_given(mini_cell, mini_program):
 
 
 def test_a_plan_trajectorys_way_in_or_out_is_split_off_and_reduced_to_its_corners():
-    from robarch.export.expand import _Expander
+    from robarch.geometry.process import RobotProcess as _Expander
 
     motion = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]])
     # the escape of a detach: 2 steps sideways, then 3 up, after the motion's last waypoint

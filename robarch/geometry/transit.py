@@ -1,0 +1,230 @@
+"""Free (transit) moves between two configurations: a cascade of planners, cheapest first.
+
+1. **straight** — the joint-space line between the two ends;
+2. **gantry** — the end of the previous motion moved on along the direction it ended in
+   and the start of the next one moved back along the direction it starts in, by the
+   gantry alone (0 … 3000 mm, :attr:`TransitOptions.extend`), joined straight or
+3. **top** — up, across and down: the gantry raised above both ends (by
+   :attr:`TransitOptions.lifts`, then to the top of its travel), moved across, lowered;
+4. **RRT** — joint-space RRT-Connect (:func:`~robarch.geometry.motions.transit_motion`),
+   between the farthest free extensions of 2 and between the plain ends, alternately,
+   :attr:`TransitOptions.retries` fresh searches; the path is then simplified.
+
+Every straight joint-space segment a planner proposes is decided by one
+:meth:`TransitPlanner.segment_free` (remembered per checker: the staged candidates
+share most of their segments). :meth:`TransitPlanner.plan` returns a
+:class:`~robarch.geometry.motions.Trajectory` (``details["planner"]`` says which
+stage found it) or a :class:`~robarch.geometry.motions.MotionFailure` whose ``at``
+says whether the start or the goal itself is in collision (None: no path found).
+
+The planner is an object with explicit state (its generator, options and the segment
+memo) so that the TAMP certificate and the exporter plan the same free moves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robarch.geometry.collision import CollisionChecker
+from robarch.geometry.kinematics import Kinematics
+from robarch.geometry.motions import FailureReason, MotionFailure, MotionResult, Trajectory, transit_motion
+
+
+@dataclass(frozen=True, slots=True)
+class TransitOptions:
+    #: RRT-Connect iterations per search and the number of fresh searches
+    iterations: int = 1500
+    retries: int = 4
+    #: gantry extensions (mm) of the previous motion's end and the next motion's start
+    extend: tuple[float, ...] = (300.0, 600.0, 1000.0, 2000.0, 3000.0)
+    #: gantry lifts (mm above the higher end; None: the top of travel) before RRT-Connect
+    lifts: tuple[float | None, ...] = (0.0, 500.0, 1000.0, None)
+    #: a straight segment is checked at every ``coarse``-th point first, then at the others
+    coarse: int = 8
+    #: resolution of a straight segment: mm of a prismatic joint, rad of a revolute joint between checks
+    step_mm: float = 40.0
+    step_rad: float = 0.05
+
+
+class TransitPlanner:
+    """Plans free moves for one robot; ``rng`` drives RRT-Connect (a seed gives the same moves)."""
+
+    def __init__(self, kin: Kinematics, rng: np.random.Generator, options: TransitOptions | None = None) -> None:
+        self.kin = kin
+        self.model = kin.model
+        self.rng = rng
+        self.options = options or TransitOptions()
+        self.ti = self.model.link_index(self.model.tool_interface)
+        self._gantry_map = None
+        self._seg_checker = None  # the checker _seg_cache holds segment results for
+        self._seg_cache: dict = {}
+
+    # ------------------------------------------------------------------ the cascade
+    def plan(self, checker: CollisionChecker, a: np.ndarray, b: np.ndarray, *, a_dir: np.ndarray | None = None,
+             b_dir: np.ndarray | None = None, label: str = "free move") -> MotionResult:
+        """A free move from ``a`` to ``b`` (both included), or why none was found."""
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        names = self.model.joint_names
+        if np.max(np.abs(b - a)) < 1e-9 or self.segment_free(a, b, checker):
+            return Trajectory("transit", label, names, np.stack([a, b]), details={"planner": "straight"})
+        via = self.via_gantry(a, b, checker, a_dir, b_dir)
+        if via is not None:
+            return Trajectory("transit", label, names, via, details={"planner": "gantry"})
+        last: MotionFailure | None = None
+        # RRT-Connect between the farthest free extensions of the retreat and the approach (out of
+        # the structure: an easier search), alternating with the plain ends
+        s_far, g_far = self.extensions(a, b, checker, a_dir, b_dir)
+        far = [a, s_far[-1][1], g_far[-1][1], b] if len(s_far) + len(g_far) > 2 else None
+        for k in range(self.options.retries):
+            x, y = (far[1], far[2]) if far is not None and k % 2 == 0 else (a, b)
+            # fresh searches of the same size: a failed RRT-Connect costs the square of its
+            # iterations (the nearest-node search is linear in the tree), a restart only their number
+            r = transit_motion(self.kin, checker, x, y, self.rng, max_iterations=self.options.iterations, label=label)
+            if r.ok:
+                found = np.asarray(r.q, dtype=float)
+                if far is not None and k % 2 == 0:  # the straight extensions at both ends
+                    found = np.concatenate([a[None], found, b[None]])
+                found[0], found[-1] = a, b
+                path = self.simplify(found, checker)
+                return Trajectory("transit", label, names, path, details={"planner": "rrt", "iterations": r.details.get("iterations")})
+            last = r
+            if r.at is not None and (x is a or x is b or y is a or y is b):
+                break  # an end itself is in collision: no search finds a way
+        assert last is not None
+        return MotionFailure(last.reason, last.message, label, last.robot_part, last.obstacle, last.attempts, last.at)
+
+    # ------------------------------------------------------------------ segments
+    def segment_free(self, a: np.ndarray, b: np.ndarray, checker: CollisionChecker) -> bool:
+        """Whether the straight joint-space segment a→b is collision-free at the planner's
+        resolution (:attr:`TransitOptions.step_mm`, :attr:`TransitOptions.step_rad`), both ends
+        included. Remembered per checker."""
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        if self._seg_checker is not checker:
+            self._seg_checker, self._seg_cache = checker, {}
+        key = (a.tobytes(), b.tobytes())
+        hit = self._seg_cache.get(key)
+        if hit is not None:
+            return hit
+        o = self.options
+        res = np.where(self.model.joint_prismatic, 1.0 / o.step_mm, 1.0 / o.step_rad)
+        k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)))))
+        t = np.linspace(0.0, 1.0, k + 1)[:, None]
+        Q = a[None] + t * (b - a)[None]
+        # every coarse-th point first: most candidate segments of a staged free move collide, and a
+        # coarse pass finds that at a fraction of the cost; a free segment has all its points checked
+        coarse = np.zeros(len(Q), dtype=bool)
+        coarse[:: max(1, o.coarse)] = True
+        coarse[-1] = True
+        free = not checker.colliding(Q[coarse]).any()
+        if free and not coarse.all():
+            free = not checker.colliding(Q[~coarse]).any()
+        self._seg_cache[key] = free
+        return free
+
+    def path_free(self, path: np.ndarray, checker: CollisionChecker) -> bool:
+        return all(self.segment_free(p, q, checker) for p, q in zip(path[:-1], path[1:]))
+
+    # ------------------------------------------------------------------ stages
+    def target(self, q: np.ndarray) -> np.ndarray:
+        return self.model.fk(q)[self.ti]
+
+    def direction(self, q0: np.ndarray, q1: np.ndarray) -> np.ndarray | None:
+        """Unit direction (world) the tool interface moves in from ``q0`` to ``q1``; ``None`` if it stays."""
+        d = self.target(q1)[:3, 3] - self.target(q0)[:3, 3]
+        n = float(np.linalg.norm(d))
+        return d / n if n > 1e-6 else None
+
+    def gantry_shift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray | None:
+        """``q`` with the gantry moved so that the whole arm translates by ``v`` (mm, world); ``None``
+        outside the gantry's travel or without three gantry axes."""
+        if self._gantry_map is None:
+            gj = list(self.kin.gantry_joints)
+            if len(gj) != 3:
+                self._gantry_map = ((), None)
+            else:
+                q0 = np.clip(np.zeros(self.model.dof), self.model.lower, self.model.upper)
+                p0 = self.target(q0)[:3, 3]
+                A = np.stack([self.target(q0 + np.eye(self.model.dof)[j])[:3, 3] - p0 for j in gj], axis=1)
+                self._gantry_map = (tuple(gj), np.linalg.inv(A) if abs(np.linalg.det(A)) > 1e-9 else None)
+        gj, Ainv = self._gantry_map
+        if Ainv is None:
+            return None
+        out = np.asarray(q, float).copy()
+        out[list(gj)] += Ainv @ np.asarray(v, float)
+        return out if self.model.within_limits(out) else None
+
+    def extensions(self, a: np.ndarray, b: np.ndarray, checker, a_dir, b_dir):
+        """``(starts, goals)``: ``(mm, q)`` of ``a`` moved on along ``a_dir`` and of ``b`` moved back
+        along ``b_dir`` by the gantry alone, each reached from its end in a straight free line;
+        ``(0, a)`` and ``(0, b)`` first."""
+        starts, goals = [(0.0, a)], [(0.0, b)]
+        for L in self.options.extend:
+            if a_dir is not None and (s := self.gantry_shift(a, L * a_dir)) is not None and self.segment_free(a, s, checker):
+                starts.append((L, s))
+            if b_dir is not None and (g := self.gantry_shift(b, -L * b_dir)) is not None and self.segment_free(g, b, checker):
+                goals.append((L, g))
+        return starts, goals
+
+    def via_gantry(self, a: np.ndarray, b: np.ndarray, checker, a_dir, b_dir) -> np.ndarray | None:
+        """Straight joint-space segments: the approach and retreat lines extended by the gantry
+        (:meth:`extensions`), joined straight or up-across-down (:meth:`via_top`); the shortest
+        extensions that work."""
+        starts, goals = self.extensions(a, b, checker, a_dir, b_dir)
+        for _, s, g in sorted(((ls + lg, s, g) for ls, s in starts for lg, g in goals), key=lambda x: x[0]):
+            mid = np.stack([s, g]) if self.segment_free(s, g, checker) else self.via_top(s, g, checker)
+            if mid is not None:
+                path = np.concatenate([a[None], mid, b[None]])
+                keep = [0] + [i for i in range(1, len(path)) if np.max(np.abs(path[i] - path[i - 1])) > 1e-9]
+                if keep[-1] != len(path) - 1:
+                    keep[-1] = len(path) - 1  # the goal itself, exactly
+                return path[keep]
+        return None
+
+    def via_top(self, a: np.ndarray, b: np.ndarray, checker) -> np.ndarray | None:
+        """Up, across, down: the gantry raised above both ends, moved across (all joints together,
+        else the gantry before the arm, else the arm before the gantry) and lowered; the lowest
+        lift whose segments are all free; ``None`` if none is."""
+        gz = [j for j in self.kin.gantry_joints if self.model.joint_names[j].endswith("z")]
+        if not gz:
+            return None
+        top = {j: self.model.upper[j] - 1.0 for j in gz}
+        gantry = np.zeros(self.model.dof, dtype=bool)
+        gantry[list(self.kin.gantry_joints)] = True
+        for lift in self.options.lifts:
+            a1, b1 = a.copy(), b.copy()
+            for j in gz:
+                a1[j] = b1[j] = top[j] if lift is None else min(top[j], max(a[j], b[j]) + lift)
+            for across in ([], [np.where(gantry, b1, a1)], [np.where(gantry, a1, b1)]):
+                path = np.stack([a, a1, *across, b1, b])
+                if self.path_free(path, checker):
+                    keep = [0] + [i for i in range(1, len(path) - 1) if np.max(np.abs(path[i] - path[i - 1])) > 1e-9] + [len(path) - 1]
+                    return path[keep]
+        return None
+
+    def simplify(self, path: np.ndarray, checker) -> np.ndarray:
+        """Keep the fewest waypoints whose straight joint-space segments stay collision-free."""
+        keep = [0]
+        i = 0
+        n = len(path)
+        while i < n - 1:
+            j = n - 1
+            while j > i + 1 and not self.segment_free(path[i], path[j], checker):
+                j = (i + 1 + j) // 2 if j - i > 8 else j - 1
+            keep.append(j)
+            i = j
+        return path[keep]
+
+    def home_for(self, q_first: np.ndarray, checker) -> np.ndarray:
+        """Home: ``q_first`` with the gantry raised to the top of its travel, if that is free."""
+        home = np.asarray(q_first, float).copy()
+        gz = [j for j in self.kin.gantry_joints if self.model.joint_names[j].endswith("z")]
+        for j in gz:
+            home[j] = self.model.upper[j] - 1.0
+        if gz and not checker.colliding(home[None])[0] and self.model.within_limits(home):
+            return home
+        return np.asarray(q_first, float).copy()
+
+
+__all__ = ["FailureReason", "TransitOptions", "TransitPlanner"]

@@ -195,7 +195,7 @@ def _beams(elements: Any, problems: list[Problem]) -> list[_Beam]:
             problems.append(Problem(f"{where}.dtype", f"expected '{BEAM_DTYPE}' (robarch assembles beams), found {_show(el.get('dtype'))}"))
             continue
         d = el["data"]
-        name = d.get("name") if isinstance(d.get("name"), str) else None
+        name = next((n for n in (el.get("name"), d.get("name")) if isinstance(n, str) and n), None)
         label = f"beam {guid}" + (f" ({name})" if name else "")
         frame = d.get("frame")
         fdata = frame.get("data") if isinstance(frame, dict) else None
@@ -499,6 +499,9 @@ def build_from_model(model: Mapping[str, Any], *, source: str, mapping: Mapping[
 
     doc = to_design(model, source=source, mapping=mapping)
     labels = {f"beams[{k}]": f"beams[{k}] ({_beam_label(model, b['id'], k)})" for k, b in enumerate(doc["beams"])}
+    # every joint converted, in the model's order: joint k is the model's k-th joint
+    for k, (guid, j) in enumerate(zip(model["data"].get("joints") or {}, doc["joints"])):
+        labels[f"joints[{k}]"] = f"joints[{k}] (compas_timber joint {guid}, {j['earlier']}-{j['later']})"
     try:
         return build_design(doc, source)
     except InputError as exc:
@@ -512,7 +515,7 @@ def _beam_label(model, bid: str, k: int) -> str:
 
 
 def _relabel(p: Problem, labels: Mapping[str, str]) -> Problem:
-    head = re.match(r"\Abeams\[\d+\]", p.where)
+    head = re.match(r"\A(?:beams|joints)\[\d+\]", p.where)
     if head and head.group(0) in labels:
         return Problem(labels[head.group(0)] + p.where[head.end():], p.message, p.severity)
     return p

@@ -1,6 +1,6 @@
 """``robarch export``: robot programs from a plan.
 
-``robarch export PLAN --format json|rapid|urscript|krl|report --out DIR``
+``robarch export PLAN --format json|rapid|urscript|krl|report|gltf --out DIR``
 expands the plan (robarch plan JSON, with or without trajectories, or
 sas_plan text) on its design into robot actions and movements, validates
 them and writes the chosen format into DIR, all files or none. Exit codes:
@@ -16,7 +16,7 @@ import click
 from cli.batch import batch_hook
 from cli.terminal import Terminal, guarded
 
-FORMATS = ("json", "rapid", "urscript", "krl", "report")
+FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf")
 
 
 @click.command("export")
@@ -28,10 +28,13 @@ FORMATS = ("json", "rapid", "urscript", "krl", "report")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the motion sampling (deterministic output).")
 @click.option("--render", "render", type=click.Path(file_okay=False),
               help="Also write a PNG per beam and a .glb of the finished structure into this folder.")
+@click.option("--durations", "durations", type=click.Path(dir_okay=False), metavar="FILE",
+              help="gltf/html/--render: measured durations for the timeline [default: <design folder>/../durations/<name>.json "
+                   "where it exists, else the speed-class estimate].")
 @click.option("--json", "as_json", is_flag=True, help="Print the files written and the counts as JSON.")
 @guarded
 @batch_hook("export")
-def command(term: Terminal, plan, fmt, out, design, seed, render, as_json) -> int:
+def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durations=None) -> int:
     """Write robot programs (JSON, ABB RAPID, URScript, KUKA KRL) or a report from a plan."""
     from cli.outputs import check_dir
 
@@ -41,6 +44,8 @@ def command(term: Terminal, plan, fmt, out, design, seed, render, as_json) -> in
     from robarch.design import load_design
     from robarch.export import ExpandOptions, expand
     from robarch.export.planfile import find_design, read_plan_input
+    from robarch.export.pictures import render_pictures
+    from robarch.export.views import VIEW_FORMATS, view_files
     from robarch.export.writers import WRITERS
     from robarch.geometry import Workcell
     from robarch.io import write_tree
@@ -55,8 +60,11 @@ def command(term: Terminal, plan, fmt, out, design, seed, render, as_json) -> in
 
         check_robot(cell.model, cell.kin)
     program = expand(cell, plan_input, options=ExpandOptions(seed=seed))
-    files = WRITERS[fmt](program)
-    pictures = _render(program, cell) if render else {}
+    replay = None
+    if fmt in VIEW_FORMATS or render:
+        replay = _replay(term, program, cell, plan_input, doc, d, durations)
+    files = view_files(fmt, replay, cell) if fmt in VIEW_FORMATS else WRITERS[fmt](program)
+    pictures = render_pictures(replay, cell) if render else {}
     written = write_tree(out, files)
     if render:
         written += write_tree(render, pictures)
@@ -70,20 +78,13 @@ def command(term: Terminal, plan, fmt, out, design, seed, render, as_json) -> in
     return 0
 
 
-def _render(program, cell) -> dict[str, bytes]:
-    """A PNG per beam (structure so far, clamps, robot at the beam's placement) and a .glb of the result."""
-    from robarch.geometry.collision import CollisionChecker
-    from robarch.geometry.render import render_png, scene_glb
+def _replay(term: Terminal, program, cell, plan_input, doc, design, durations):
+    """The program on the timeline: measured durations (``--durations`` or the default file), else the estimate."""
+    from robarch.baseline import load_durations
+    from robarch.export.views import default_durations_path, replay_for
 
-    out: dict[str, bytes] = {}
-    done: list[str] = []
-    for b in program.beams:
-        acts = program.actions_of(b)
-        q = next((m.q[-1] for a in acts if a.name.startswith(("BeamPlacement", "AssembleBeam")) for m in a.movements if m.q is not None),
-                 program.home)
-        done.append(b)
-        scene = cell.scene(assembled=list(done))
-        out[f"{program.design}_{b}.png"] = render_png(scene, checker=CollisionChecker(cell.model, scene), q=q)
-    scene = cell.scene(assembled=list(done))
-    out[f"{program.design}.glb"] = scene_glb(scene, checker=CollisionChecker(cell.model, scene), q=program.home)
-    return out
+    path = durations or default_durations_path(design.source, design.name)
+    table = load_durations(path) if path else None
+    if table is None:
+        term.warning("no durations file: the timeline is the speed-class estimate (--durations FILE for measured minutes)")
+    return replay_for(program, cell, plan=plan_input.plan, durations=table, certificate=doc.get("certificate"))

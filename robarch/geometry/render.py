@@ -36,12 +36,27 @@ COLOURS = {
 
 def _boxes(scene: Scene, checker: CollisionChecker | None, q) -> list[tuple[np.ndarray, np.ndarray, tuple]]:
     """(extents m, pose with metres, rgba) of everything to draw."""
+    res = []
+    for ext, T, col, _ in _named_boxes(scene, checker, q):
+        Tm = T.copy()
+        Tm[:3, 3] = Tm[:3, 3] / 1000.0
+        res.append((np.asarray(ext) / 1000.0, Tm, col))
+    return res
+
+
+def _boxes_mm(scene: Scene, checker: CollisionChecker | None, q) -> list[tuple[np.ndarray, np.ndarray, tuple]]:
+    return [(ext, T, col) for ext, T, col, _ in _named_boxes(scene, checker, q)]
+
+
+def _named_boxes(scene: Scene, checker: CollisionChecker | None, q) -> list[tuple[np.ndarray, np.ndarray, tuple, str]]:
+    """(extents mm, pose mm, rgba, owner name) of everything to draw: scene objects by id, robot links as
+    ``robot/<link>``, carried objects by id."""
     out = []
     for o in scene.objects:
         col = COLOURS.get(o.state, COLOURS["static"])
         for b in o.boxes:
             T = o.pose @ b.pose
-            out.append((b.extents, T, col))
+            out.append((b.extents, T, col, o.id))
     if checker is not None and q is not None:
         kinds = {a.id: a.kind for a in checker.attached}
         for part, _, ext, T in checker.robot_world_boxes(q):
@@ -51,13 +66,8 @@ def _boxes(scene: Scene, checker: CollisionChecker | None, q) -> list[tuple[np.n
                 col = COLOURS["gantry"]
             else:
                 col = COLOURS["robot"]
-            out.append((ext, T, col))
-    res = []
-    for ext, T, col in out:
-        Tm = T.copy()
-        Tm[:3, 3] = Tm[:3, 3] / 1000.0
-        res.append((np.asarray(ext) / 1000.0, Tm, col))
-    return res
+            out.append((ext, T, col, part if part in kinds else f"robot/{part}"))
+    return out
 
 
 def _quat(R: np.ndarray) -> list[float]:
@@ -95,22 +105,39 @@ def render_png(
 
     ``target`` and ``distance`` are millimetres; ``yaw``/``pitch`` degrees.
     """
+    img = render_boxes(_boxes_mm(scene, checker, q), width=width, height=height, target=target, distance=distance, yaw=yaw, pitch=pitch)
+    return encode_png(img)
+
+
+def render_boxes(
+    boxes,
+    *,
+    width: int = 800,
+    height: int = 600,
+    target: tuple[float, float, float] = (3000.0, 2500.0, 1500.0),
+    distance: float = 14000.0,
+    yaw: float = 35.0,
+    pitch: float = -30.0,
+    fov: float = 50.0,
+) -> np.ndarray:
+    """An (H, W, 3) uint8 image of boxes ``(extents mm, pose mm, rgba)`` (pybullet's TinyRenderer)."""
     import pybullet as pb
 
     cid = pb.connect(pb.DIRECT)
     try:
-        for ext, T, col in _boxes(scene, checker, q):
+        for ext, T, col in boxes:
+            ext = np.asarray(ext, dtype=float) / 1000.0
             vs = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(ext / 2).tolist(), rgbaColor=list(col), physicsClientId=cid)
-            pb.createMultiBody(baseMass=0, baseVisualShapeIndex=vs, basePosition=T[:3, 3].tolist(), baseOrientation=_quat(T[:3, :3]), physicsClientId=cid)
+            pb.createMultiBody(baseMass=0, baseVisualShapeIndex=vs, basePosition=(np.asarray(T[:3, 3]) / 1000.0).tolist(),
+                               baseOrientation=_quat(T[:3, :3]), physicsClientId=cid)
         view = pb.computeViewMatrixFromYawPitchRoll(
             cameraTargetPosition=[v / 1000.0 for v in target], distance=distance / 1000.0, yaw=yaw, pitch=pitch, roll=0, upAxisIndex=2
         )
-        proj = pb.computeProjectionMatrixFOV(fov=50, aspect=width / height, nearVal=0.1, farVal=100.0)
+        proj = pb.computeProjectionMatrixFOV(fov=fov, aspect=width / height, nearVal=0.1, farVal=100.0)
         _, _, rgba, _, _ = pb.getCameraImage(width, height, view, proj, renderer=pb.ER_TINY_RENDERER, physicsClientId=cid)
     finally:
         pb.disconnect(cid)
-    img = np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4))[:, :, :3]
-    return encode_png(img)
+    return np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4))[:, :, :3].copy()
 
 
 def encode_png(rgb: np.ndarray) -> bytes:
@@ -125,14 +152,21 @@ def encode_png(rgb: np.ndarray) -> bytes:
 
 
 def scene_glb(scene: Scene, *, checker: CollisionChecker | None = None, q: np.ndarray | None = None) -> bytes:
-    """A binary glTF of the scene (and the robot at ``q``), metres, z up."""
+    """A binary glTF of the scene (and the robot at ``q``), metres, z up; a node per object (``b3``,
+    ``c1``, ``platform``) and per robot link (``robot/link_3``), carried objects by their id."""
     import trimesh
 
     ts = trimesh.Scene()
-    for i, (ext, T, col) in enumerate(_boxes(scene, checker, q)):
-        mesh = trimesh.creation.box(extents=ext, transform=T)
+    groups: dict[str, list] = {}
+    for ext, T, col, name in _named_boxes(scene, checker, q):
+        Tm = T.copy()
+        Tm[:3, 3] = Tm[:3, 3] / 1000.0
+        mesh = trimesh.creation.box(extents=np.asarray(ext) / 1000.0, transform=Tm)
         mesh.visual.face_colors = (np.asarray(col) * 255).astype(np.uint8)
-        ts.add_geometry(mesh, node_name=f"box{i}", geom_name=f"box{i}")
+        groups.setdefault(name, []).append(mesh)
+    for name, meshes in groups.items():  # one node per object (b3, c1, robot/link_3), named after it
+        mesh = meshes[0] if len(meshes) == 1 else trimesh.util.concatenate(meshes)
+        ts.add_geometry(mesh, node_name=name, geom_name=name)
     return ts.export(file_type="glb")
 
 

@@ -53,7 +53,8 @@ def test_glb_opens_with_trimesh(small_cell):
     ch = CollisionChecker(cell.model, scene)
     data = scene_glb(scene, checker=ch, q=np.array([3000, 2000, 4000, 0, 0.3, 0.2, 0, 0.6, 0]))
     loaded = trimesh.load(io.BytesIO(data), file_type="glb")
-    n_boxes = len(scene.world_boxes()) + ch.n_robot_boxes
-    assert len(loaded.geometry) == n_boxes
+    # one node per object and per robot link, named after it (viz, issue 16)
+    names = set(scene.ids) | {f"robot/{s.link}" for s in cell.model.shapes}
+    assert set(loaded.geometry) == names
     lo, hi = loaded.bounds
     assert hi[2] > 9.0  # the ram reaches above 9 m: metres, z up

@@ -1,7 +1,7 @@
 """Batch mode of ``plan``, ``compare`` and ``export`` (the engine is :mod:`robarch.batch`).
 
 ``robarch plan D1.json D2.json … -e E06 [--seeds 0-9] --out DIR [--jobs N]``
-(or ``--manifest runs.toml``) plans every design × seed into DIR, one
+(or ``robarch plan runs.toml``, a manifest) plans every design × seed into DIR, one
 document per run (``CantiBoxLeft-E06-s0.json``), skipping runs an earlier
 batch over DIR already finished; ``compare DIR`` prices every seed's plans
 against the flowchart (one row per experiment and seed, the designs added up);
@@ -173,8 +173,7 @@ def _plan_mode(inputs: tuple[str, ...], batch: dict) -> str:
     from robarch.errors import InputError, Problem
 
     kinds = {p: classify(p) for p in inputs}
-    wanted = [k for k in ("seeds", "jobs", "backend", "address", "manifest") if batch.get(k)] + \
-             (["retry_failed"] if batch.get("retry_failed") else [])
+    wanted = [k for k in ("seeds", "jobs", "backend", "address", "retry_failed", "dry_run") if batch.get(k)]
     pddl = [p for p, k in kinds.items() if k == "pddl"]
     json_like = [p for p, k in kinds.items() if k in ("design", "manifest")]
     if pddl and json_like:
@@ -185,7 +184,7 @@ def _plan_mode(inputs: tuple[str, ...], batch: dict) -> str:
                                   "expected design files with batch options, found PDDL files")])
     if pddl:
         return "single"
-    if batch.get("manifest") or any(k == "manifest" for k in kinds.values()):
+    if any(k == "manifest" for k in kinds.values()):
         return "batch"
     if len(inputs) > 1 and all(k == "design" for k in kinds.values()):
         return "batch"
@@ -227,11 +226,11 @@ def plan_batch(term: Terminal, kw: dict, batch: dict) -> int:
 
     out = kw.get("out")
     inputs = tuple(kw["inputs"])
-    manifest = batch.get("manifest")
     manifests = [p for p in inputs if classify(p) == "manifest"]
-    if manifest and inputs or len(manifests) > 1 or (manifests and len(inputs) > 1):
-        raise InputError([Problem("INPUTS", "expected either design files or one manifest, found both")])
-    manifest = manifest or (manifests[0] if manifests else None)
+    if manifests and len(inputs) > 1:
+        raise InputError([Problem("INPUTS", f"expected design files or one manifest, found {len(manifests)} "
+                                            f"manifest(s) and {len(inputs) - len(manifests)} other file(s)")])
+    manifest = manifests[0] if manifests else None
     if kw.get("render_dir"):
         raise InputError([Problem("--render", "expected a single run with --render, found a batch")])
     ctx = click.get_current_context()
@@ -239,7 +238,7 @@ def plan_batch(term: Terminal, kw: dict, batch: dict) -> int:
              if ctx.get_parameter_source(k) not in (click.core.ParameterSource.DEFAULT, None)}
     if manifest:
         if given or ctx.get_parameter_source("seed") == click.core.ParameterSource.COMMANDLINE or batch.get("seeds"):
-            raise InputError([Problem("--manifest", "expected plan options and seeds in the manifest, "
+            raise InputError([Problem(manifest, "expected plan options and seeds in the manifest, "
                                                     f"found {', '.join('--' + k.replace('_', '-') for k in given) or '--seed(s)'} "
                                                     "on the command line too")])
         specs, data = read_manifest(manifest, experiments=[kw["experiment"].upper()] if kw.get("experiment") else [])
@@ -430,12 +429,10 @@ _PLAN_OPTIONS = [
     click.option("--backend", type=click.Choice(BACKENDS), default=None,
                  help="Batch: where runs execute [default: local processes; dask with --address]."),
     click.option("--address", metavar="URL", help="Batch, dask backend: the scheduler, e.g. tcp://host:8786."),
-    click.option("--manifest", type=click.Path(dir_okay=False), metavar="FILE",
-                 help="Batch: designs × experiments × option variants × seeds from a TOML or JSON file."),
     click.option("--retry-failed", is_flag=True, help="Batch: run again the runs an earlier batch recorded as not solved."),
     click.option("--dry-run", is_flag=True, help="Batch: list the runs and which are already done; plan nothing."),
 ]
-_BATCH_KEYS = {"plan": ("seeds", "jobs", "backend", "address", "manifest", "retry_failed", "dry_run"),
+_BATCH_KEYS = {"plan": ("seeds", "jobs", "backend", "address", "retry_failed", "dry_run"),
                "compare": (), "export": ()}
 
 

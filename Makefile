@@ -17,7 +17,7 @@ $(PY):
 # An editable install compiles no byte code (a wheel install does); compiling it
 # here saves every `robarch` run ~40 ms of start-up (see docs/planner.md).
 $(STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[test,chart]'
+	$(PY) -m pip install --quiet -e '.[test,chart,viewer]'
 	$(PY) -m compileall -q robarch cli
 	touch $(STAMP)
 

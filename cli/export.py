@@ -1,6 +1,6 @@
 """``robarch export``: robot programs from a plan.
 
-``robarch export PLAN --format json|rapid|urscript|krl|report|gltf --out DIR``
+``robarch export PLAN --format json|rapid|urscript|krl|report|gltf|html --out DIR``
 expands the plan (robarch plan JSON, with or without trajectories, or
 sas_plan text) on its design into robot actions and movements, validates
 them and writes the chosen format into DIR, all files or none. Exit codes:
@@ -16,7 +16,7 @@ import click
 from cli.batch import batch_hook
 from cli.terminal import Terminal, guarded
 
-FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf")
+FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf", "html")
 
 
 @click.command("export")
@@ -65,6 +65,10 @@ def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durat
         replay = _replay(term, program, cell, plan_input, doc, d, durations)
     files = view_files(fmt, replay, cell) if fmt in VIEW_FORMATS else WRITERS[fmt](program)
     pictures = render_pictures(replay, cell) if render else {}
+    from cli.interrupt import STOP
+
+    STOP.check()
+    STOP.commit()  # from here a signal no longer changes the outcome: every folder is written whole
     written = write_tree(out, files)
     if render:
         written += write_tree(render, pictures)

@@ -57,10 +57,13 @@ class Diagnosis:
     level: int
     searches: int
     text: str
+    #: why no plan exists, when that is proven (:class:`robarch.tamp.proofs.Proof`)
+    proofs: tuple = ()
 
     def to_dict(self) -> dict:
         return {"status": self.status, "text": self.text, "level": self.level, "searches": self.searches,
-                "missing_motions": [m.to_dict() for m in self.missing], "blocked": [b.to_dict() for b in self.blocked]}
+                "missing_motions": [m.to_dict() for m in self.missing], "blocked": [b.to_dict() for b in self.blocked],
+                "proofs": [p.to_dict() for p in self.proofs]}
 
     @property
     def elements(self) -> tuple[str, ...]:
@@ -77,9 +80,20 @@ def _best(fails: Sequence[Failure]) -> Failure:
     return max(fails, key=lambda f: _RANK.get(f.reason, 0))
 
 
+#: proof kind -> the reason a missing motion gets
+_PROOF_REASON = {"out of reach": "unreachable", "no clamp placement": "no clamp placement"}
+
+
 def diagnose(geo: GeometryStreams, insts: Sequence[tuple[str, tuple[str, ...], int, bool]], blocked, status: str,
-             *, level: int, searches: int) -> Diagnosis:
-    """Explain why no plan was found from the samplers' failures and the collisions found."""
+             *, level: int, searches: int, proofs: Sequence = ()) -> Diagnosis:
+    """Explain why no plan was found from the proofs (first), the samplers' failures and the collisions found."""
+    if proofs:
+        missing = []
+        for p in proofs:
+            if p.kind in _PROOF_REASON:
+                missing.append(MissingMotion(p.element, p.motion, _PROOF_REASON[p.kind], p.message, None, None, 0))
+        text = f"No plan ({status}). " + " ".join(f"{p.message[0].upper()}{p.message[1:]}." for p in proofs)
+        return Diagnosis(status, tuple(missing), (), level, searches, text, tuple(proofs))
     by_inst: dict[tuple[str, tuple[str, ...]], list[Failure]] = {}
     for f in geo.failures:
         by_inst.setdefault((f.stream, f.inputs), []).append(f)

@@ -1,37 +1,49 @@
-"""The incremental TAMP loop with lazy collision tests.
+"""The incremental TAMP loop with lazy collision tests, as an object with explicit state.
 
-1. Generate the experiment's domain, problem and stream file; bind the
-   streams (:func:`robarch.tamp.streams.build_registry`).
-2. Level ``L``: call every sampler instance that has fewer than ``L``
-   outputs once more; each new motion becomes a ``trajectory`` object with
-   its certified facts.
-3. Ground once for the level from the domain without its collision guards
-   (:mod:`robarch.tamp.compile`), search. Collision facts are absent, so the
-   planner assumes every motion free.
-4. Lazy check: replay the plan and test only the (motion, object) pairs its
-   negated-exists preconditions rely on — the beams assembled and clamps on
-   joints in the state where the motion runs. Each collision is folded into
-   the grounded task (``not assembled(o)`` plus its positive complement on
-   the operators of that motion, no new grounding) and the search runs
-   again: another order, another motion.
-5. A plan whose pairs are all free is certified densely
-   (:func:`robarch.tamp.certify.certify`); a dense collision is added like a
-   lazy one, a motion that hits the static cell is dropped.
-6. The first certified plan is improved (action elimination, block
-   relocation, plan neighbourhood graph search) on the same motions; each
-   better candidate goes through 4 and 5 before it replaces the plan. With
-   free order and a design order, the first plan is found under that order
-   (warm start) and improved over free orders.
-7. No plan at a level: raise the level. The run stops at a certified plan, at
-   ``max_level`` or when every sampler is exhausted (unsolvable at the
-   sampling budget, with a :class:`~robarch.tamp.diagnose.Diagnosis`), or at
-   the deadline.
+:class:`TampLoop` holds the run's inputs, its :class:`TampOptions` and a
+:class:`LoopState`; each step is a method:
+
+1. :meth:`TampLoop.setup` generates the experiment's domain, problem and
+   stream file, binds the streams (:func:`robarch.tamp.streams.build_registry`)
+   and lists the sampler instances; :meth:`TampLoop.prove_static` looks for a
+   proof that no plan exists before sampling (:mod:`robarch.tamp.proofs`).
+2. :meth:`TampLoop.sample`, level ``L``: every sampler instance with fewer
+   than ``L`` motions is called once more; one that ran out at a lower level
+   gets a fresh generator at level ``L`` (more gantry positions and grasps:
+   ``GeometryStreams.sample_*(level=L)``). Running out is never a proof.
+3. :meth:`TampLoop.ground` grounds once per level from the domain without its
+   collision guards (:mod:`robarch.tamp.compile`); the collision facts known
+   are folded in. :meth:`TampLoop.search` searches it: collision facts are
+   absent, so the planner assumes every motion free. While an instance every
+   plan needs has no motion, the level is not searched.
+4. :meth:`TampLoop.lazy_check` replays the plan and tests only the (motion,
+   object) pairs its negated-exists preconditions rely on; each collision is
+   a new fact and the search runs again — first :meth:`TampLoop.repair`, on
+   from the prefix of the rejected plan that still applies, then from the start.
+5. :meth:`TampLoop.dense_check` certifies a plan whose pairs are all free
+   densely (:func:`robarch.tamp.certify.certify`); a dense collision is added
+   like a lazy one, a motion that hits the static cell is dropped.
+6. :meth:`TampLoop.improve` improves the first certified plan on the same
+   motions (:func:`robarch.search.improve.improve_plan`, the pipeline that
+   ``robarch.search.solve`` uses too); every cheaper candidate goes through 4
+   and 5 before it replaces the plan. With free order the first plan is found
+   under an order (the design's, else one derived from the geometry, see
+   :mod:`robarch.tamp.order`) and improved over free orders.
+7. :meth:`TampLoop.certify` certifies the result once more with clearances and
+   validates it on the grounded task and the unstripped lifted domain.
+8. No plan at a level: raise the level, until ``max_level`` (unsolvable at the
+   sampling budget: :attr:`TampStatus.UNSOLVABLE_INCOMPLETE`) or the deadline
+   (:attr:`TampStatus.TIME_LIMIT`); :attr:`TampStatus.UNSOLVABLE_PROVEN` only
+   with a proof (:class:`robarch.tamp.proofs.Proof`).
+
+Every new best certified plan goes to ``on_plan``; a KeyboardInterrupt ends
+:meth:`TampLoop.run` with :attr:`TampStatus.INTERRUPTED` and the best
+certified plan so far (:attr:`TampLoop.best`).
 """
 from __future__ import annotations
 
 import enum
 import json
-import random
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
@@ -39,7 +51,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from robarch.design.model import Design
-from robarch.errors import RobarchError
+from robarch.errors import InternalError, RobarchError
 from robarch.generate import STREAM_EXPERIMENTS, generate
 from robarch.geometry import Workcell
 from robarch.pddl import Grounder, parse_domain, parse_problem, parse_stream_file
@@ -48,43 +60,41 @@ from robarch.pddl.ground import Task
 from robarch.plans import Action, Plan
 from robarch.search import Status, solve, validate_plan
 from robarch.search.compiled import Compiled
-from robarch.search.engine import Budget, Limit, eliminate_actions, neighbourhood_search, plan_cost, relocate_blocks
+from robarch.search.engine import plan_cost
+from robarch.search.improve import ImproveOptions, Verdict, View, improve_plan
 from robarch.search.invariants import black_variable
-from robarch.search.periods import improve_periods
 from robarch.search.symmetry import find_symmetries
 from robarch.tamp.certify import Certificate, Collision, certify, replay
 from robarch.tamp.compile import CollisionFolder, Guard, guards_of, strip_guards
 from robarch.tamp.diagnose import Diagnosis, diagnose
+from robarch.tamp.proofs import Proof, clamp_placement_proofs, reach_proofs
 from robarch.tamp.streams import SAMPLER, Binding, GeometryStreams, Motion, build_registry, certified_facts, instances
-
 
 #: plan improvement after the first certified plan: first and largest neighbourhood (states)
 #: (fixed order: one size; the neighbourhoods are nested, so the smaller rounds found nothing the 16384-state one misses
 #: on CantiBox, and cost 0.1–0.25 s; free order climbs from small rounds, where each accepted candidate moves the plan)
-IMPROVE_STATES: dict[str, tuple[int, int]] = {"fixed": (16384, 16384), "free": (1000, 262144)}
-#: free order: the neighbourhood search identifies states up to interchangeable objects (the clamps of a type)
-PNGS_SYMMETRY = True
-#: a search on from the prefix of a rejected plan gives up after this many states (then: a full search)
-REPAIR_STATES = 2000
-#: the symbolic planner's lookahead along red-black plans: off here. On the collision-folded E06 tasks
-#: it sends the first search of Mid (fixed order) through 9357 states instead of 2914 (5.5 s of search
-#: instead of 0.9 s); on Left and Right it changes little
-LOOKAHEAD = False
-#: free order: candidate skeletons per improvement round for moving beams between the periods of one gripper
-#: (:func:`robarch.search.periods.improve_periods`; a count, so the result is deterministic), and the state
-#: budget of one re-planned gap between periods
-PERIOD_MOVES = 500
-PERIOD_GAP_STATES = 1000
+IMPROVE_STATES: Mapping[str, tuple[int, int]] = {"fixed": (16384, 16384), "free": (1000, 262144)}
+#: sampling levels without a deadline (with one, the loop goes on up to :data:`TIMED_LEVELS` or the deadline)
+DEFAULT_LEVELS = 4
+TIMED_LEVELS = 12
 
 
 class TampStatus(enum.Enum):
     SOLVED = "solved"
-    UNSOLVABLE = "unsolvable at the sampling budget"
+    UNSOLVABLE_PROVEN = "proven unsolvable"
+    UNSOLVABLE_INCOMPLETE = "unsolvable at the sampling budget"
     TIME_LIMIT = "time limit reached"
+    INTERRUPTED = "interrupted"
+    #: transition alias of UNSOLVABLE_INCOMPLETE (cli/tamp.py still names it); to be removed
+    UNSOLVABLE = "unsolvable at the sampling budget"
 
     @property
     def solved(self) -> bool:
         return self is TampStatus.SOLVED
+
+    @property
+    def proven(self) -> bool:
+        return self is TampStatus.UNSOLVABLE_PROVEN
 
 
 class TampError(RobarchError):
@@ -95,13 +105,19 @@ class TampError(RobarchError):
 class Progress:
     """One progress report: what the loop is doing and its counters so far."""
 
-    phase: str  # sample | search | check | certify | done
+    phase: str  # sample | search | check | certify | improve | done
     level: int
     samples: int
     checks: int
     searches: int
     elapsed: float
     message: str = ""
+    #: sampler instances with at least one motion, and all of them
+    instances_done: int = 0
+    instances_total: int = 0
+    #: cost of the best certified plan so far (None until there is one), and improvements accepted
+    best_cost: float | None = None
+    improvements: int = 0
 
 
 @dataclass(frozen=True, slots=True)
@@ -146,6 +162,10 @@ class TampResult:
     #: the run's streams (motions, caches) and domain, for replays and pictures
     geometry: GeometryStreams | None = field(default=None, compare=False, repr=False)
     domain: Domain | None = field(default=None, compare=False, repr=False)
+    #: why no plan exists (status UNSOLVABLE_PROVEN)
+    proofs: tuple[Proof, ...] = ()
+    #: the beam order the first certified plan was searched under (free order), if any
+    warm_order: tuple[str, ...] | None = None
 
     @property
     def solved(self) -> bool:
@@ -166,6 +186,54 @@ class TampResult:
         return None
 
 
+@dataclass(frozen=True, slots=True, kw_only=True)
+class TampOptions:
+    """Tunables of one run (keyword arguments; nothing global)."""
+
+    free_order: bool = False
+    #: action name -> cost (e.g. measured durations); None: plan length
+    costs: Mapping[str, float] | None = None
+    timeout: float | None = None
+    #: highest sampling level; None: :data:`DEFAULT_LEVELS` without a timeout, :data:`TIMED_LEVELS` with one
+    max_level: int | None = None
+    search: str = "lazy-gbfs"
+    heuristic: str | None = None
+    search_seed: int = 0
+    #: waypoint subdivision of the dense checks
+    density: int = 5
+    #: keyword options of :class:`GeometryStreams`
+    stream_options: Mapping[str, object] | None = None
+    #: every sampler instance is needed by every plan (true of the robarch domains): while one has no
+    #: motion the level is not searched (it is sampled again at the next level; never a proof)
+    necessary_streams: bool = True
+    #: the first and the largest neighbourhood of the improvement; None: :data:`IMPROVE_STATES`; (1, 0): off
+    improve_states: tuple[int, int] | None = None
+    #: free order: find the first certified plan under an order (the design's, else a derived one), then
+    #: improve over free orders
+    warm_start: bool = True
+    #: free order: the beam order of the warm start (None: the design's order, else one derived from the geometry)
+    warm_order: tuple[str, ...] | None = None
+    #: free order with a warm start: sampling levels the warm order gets before the next order is tried
+    warm_levels: int = 1
+    #: a search on from the prefix of a rejected plan gives up after this many states (then: a full search)
+    repair_states: int = 2000
+    #: the symbolic planner's lookahead along red-black plans: off here (on the collision-folded E06 tasks it
+    #: sends the first search of Mid, fixed order, through 9357 states instead of 2914)
+    lookahead: bool = False
+    #: free order: the neighbourhood search identifies states up to interchangeable objects (the clamps of a type)
+    pngs_symmetry: bool = True
+    #: free order: candidate skeletons per improvement round for period moves, and one gap's state budget
+    period_moves: int = 500
+    period_gap_states: int = 1000
+    #: state budget of the search that proves a task unsolvable with every motion assumed free
+    proof_states: int = 200_000
+
+    def levels(self) -> int:
+        if self.max_level is not None:
+            return self.max_level
+        return DEFAULT_LEVELS if self.timeout is None else TIMED_LEVELS
+
+
 @dataclass(slots=True)
 class _Instance:
     stream: str
@@ -173,7 +241,619 @@ class _Instance:
     binding: Binding
     gen: object = None
     outputs: list = field(default_factory=list)
-    exhausted: bool = False
+    exhausted: bool = False  # the current generator ran out
+    gen_level: int = 1  # the level the current generator samples at
+
+
+class MotionMemo:
+    """Sampled motions kept between runs on one cell (pass the same memo to runs on ``cell``).
+
+    A run whose samplers would see the same scenes (the ``required`` beams), options and
+    generator state as an earlier one — E06 with a fixed order, then E06 free order with the
+    warm start, same seed — takes that run's :class:`GeometryStreams` (motions, test results,
+    dense checks) and sampler instances instead of computing them again. The motions are the
+    same, so is the plan; the statistics count only what the run computed itself.
+    """
+
+    def __init__(self, cell: Workcell | None = None) -> None:
+        self.cell = cell
+        self._entries: dict[tuple, tuple[GeometryStreams, list[_Instance]]] = {}
+
+    @staticmethod
+    def key(design: Design, required: Mapping[str, frozenset[str]], stream_options, rng: np.random.Generator) -> tuple:
+        return (design.name, tuple(sorted((b, tuple(sorted(v))) for b, v in required.items())),
+                repr(sorted((stream_options or {}).items())), json.dumps(rng.bit_generator.state, sort_keys=True, default=str))
+
+    def get(self, cell: Workcell, key: tuple):
+        if self.cell is not cell:
+            return None
+        return self._entries.get(key)
+
+    def put(self, cell: Workcell, key: tuple, geo: GeometryStreams, insts: list[_Instance]) -> None:
+        if self.cell is None:
+            self.cell = cell
+        if self.cell is cell:
+            self._entries[key] = (geo, insts)
+
+
+@dataclass(slots=True)
+class LoopState:
+    """Everything the loop changes while it runs."""
+
+    level: int = 0
+    searches: int = 0
+    expanded: int = 0
+    dense: int = 0
+    dropped: int = 0
+    improvements: int = 0
+    #: motion name -> its certified facts (the motions in the task)
+    certified: dict[str, list] = field(default_factory=dict)
+    #: (test predicate, args) found true
+    collision_facts: set = field(default_factory=set)
+    #: (trajectory, object key, robot part) in the order found
+    blocked: list = field(default_factory=list)
+    #: the first plan step where the last checks found a collision (the plan before it still applies)
+    first_blocked: int = 1 << 30
+    #: the last plan the checks rejected (see repair)
+    rejected: Plan | None = None
+    folder: CollisionFolder | None = None
+    grounder: Grounder | None = None
+    #: the motions changed since the last grounding
+    stale: bool = True
+    #: the problem the grounder was built on (the warm start's, then the free-order one)
+    grounded_problem: object = None
+    last_task: Task | None = None
+    times: dict[str, float] = field(default_factory=dict)
+    proofs: list[Proof] = field(default_factory=list)
+    #: the best certified result so far
+    best: TampResult | None = None
+    best_cost: float | None = None
+
+
+class _OutOfTime(Exception):
+    pass
+
+
+class TampLoop:
+    """One TAMP run of ``experiment`` (E04 or E06) on ``design``; :meth:`run` returns a :class:`TampResult`.
+
+    ``rng`` drives every sampler. ``memo`` (a :class:`MotionMemo`) shares motions between runs
+    on one ``cell``. ``progress`` gets :class:`Progress` reports; ``on_plan`` every new best
+    certified :class:`TampResult` (status SOLVED; its certificate is the dense check, without
+    clearances; the returned result's certificate has them).
+    """
+
+    def __init__(self, design: Design, experiment: str, *, rng: np.random.Generator, options: TampOptions | None = None,
+                 cell: Workcell | None = None, progress: Callable[[Progress], None] | None = None,
+                 on_plan: Callable[[TampResult], None] | None = None, memo: MotionMemo | None = None) -> None:
+        self.design = design
+        self.experiment = experiment.upper()
+        if self.experiment not in STREAM_EXPERIMENTS:
+            raise TampError(f"the TAMP loop plans {', '.join(STREAM_EXPERIMENTS)}; {self.experiment} has no streams")
+        self.rng = rng
+        self.options = options or TampOptions()
+        self.cell = cell
+        self.progress = progress
+        self.on_plan = on_plan
+        self.memo = memo
+        self.state = LoopState()
+        self.t0 = time.perf_counter()
+        self.deadline = None if self.options.timeout is None else self.t0 + self.options.timeout
+        self._ready = False
+
+    # ------------------------------------------------------------------ bookkeeping
+    @property
+    def best(self) -> TampResult | None:
+        """The best certified result so far (None before the first)."""
+        return self.state.best
+
+    def lap(self, name: str, since: float) -> None:
+        self.state.times[name] = self.state.times.get(name, 0.0) + time.perf_counter() - since
+
+    def out_of_time(self) -> bool:
+        return self.deadline is not None and time.perf_counter() > self.deadline
+
+    def remaining(self) -> float | None:
+        return None if self.deadline is None else max(1e-3, self.deadline - time.perf_counter())
+
+    def count(self, name: str) -> int:
+        return getattr(self.geo.counters, name) - getattr(self._base, name)
+
+    def report(self, phase: str, message: str = "") -> None:
+        if self.progress is None:
+            return
+        st = self.state
+        done = sum(1 for i in self.insts if any(n in st.certified for n in i.outputs)) if self._ready else 0
+        self.progress(Progress(phase, st.level, self.count("samples") if self._ready else 0,
+                               self.count("collision_tests") if self._ready else 0, st.searches,
+                               time.perf_counter() - self.t0, message, done, len(self.insts) if self._ready else 0,
+                               st.best_cost, st.improvements))
+
+    def statistics(self) -> TampStatistics:
+        st = self.state
+        t = st.last_task
+        return TampStatistics(st.level, st.searches, self.count("sampler_calls"), self.count("samples"),
+                              self.count("sampler_failures"), self.count("collision_tests"), self.count("collisions_found"),
+                              st.dense, st.dropped, self.count("waypoint_checks"), len(t.facts) if t else 0,
+                              len(t.operators) if t else 0, st.expanded, tuple(sorted(st.times.items())), st.improvements)
+
+    def result(self, status: TampStatus, plan: Plan | None = None, cert: Certificate | None = None) -> TampResult:
+        """A :class:`TampResult` of the state as it stands (with a diagnosis when ``status`` is not SOLVED)."""
+        st = self.state
+        diag = None
+        if not status.solved and self._ready:
+            diag = diagnose(self.geo, [(i.stream, i.inputs, sum(1 for n in i.outputs if n in st.certified), i.exhausted)
+                                       for i in self.insts], st.blocked, status.value, level=st.level, searches=st.searches,
+                            proofs=st.proofs if status.proven else ())
+        used = {}
+        if plan is not None:
+            for a in plan.actions:
+                for x in a.args:
+                    if x in self.geo.motions:
+                        used[x] = self.geo.motions[x]
+        return TampResult(status, plan, used, cert, diag, self.statistics(), self.design.name, self.experiment,
+                          self.options.free_order, tuple(st.blocked), self.geo if self._ready else None,
+                          self.domain if self._ready else None, tuple(st.proofs) if status.proven else (),
+                          self.warm_order)
+
+    def finish(self, status: TampStatus, plan: Plan | None = None, cert: Certificate | None = None) -> TampResult:
+        self.report("done", status.value)
+        return self.result(status, plan, cert)
+
+    # ------------------------------------------------------------------ 1. setup and proofs
+    def setup(self) -> None:
+        """Generate and parse the PDDL, build the streams and list the sampler instances."""
+        if self._ready:
+            return
+        o = self.options
+        ts = time.perf_counter()
+        design, experiment = self.design, self.experiment
+        files = generate(design, experiment, free_order=o.free_order)
+        src = f"{design.name}-{experiment}"
+        self.domain = parse_domain(files.domain, f"{src}-domain.pddl")
+        self.problem = parse_problem(files.problem, f"{src}-problem.pddl", domain=self.domain)
+        self.sfile = parse_stream_file(files.stream, f"{src}-stream.pddl", domain=self.domain)
+        # the order the first certified plan is searched under (free order with a warm start)
+        self.warm_order: tuple[str, ...] | None = None
+        order_design = design
+        if o.free_order and o.warm_start and experiment == "E06":
+            order = o.warm_order if o.warm_order is not None else design.assembly_order
+            if order:
+                self.warm_order = tuple(order)
+                order_design = replace(design, assembly_order=self.warm_order)
+        self.first_problem = self.problem
+        if self.warm_order is not None:
+            self.first_problem = parse_problem(generate(order_design, experiment, free_order=False).problem,
+                                               f"{src}-problem.pddl", domain=self.domain)
+        self.lap("parse", ts)
+        self.cell = self.cell or Workcell.from_design(design)
+        fixed = experiment == "E06" and (self.warm_order is not None or not o.free_order)
+        self.required = required_before(order_design, fixed_order=fixed)
+        memo_key = MotionMemo.key(design, self.required, o.stream_options, self.rng) if self.memo is not None else None
+        entry = self.memo.get(self.cell, memo_key) if self.memo is not None else None
+        self.geo = entry[0] if entry else GeometryStreams(self.cell, self.rng, required=self.required, **dict(o.stream_options or {}))
+        registry = build_registry(self.sfile, self.geo)
+        self.sdefs = {s.name: s for s in self.sfile.streams}
+        self.test_of_pred: dict[str, Binding] = {}
+        for s in self.sfile.streams:
+            if registry[s.name].kind != SAMPLER:
+                for pred, _ in certified_facts(s, tuple(v.name for v in s.inputs), ()):
+                    self.test_of_pred[pred] = registry[s.name]
+        self.guards: dict[str, list[Guard]] = guards_of(self.domain, set(self.test_of_pred))
+        self.stripped = strip_guards(self.domain, set(self.test_of_pred))
+        facts: dict[str, set] = {}
+        for a in self.problem.init:
+            facts.setdefault(a.predicate, set()).add(a.args)
+        insts: list[_Instance] = []
+        for s in self.sfile.streams:
+            if registry[s.name].kind == SAMPLER:
+                for inp in instances(s, facts):
+                    insts.append(_Instance(s.name, inp, registry[s.name]))
+        if entry and [(i.stream, i.inputs) for i in entry[1]] == [(i.stream, i.inputs) for i in insts]:
+            insts = entry[1]  # an earlier run's instances: their motions, generators and the geometry's caches
+            for inst in insts:
+                for name in inst.outputs:
+                    self.state.certified[name] = certified_facts(self.sdefs[inst.stream], inst.inputs, (name,))
+        elif entry:
+            self.geo = GeometryStreams(self.cell, self.rng, required=self.required, **dict(o.stream_options or {}))
+            registry = build_registry(self.sfile, self.geo)
+            self.test_of_pred = {p: registry[b.name] for p, b in self.test_of_pred.items()}
+            insts = [_Instance(i.stream, i.inputs, registry[i.stream]) for i in insts]
+        if self.memo is not None:
+            self.memo.put(self.cell, memo_key, self.geo, insts)
+        self.insts = insts
+        self._base = replace(self.geo.counters)  # this run's counts are the differences
+        self._ready = True
+
+    def prove_static(self) -> list[Proof]:
+        """Proofs found before sampling: a clamped joint with no clamp placement, a beam or clamp out of reach."""
+        ts = time.perf_counter()
+        streams = {i.stream for i in self.insts}
+        clamps = bool(streams & {"sample_attach_motion", "sample_detach_motion"})
+        proofs = reach_proofs(self.cell, grasp_offsets=self.geo.grasp_offsets, clamps=clamps)
+        if clamps:
+            proofs += clamp_placement_proofs(self.cell)
+        self.lap("prove", ts)
+        self.state.proofs.extend(proofs)
+        return proofs
+
+    def prove_symbolic(self) -> Proof | None:
+        """The task with one motion per sampler instance, every motion free: a proof when it has no plan.
+        (Motions of one instance are interchangeable symbolically while no collision is known.)"""
+        ts = time.perf_counter()
+        objs, extra = [], []
+        for k, inst in enumerate(self.insts):
+            name = f"free{k}"
+            objs.append(TypedName(name, ("trajectory",)))
+            extra.extend(certified_facts(self.sdefs[inst.stream], inst.inputs, (name,)))
+        grounder = Grounder(self.stripped or self.domain, replace(self.problem, objects=tuple(self.problem.objects) + tuple(objs)))
+        task = grounder.ground(extra)
+        res = solve(task, search=self.options.search, heuristic=self.options.heuristic, timeout=self.remaining(),
+                    improve=False, max_states=self.options.proof_states, lookahead=False)
+        self.lap("prove", ts)
+        if res.status is Status.UNSOLVABLE:
+            p = Proof("no symbolic plan", "", "the task has no plan even with every motion assumed collision-free")
+            self.state.proofs.append(p)
+            return p
+        return None
+
+    # ------------------------------------------------------------------ 2. sampling
+    def sample(self) -> int:
+        """One more motion for every instance with fewer than ``level`` motions; a generator that ran out
+        at a lower level is replaced by one at this level. Returns the number of new motions."""
+        st = self.state
+        ts = time.perf_counter()
+        new = 0
+        try:
+            for inst in self.insts:
+                if len(inst.outputs) >= st.level:
+                    continue
+                if self.out_of_time():
+                    raise _OutOfTime
+                if inst.exhausted:
+                    if inst.gen_level >= st.level:
+                        continue
+                    inst.gen, inst.exhausted, inst.gen_level = None, False, st.level
+                if inst.gen is None:
+                    inst.gen = inst.binding.fn(*inst.inputs) if inst.gen_level <= 1 else inst.binding.fn(*inst.inputs, level=inst.gen_level)
+                m = next(inst.gen, None)
+                if m is None:
+                    inst.exhausted = True
+                    continue
+                inst.outputs.append(m.name)
+                st.certified[m.name] = certified_facts(self.sdefs[inst.stream], inst.inputs, (m.name,))
+                new += 1
+        finally:
+            self.lap("sample", ts)
+        return new
+
+    def missing(self) -> list[_Instance]:
+        """Sampler instances with no motion in the task (none sampled, or all dropped)."""
+        return [i for i in self.insts if not any(n in self.state.certified for n in i.outputs)]
+
+    # ------------------------------------------------------------------ 3. grounding and search
+    def ground(self, problem=None) -> Task:
+        """The grounded task with the motions sampled so far and the collisions known (grounded anew
+        when the motions or the problem changed, else the known collisions folded in)."""
+        st = self.state
+        problem = problem if problem is not None else (st.grounded_problem or self.first_problem)
+        ts = time.perf_counter()
+        if st.grounder is None or st.stale or st.grounded_problem is not problem:
+            objs = tuple(TypedName(n, ("trajectory",)) for n in sorted(st.certified, key=lambda x: int(x[1:])))
+            st.grounder = Grounder(self.stripped or self.domain, replace(problem, objects=tuple(problem.objects) + objs))
+            st.grounded_problem, st.folder, st.stale = problem, None, False
+        if self.stripped is None:  # guards the folder does not understand: ground them
+            task = st.grounder.ground([f for fs in st.certified.values() for f in fs] + sorted(st.collision_facts))
+        else:
+            if st.folder is None:
+                st.folder = CollisionFolder(st.grounder.ground([f for fs in st.certified.values() for f in fs]), self.domain, self.guards)
+            task = st.folder.apply(sorted(st.collision_facts))
+        st.last_task = task
+        self.lap("ground", ts)
+        return task
+
+    def _task_again(self) -> Task:
+        """The current task with the collision facts found since it was grounded."""
+        return self.ground(self.state.grounded_problem)
+
+    def regrounding(self) -> None:
+        """The motions changed (a new level, a dropped motion): ground anew next time."""
+        self.state.stale = True
+
+    def search(self, task: Task):
+        """One symbolic search on ``task`` (a :class:`robarch.search.SearchResult`)."""
+        st, o = self.state, self.options
+        ts = time.perf_counter()
+        res = solve(task, search=o.search, heuristic=o.heuristic, costs=o.costs, timeout=self.remaining(), seed=o.search_seed,
+                    improve=False, lookahead=o.lookahead)
+        st.searches += 1
+        st.expanded += res.statistics.expanded
+        self.lap("search", ts)
+        self.report("search", f"search {st.searches}: {res.status.value}" + (f", {len(res.plan)} steps" if res.plan else ""))
+        return res
+
+    def repair(self, task: Task, plan: Plan, cut: int) -> Plan | None:
+        """Keep the first ``cut`` steps of a plan the checks rejected at step ``cut`` (they still apply: the
+        collisions found concern later motions) and search on from the state they reach, within
+        ``repair_states`` states; None when that finds nothing."""
+        st, o = self.state, self.options
+        by: dict[tuple, list] = {}
+        for op in task.operators:
+            if not op.artificial:
+                by.setdefault((op.name, op.args), []).append(op)
+        priced = task.with_costs(o.costs) if o.costs else task
+        cost_of = {(op.name, op.args): op.cost for op in priced.operators}
+        s = set(task.init)
+        prefix_cost = 0.0
+        for a in plan.actions[:cut]:
+            for op in by.get((a.name, tuple(a.args)), ()):
+                if all(p in s for p in op.pre) and not any(p in s for p in op.pre_neg):
+                    s = (s - set(op.delete)) | set(op.add)
+                    prefix_cost += cost_of[(op.name, op.args)]
+                    break
+            else:
+                return None
+        ts = time.perf_counter()
+        res = solve(replace(task, init=frozenset(s)), search=o.search, heuristic=o.heuristic, costs=o.costs,
+                    timeout=self.remaining(), seed=o.search_seed, improve=False, max_states=o.repair_states, lookahead=o.lookahead)
+        st.searches += 1
+        st.expanded += res.statistics.expanded
+        self.lap("search", ts)
+        self.report("search", f"search {st.searches} (on from step {cut}): {res.status.value}" + (f", {cut} + {len(res.plan)} steps" if res.plan else ""))
+        if res.plan is None:
+            return None
+        unit = task.unit_cost and o.costs is None
+        return Plan(plan.actions[:cut] + res.plan.actions, None if unit else prefix_cost + (res.plan.cost or 0.0))
+
+    # ------------------------------------------------------------------ 4./5. checks
+    def add_collision(self, pred: str, args: tuple[str, ...], part: str | None) -> None:
+        self.state.collision_facts.add((pred, args))
+        self.state.blocked.append((args[0], tuple(self.geo.did(x) for x in args[1:]), part))
+
+    def lazy_check(self, task: Task, plan: Plan) -> list[tuple[int, str, tuple[str, ...], str | None]]:
+        """Test the (motion, object) pairs ``plan`` relies on; returns the collisions found
+        (step, trajectory, object key, robot part), each added as a fact."""
+        st, geo = self.state, self.geo
+        ts = time.perf_counter()
+        found = []
+        pairs = _relied_pairs(self.domain, self.guards, task, plan)
+        by_traj: dict[str, list] = {}
+        for _, pred, args in pairs:
+            if (pred, args) not in st.collision_facts:
+                by_traj.setdefault(args[0], []).append(tuple(geo.did(x) for x in args[1:]))
+        for traj, keys in by_traj.items():  # one checker per motion for all its pairs (same answers)
+            geo.prefetch(traj, keys)
+        for step, pred, args in pairs:
+            if (pred, args) in st.collision_facts:
+                continue
+            if self.test_of_pred[pred].fn(*args):
+                key = tuple(geo.did(x) for x in args[1:])
+                part = geo.robot_part_of(args[0], key)
+                self.add_collision(pred, args, part)
+                found.append((step, args[0], key, part))
+                st.first_blocked = min(st.first_blocked, step)
+        self.lap("check", ts)
+        return found
+
+    def dense_check(self, plan: Plan, *, drop: bool = True) -> Certificate | Collision:
+        """Certify ``plan`` (no clearances); a collision with a movable object becomes a fact, one with
+        the static cell drops the motion (``drop``) and grounds again."""
+        st = self.state
+        ts = time.perf_counter()
+        outcome = certify(self.geo, self.domain, plan, density=self.options.density, clearance=False)
+        self.lap("certify", ts)
+        if isinstance(outcome, Collision):
+            st.dense += 1
+            st.first_blocked = min(st.first_blocked, outcome.step)
+            if outcome.key is not None:
+                pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"
+                self.add_collision(pred, (outcome.trajectory, *(self.geo.pddl(x) for x in outcome.key)), outcome.robot_part)
+            elif drop:
+                st.dropped += 1
+                st.certified.pop(outcome.trajectory, None)
+                self.regrounding()
+            self.report("certify", f"dense check: {outcome.trajectory} hits {outcome.obstacle} with {outcome.robot_part}")
+        return outcome
+
+    def _describe(self, traj: str, obstacle: str, part: str | None, step: int) -> str:
+        m = self.geo.motions.get(traj)
+        return f"{m.label if m else traj} hits {obstacle}" + (f" with {part}" if part else "") + f" at step {step + 1}"
+
+    # ------------------------------------------------------------------ one level
+    def search_level(self) -> tuple[Task, Plan, Certificate] | None:
+        """Search, check and repair on the motions of this level until a plan passes the dense check
+        (returned with its task and certificate) or the search finds none (None)."""
+        st = self.state
+        self.regrounding()
+        st.rejected = None
+        while True:
+            if self.out_of_time():
+                raise _OutOfTime
+            task = self.ground(self.first_problem)
+            plan = None
+            if st.rejected is not None and 0 < st.first_blocked < len(st.rejected.actions):
+                plan = self.repair(task, st.rejected, st.first_blocked)
+                if self.out_of_time():
+                    raise _OutOfTime
+            if plan is None:
+                res = self.search(task)
+                if res.status in (Status.TIME_LIMIT, Status.MEMORY_LIMIT):
+                    raise _OutOfTime
+                if res.plan is None:
+                    if (res.status is Status.UNSOLVABLE and not st.collision_facts and not self.missing()
+                            and self.first_problem is self.problem):
+                        # every motion assumed free and no plan: no sampling can help
+                        st.proofs.append(Proof("no symbolic plan", "", "the task has no plan even with every motion "
+                                               "assumed collision-free"))
+                    return None
+                plan = res.plan
+            st.rejected, st.first_blocked = plan, 1 << 30
+            found = self.lazy_check(task, plan)
+            self.report("check", f"{len(found)} collision(s) found" if found else "every relied-on pair is free")
+            if found:
+                continue
+            outcome = self.dense_check(plan)
+            if isinstance(outcome, Collision):
+                continue
+            return task, plan, outcome
+
+    # ------------------------------------------------------------------ 6. improvement
+    def publish(self, plan: Plan, cert: Certificate, task: Task) -> None:
+        """``plan`` is the new best certified plan: keep it and hand it to ``on_plan``."""
+        st = self.state
+        st.best_cost = plan.cost if plan.cost is not None else float(len(plan.actions))
+        st.best = self.result(TampStatus.SOLVED, plan, cert)
+        if self.on_plan is not None:
+            self.on_plan(st.best)
+
+    def improve(self, task: Task, plan: Plan, cert: Certificate) -> tuple[Task, Plan, Certificate]:
+        """Improve the certified plan on the motions sampled so far and the collisions known
+        (:func:`robarch.search.improve.improve_plan`). Every cheaper candidate is lazily checked and
+        densely certified before it replaces the plan; a collision found adds its fact and the round
+        is repeated (the incumbent stays valid: the pairs it relies on are free); a candidate whose
+        motion hits the static cell ends the improvement."""
+        o = self.options
+        first, largest = o.improve_states if o.improve_states is not None else IMPROVE_STATES["free" if o.free_order else "fixed"]
+        inc = _LoopIncumbent(self, task, plan, cert)
+        ts = time.perf_counter()
+        try:
+            improve_plan(inc, options=ImproveOptions(first_states=first, max_states=largest, polish_first=True,
+                                                     period_moves=o.period_moves if o.free_order else 0,
+                                                     gap_states=o.period_gap_states, seed=o.search_seed),
+                         deadline=self.deadline)
+        finally:
+            self.lap("improve", ts - inc.outside)
+        return inc.task, inc.plan, inc.cert
+
+    # ------------------------------------------------------------------ 7. the final certificate
+    def certify(self, task: Task, plan: Plan) -> Certificate:
+        """The dense check once more, with clearances, and validation on the grounded task and on the
+        unstripped lifted domain with every certified and collision fact."""
+        st = self.state
+        ts = time.perf_counter()
+        outcome = certify(self.geo, self.domain, plan, density=self.options.density)
+        self.lap("certify", ts)
+        if isinstance(outcome, Collision):  # it passed moments ago: a bug
+            raise InternalError(f"internal error: the certified plan failed its final check: {outcome}")
+        ts = time.perf_counter()
+        check = validate_plan(task, plan)
+        full = validate_plan((self.domain, _full_problem(self.problem, st.certified, st.collision_facts)), plan)
+        self.lap("validate", ts)
+        if not (check.valid and full.valid):  # a bug, never bad input
+            raise InternalError(f"internal error: the TAMP plan failed validation: {check if not check.valid else full}")
+        return outcome
+
+    # ------------------------------------------------------------------ the run
+    def run(self) -> TampResult:
+        """Run to a certified plan, a proof, the sampling budget or the deadline. A KeyboardInterrupt ends
+        the run with status INTERRUPTED and the best certified plan so far."""
+        try:
+            return self._run()
+        except KeyboardInterrupt:
+            best = self.state.best
+            if best is None:
+                return self.finish(TampStatus.INTERRUPTED)
+            self.report("done", TampStatus.INTERRUPTED.value)
+            return replace(best, status=TampStatus.INTERRUPTED, statistics=self.statistics())
+
+    def _run(self) -> TampResult:
+        st = self.state
+        self.setup()
+        if self.prove_static():
+            return self.finish(TampStatus.UNSOLVABLE_PROVEN)
+        top = self.options.levels()
+        try:
+            while True:
+                st.level += 1
+                if st.level > top:
+                    st.level = top
+                    if not st.proofs:
+                        self.prove_symbolic()
+                    return self.finish(TampStatus.UNSOLVABLE_PROVEN if st.proofs else TampStatus.UNSOLVABLE_INCOMPLETE)
+                new = self.sample()
+                missing = self.missing()
+                self.report("sample", f"level {st.level}: {new} new motions, {len(st.certified)} in all"
+                            + (f"; {len(missing)} sampler(s) still without a motion" if missing else ""))
+                if self.options.necessary_streams and missing:
+                    continue  # no plan can exist yet: sample more
+                if new == 0 and st.level > 1:
+                    continue  # the same task as the level before
+                found = self.search_level()
+                if st.proofs:
+                    return self.finish(TampStatus.UNSOLVABLE_PROVEN)
+                if found is None:
+                    continue
+                task, plan, cert = found
+                if self.first_problem is not self.problem:  # warm start: improve over free orders
+                    task = self.ground(self.problem)
+                self.publish(plan, cert, task)
+                task, plan, cert = self.improve(task, plan, cert)
+                cert = self.certify(task, plan)
+                return self.finish(TampStatus.SOLVED, plan, cert)
+        except _OutOfTime:
+            best = st.best
+            if best is not None:  # the improvement ran out of time after a certified plan: keep it
+                return self.finish(TampStatus.SOLVED, best.plan, self.certify(st.last_task, best.plan))
+            return self.finish(TampStatus.TIME_LIMIT)
+
+
+class _LoopIncumbent:
+    """The loop's side of :func:`robarch.search.improve.improve_plan`: the current task and certified plan,
+    and the geometric checks a cheaper candidate must pass."""
+
+    def __init__(self, loop: TampLoop, task: Task, plan: Plan, cert: Certificate) -> None:
+        self.loop, self.task, self.plan, self.cert = loop, task, plan, cert
+        self._cache: dict = {}
+        self.outside = 0.0  # seconds spent in checks (timed as check / certify, not improve)
+
+    def view(self) -> View:
+        o = self.loop.options
+        t, cache = self.task, self._cache
+        if cache.get("task") is not t:
+            c = Compiled(t.with_costs(o.costs) if o.costs else t)
+            sym = (find_symmetries(t, c) or None) if o.free_order and o.pngs_symmetry else None
+            cache.update(task=t, c=c, var=black_variable(c), plan=None, sym=sym)
+        if cache["plan"] is not self.plan:
+            cache.update(plan=self.plan, ops=_op_indices(cache["c"], t, self.plan))
+        return View(cache["c"], cache["ops"], cache["var"], cache["sym"])
+
+    def offer(self, cand: list[int], what: str) -> Verdict:
+        loop = self.loop
+        ts = time.perf_counter()
+        try:
+            return self._offer(cand, what)
+        finally:
+            self.outside += time.perf_counter() - ts
+
+    def _offer(self, cand: list[int], what: str) -> Verdict:
+        loop, o = self.loop, self.loop.options
+        v = self.view()
+        c, t = v.compiled, self.task
+        cost = plan_cost(c, cand)
+        if cost >= plan_cost(c, v.ops) - 1e-9:
+            return Verdict.WORSE
+        unit = t.unit_cost and o.costs is None
+        acts = tuple(Action(t.operators[k].name, t.operators[k].args) for k in cand if not t.operators[k].artificial)
+        candidate = Plan(acts, None if unit else cost)
+        loop.report("improve", f"{what}: candidate of cost {cost:g}, {len(acts)} steps")
+        found = loop.lazy_check(t, candidate)
+        if found:
+            step, traj, key, part = found[0]
+            obstacle = key[0] if len(key) == 1 else f"the clamp on {key[0]}-{key[1]}"
+            loop.report("improve", f"rejected: {loop._describe(traj, obstacle, part, step)}")
+            self.task = loop._task_again()
+            return Verdict.RETRY
+        outcome = loop.dense_check(candidate, drop=False)
+        if isinstance(outcome, Collision):
+            loop.report("improve", f"rejected: {loop._describe(outcome.trajectory, outcome.obstacle, outcome.robot_part, outcome.step)}")
+            if outcome.key is None:
+                return Verdict.STOP  # the static cell (or a stored tool) in the way: keep the certified plan
+            self.task = loop._task_again()
+            return Verdict.RETRY
+        self.plan, self.cert = candidate, outcome
+        loop.state.improvements += 1
+        loop.publish(candidate, outcome, self.task)
+        return Verdict.BETTER
 
 
 # -------------------------------------------------------------------------- lazy checks
@@ -223,9 +903,6 @@ def _relied_pairs(domain: Domain, guards: dict[str, list[Guard]], task: Task, pl
     return out
 
 
-# -------------------------------------------------------------------------- the loop
-
-
 def required_before(design: Design, *, fixed_order: bool) -> dict[str, frozenset[str]]:
     """Beam id -> the beams every plan assembles before it: the transitive earlier-beams of its
     joints, and with a fixed order every beam before it in the order."""
@@ -253,427 +930,6 @@ def required_before(design: Design, *, fixed_order: bool) -> dict[str, frozenset
     return out
 
 
-def plan_tamp(
-    design: Design,
-    experiment: str,
-    *,
-    rng: np.random.Generator,
-    free_order: bool = False,
-    costs: Mapping[str, float] | None = None,
-    timeout: float | None = None,
-    max_level: int = 4,
-    search: str = "lazy-gbfs",
-    heuristic: str | None = None,
-    search_seed: int = 0,
-    density: int = 5,
-    cell: Workcell | None = None,
-    progress: Callable[[Progress], None] | None = None,
-    stream_options: Mapping[str, object] | None = None,
-    necessary_streams: bool = True,
-    improve_states: tuple[int, int] | None = None,
-    warm_start: bool = True,
-    reuse: dict | None = None,
-) -> TampResult:
-    """Plan ``experiment`` (E04 or E06) for ``design`` with geometry in the loop.
-
-    ``costs`` maps action names to costs (e.g. measured durations); ``rng``
-    drives every sampler. The returned plan (if any) has been validated on the
-    final grounded task and certified densely. ``necessary_streams``: every
-    sampler instance is needed by every plan (true of the robarch domains: each
-    beam is assembled, each clamped joint gets a clamp that must come back), so
-    one that has no motion at all ends the run as unsolvable at once.
-    ``improve_states``: the first and the largest neighbourhood (states) of the
-    plan improvement after the first certified plan (doubling when a round finds
-    nothing better; a count, not a time, so runs are deterministic); ``(1, 0)``
-    turns improvement off. Default: 16384 states with a fixed order, 1000 up to 262144
-    with free order (:data:`IMPROVE_STATES`). ``warm_start`` (free order only, designs with an
-    ``assembly_order``): find the first certified plan with the design's order as
-    an extra constraint, then improve it over free orders (see docs/tamp.md).
-    ``reuse``: a dict the caller keeps between runs on one ``cell``; a run whose samplers
-    would see the same scenes with the same options and generator state (E06 with a fixed
-    order, then free order with the warm start, same seed) takes the earlier run's sampled
-    motions, test results and dense checks instead of computing them again; the motions
-    are the same, so is the plan. Its statistics count only what the run itself computed.
-    """
-    t0 = time.perf_counter()
-    deadline = None if timeout is None else t0 + timeout
-    if improve_states is None:
-        improve_states = IMPROVE_STATES["free" if free_order else "fixed"]
-    experiment = experiment.upper()
-    if experiment not in STREAM_EXPERIMENTS:
-        raise TampError(f"the TAMP loop plans {', '.join(STREAM_EXPERIMENTS)}; {experiment} has no streams")
-    times: dict[str, float] = {}
-
-    def lap(name: str, since: float) -> None:
-        times[name] = times.get(name, 0.0) + time.perf_counter() - since
-
-    ts = time.perf_counter()
-    files = generate(design, experiment, free_order=free_order)
-    src = f"{design.name}-{experiment}"
-    domain = parse_domain(files.domain, f"{src}-domain.pddl")
-    problem = parse_problem(files.problem, f"{src}-problem.pddl", domain=domain)
-    sfile = parse_stream_file(files.stream, f"{src}-stream.pddl", domain=domain)
-    warm = free_order and warm_start and experiment == "E06" and bool(design.assembly_order)
-    # the problem the first certified plan is searched on: with a warm start, the design's order
-    first_problem = problem
-    if warm:
-        first_problem = parse_problem(generate(design, experiment, free_order=False).problem, f"{src}-problem.pddl", domain=domain)
-    lap("parse", ts)
-    cell = cell or Workcell.from_design(design)
-    required = required_before(design, fixed_order=experiment == "E06" and (warm or not free_order))
-    memo_key = None
-    if reuse is not None:  # same cell, samplers' scenes, options and generator state: the same motions
-        memo_key = (id(cell), design.name, tuple(sorted((b, tuple(sorted(v))) for b, v in required.items())),
-                    repr(sorted((stream_options or {}).items())), json.dumps(rng.bit_generator.state, sort_keys=True, default=str))
-    memo = reuse.get(memo_key) if reuse is not None else None
-    geo = memo[0] if memo else GeometryStreams(cell, rng, required=required, **dict(stream_options or {}))
-    registry = build_registry(sfile, geo)
-    test_of_pred: dict[str, Binding] = {}
-    for s in sfile.streams:
-        if registry[s.name].kind != SAMPLER:
-            for pred, _ in certified_facts(s, tuple(v.name for v in s.inputs), ()):
-                test_of_pred[pred] = registry[s.name]
-    guards = guards_of(domain, set(test_of_pred))
-
-    facts: dict[str, set] = {}
-    for a in problem.init:
-        facts.setdefault(a.predicate, set()).add(a.args)
-    insts: list[_Instance] = []
-    for s in sfile.streams:
-        if registry[s.name].kind == SAMPLER:
-            for inp in instances(s, facts):
-                insts.append(_Instance(s.name, inp, registry[s.name]))
-    sdefs = {s.name: s for s in sfile.streams}
-    certified: dict[str, list] = {}  # motion name -> its certified facts
-    if memo and [(i.stream, i.inputs) for i in memo[1]] == [(i.stream, i.inputs) for i in insts]:
-        insts = memo[1]  # an earlier run's instances: their motions, generators and the geometry's caches
-        for inst in insts:
-            for name in inst.outputs:
-                certified[name] = certified_facts(sdefs[inst.stream], inst.inputs, (name,))
-    elif memo:
-        geo = GeometryStreams(cell, rng, required=required, **dict(stream_options or {}))
-        registry = build_registry(sfile, geo)
-        test_of_pred = {p: registry[b.name] for p, b in test_of_pred.items()}
-        insts = [_Instance(i.stream, i.inputs, registry[i.stream]) for i in insts]
-    if reuse is not None:
-        reuse[memo_key] = (geo, insts)
-    collision_facts: set = set()
-    blocked: list = []
-    counters = geo.counters
-    base = replace(counters)  # this run's counts are the differences (a reused geometry has counted before)
-    searches = 0
-    expanded = 0
-    dense = 0
-    dropped = 0
-    level = 0
-    last_task: Task | None = None
-
-    def count(name: str) -> int:
-        return getattr(counters, name) - getattr(base, name)
-
-    def report(phase: str, message: str = "") -> None:
-        if progress is not None:
-            progress(Progress(phase, level, count("samples"), count("collision_tests"), searches, time.perf_counter() - t0, message))
-
-    def stats() -> TampStatistics:
-        return TampStatistics(level, searches, count("sampler_calls"), count("samples"), count("sampler_failures"),
-                              count("collision_tests"), count("collisions_found"), dense, dropped, count("waypoint_checks"),
-                              len(last_task.facts) if last_task else 0, len(last_task.operators) if last_task else 0,
-                              expanded, tuple(sorted(times.items())), improve_rounds)
-
-    def finish(status: TampStatus, plan=None, cert=None) -> TampResult:
-        diag = None
-        if not status.solved:
-            diag = diagnose(geo, insts_view(), blocked, status.value, level=level, searches=searches)
-        used = {}
-        if plan is not None:
-            for a in plan.actions:
-                for x in a.args:
-                    if x in geo.motions:
-                        used[x] = geo.motions[x]
-        report("done", status.value)
-        return TampResult(status, plan, used, cert, diag, stats(), design.name, experiment, free_order, tuple(blocked), geo, domain)
-
-    def insts_view():
-        return [(i.stream, i.inputs, len(i.outputs), i.exhausted) for i in insts]
-
-    def out_of_time() -> bool:
-        return deadline is not None and time.perf_counter() > deadline
-
-    def add_collision(pred: str, args: tuple[str, ...], part: str | None) -> None:
-        collision_facts.add((pred, args))
-        blocked.append((args[0], tuple(geo.did(x) for x in args[1:]), part))
-
-    #: the first plan step where the last checks found a collision (the plan before it still applies)
-    first_blocked = [1 << 30]
-    stripped = strip_guards(domain, set(test_of_pred))
-    folder: CollisionFolder | None = None
-    improve_rounds = 0
-
-    def make_task(grounder: Grounder) -> Task:
-        nonlocal folder
-        if stripped is None:  # guards the folder does not understand: ground them
-            extra = [f for fs in certified.values() for f in fs] + sorted(collision_facts)
-            return grounder.ground(extra)
-        if folder is None:
-            folder = CollisionFolder(grounder.ground([f for fs in certified.values() for f in fs]), domain, guards)
-        return folder.apply(sorted(collision_facts))
-
-    def lazy_check(task: Task, plan: Plan) -> int:
-        ts = time.perf_counter()
-        new_coll = 0
-        pairs = _relied_pairs(domain, guards, task, plan)
-        by_traj: dict[str, list] = {}
-        for _, pred, args in pairs:
-            if (pred, args) not in collision_facts:
-                by_traj.setdefault(args[0], []).append(tuple(geo.did(x) for x in args[1:]))
-        for traj, keys in by_traj.items():  # one checker per motion for all its pairs (same answers)
-            geo.prefetch(traj, keys)
-        for step, pred, args in pairs:
-            if (pred, args) in collision_facts:
-                continue
-            test = test_of_pred[pred]
-            if test.fn(*args):
-                key = tuple(geo.did(x) for x in args[1:])
-                add_collision(pred, args, geo.robot_part_of(args[0], key))
-                new_coll += 1
-                first_blocked[0] = min(first_blocked[0], step)
-        lap("check", ts)
-        return new_coll
-
-    def dense_check(plan: Plan, *, drop: bool = True) -> Certificate | Collision:
-        """Certify ``plan`` (no clearances); a collision with a movable object becomes a fact,
-        one with the static cell drops the motion (``drop``) and grounds again."""
-        nonlocal dense, dropped, folder
-        ts = time.perf_counter()
-        outcome = certify(geo, domain, plan, density=density, clearance=False)
-        lap("certify", ts)
-        if isinstance(outcome, Collision):
-            dense += 1
-            first_blocked[0] = min(first_blocked[0], outcome.step)
-            if outcome.key is not None:
-                pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"
-                add_collision(pred, (outcome.trajectory, *(geo.pddl(x) for x in outcome.key)), outcome.robot_part)
-            elif drop:
-                dropped += 1
-                certified.pop(outcome.trajectory, None)
-                folder = None  # the motion leaves the task: ground again
-            report("certify", f"dense check: {outcome.trajectory} hits {outcome.obstacle} with {outcome.robot_part}")
-        return outcome
-
-    def repair(task: Task, plan: Plan, cut: int) -> Plan | None:
-        """Keep the first ``cut`` steps of a plan the checks rejected at step ``cut`` (they still
-        apply: the collisions found concern later motions) and search on from the state they
-        reach, within :data:`REPAIR_STATES` states; None when that finds nothing."""
-        nonlocal searches, expanded
-        by: dict[tuple, list] = {}
-        for op in task.operators:
-            if not op.artificial:
-                by.setdefault((op.name, op.args), []).append(op)
-        priced = task.with_costs(costs) if costs else task
-        cost_of = {(op.name, op.args): op.cost for op in priced.operators}
-        state = set(task.init)
-        prefix_cost = 0.0
-        for a in plan.actions[:cut]:
-            for op in by.get((a.name, tuple(a.args)), ()):
-                if all(p in state for p in op.pre) and not any(p in state for p in op.pre_neg):
-                    state = (state - set(op.delete)) | set(op.add)
-                    prefix_cost += cost_of[(op.name, op.args)]
-                    break
-            else:
-                return None
-        ts = time.perf_counter()
-        remaining = None if deadline is None else max(1e-3, deadline - time.perf_counter())
-        res = solve(replace(task, init=frozenset(state)), search=search, heuristic=heuristic, costs=costs, timeout=remaining,
-                    seed=search_seed, improve=False, max_states=REPAIR_STATES, lookahead=LOOKAHEAD)
-        searches += 1
-        expanded += res.statistics.expanded
-        lap("search", ts)
-        report("search", f"search {searches} (on from step {cut}): {res.status.value}" + (f", {cut} + {len(res.plan)} steps" if res.plan else ""))
-        if res.plan is None:
-            return None
-        unit = task.unit_cost and costs is None
-        return Plan(plan.actions[:cut] + res.plan.actions, None if unit else prefix_cost + (res.plan.cost or 0.0))
-
-    def improve(task: Task, plan: Plan, cert: Certificate) -> tuple[Task, Plan, Certificate]:
-        """Improve the certified plan on the motions sampled so far and the collisions known:
-        action elimination, block relocation along what the robot holds and plan
-        neighbourhood graph search, the neighbourhood doubling from ``improve_states[0]``
-        whenever a round finds nothing better, up to ``improve_states[1]`` states (a count,
-        not a time: deterministic; the deadline cuts it short and keeps the last certified
-        plan). Every better candidate is lazily checked and densely certified before it
-        replaces the plan; a collision found adds its fact and the round is repeated (the
-        incumbent stays valid: the pairs it relies on are free)."""
-        nonlocal improve_rounds
-        unit = task.unit_cost and costs is None
-        cur = {"task": task, "plan": plan, "cert": cert}
-        cache: dict = {}
-
-        def views():
-            """(compiled task with the costs, black variable, the plan's operators) for the current task and plan."""
-            t = cur["task"]
-            if cache.get("task") is not t:
-                c = Compiled(t.with_costs(costs) if costs else t)
-                sym = (find_symmetries(t, c) or None) if free_order and PNGS_SYMMETRY else None
-                cache.update(task=t, c=c, var=black_variable(c), plan=None, sym=sym)
-            if cache["plan"] is not cur["plan"]:
-                cache.update(plan=cur["plan"], ops=_op_indices(cache["c"], t, cur["plan"]))
-            return cache["c"], cache["var"], cache["ops"], cache["sym"]
-
-        def offer(cand: list[int], what: str) -> str:
-            """'better' (certified, now the plan), 'worse', 'collision' (a fact added), or 'stop'."""
-            nonlocal improve_rounds
-            c, _, ops, _ = views()
-            if plan_cost(c, cand) >= plan_cost(c, ops) - 1e-9:
-                return "worse"
-            t = cur["task"]
-            acts = tuple(Action(t.operators[o].name, t.operators[o].args) for o in cand if not t.operators[o].artificial)
-            candidate = Plan(acts, None if unit else plan_cost(c, cand))
-            report("improve", f"{what}: candidate of cost {plan_cost(c, cand):g}, {len(acts)} steps")
-            if lazy_check(t, candidate):
-                cur["task"] = make_task(grounder)
-                return "collision"
-            outcome = dense_check(candidate, drop=False)
-            if isinstance(outcome, Collision):
-                if outcome.key is None:
-                    return "stop"  # the static cell (or a stored tool) in the way: keep the certified plan
-                cur["task"] = make_task(grounder)
-                return "collision"
-            cur["plan"], cur["cert"] = candidate, outcome
-            improve_rounds += 1
-            return "better"
-
-        def done():
-            return cur["task"], cur["plan"], cur["cert"]
-
-        size = improve_states[0]
-        periods_task, no_periods = None, set()  # the plans on which period moves found nothing in that task
-        while size <= improve_states[1] and not out_of_time():
-            ts = time.perf_counter()
-            c, var, ops, sym = views()
-            budget = Budget(deadline, None)
-            try:
-                cand = eliminate_actions(c, ops)
-                cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
-                if periods_task is not cur["task"]:
-                    periods_task, no_periods = cur["task"], set()
-                key = tuple(cand)
-                if free_order and var is not None and PERIOD_MOVES and key not in no_periods:
-                    # the walk stops at the first cheaper plan; it is deterministic, so one that found
-                    # nothing is not repeated on the same task and plan (walking on plan length, as the
-                    # symbolic anytime search does, gave 1319.1 min over the three boxes against 1316.4)
-                    new = improve_periods(c, cand, var, budget=budget, rng=random.Random(search_seed),
-                                          moves=PERIOD_MOVES, gap_states=PERIOD_GAP_STATES, sym=sym,
-                                          record=lambda o: True)
-                    if new is cand:
-                        no_periods.add(key)
-                    cand = new
-                cand = neighbourhood_search(c, cand, max_states=size, budget=budget, sym=sym)
-                cand = eliminate_actions(c, cand)
-                cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
-            except Limit:
-                lap("improve", ts)
-                return done()
-            lap("improve", ts)
-            res = offer(cand, f"neighbourhood {size}")
-            if res == "stop":
-                return done()
-            if res == "worse":
-                size *= 2
-
-        return done()
-
-    while True:
-        level += 1
-        if level > max_level:
-            level = max_level
-            return finish(TampStatus.UNSOLVABLE)
-        ts = time.perf_counter()
-        new = 0
-        for inst in insts:
-            if inst.exhausted or len(inst.outputs) >= level:
-                continue
-            if out_of_time():
-                lap("sample", ts)
-                return finish(TampStatus.TIME_LIMIT)
-            if inst.gen is None:
-                inst.gen = inst.binding.fn(*inst.inputs)
-            m = next(inst.gen, None)
-            if m is None:
-                inst.exhausted = True
-                if necessary_streams and not inst.outputs:
-                    lap("sample", ts)
-                    return finish(TampStatus.UNSOLVABLE)
-                continue
-            inst.outputs.append(m.name)
-            certified[m.name] = certified_facts(sdefs[inst.stream], inst.inputs, (m.name,))
-            new += 1
-        lap("sample", ts)
-        report("sample", f"level {level}: {new} new motions, {len(certified)} in all")
-        if new == 0 and level > 1:
-            return finish(TampStatus.UNSOLVABLE)
-        folder = None
-        rejected: Plan | None = None  # the last plan the checks rejected (see repair)
-        while True:
-            if out_of_time():
-                return finish(TampStatus.TIME_LIMIT)
-            ts = time.perf_counter()
-            if folder is None:
-                objs = tuple(TypedName(n, ("trajectory",)) for n in sorted(certified, key=lambda x: int(x[1:])))
-                grounder = Grounder(stripped or domain, replace(first_problem, objects=tuple(first_problem.objects) + objs))
-            task = make_task(grounder)
-            last_task = task
-            lap("ground", ts)
-            plan = None
-            if rejected is not None and 0 < first_blocked[0] < len(rejected.actions):  # on from the prefix that still applies
-                plan = repair(task, rejected, first_blocked[0])
-                if out_of_time():
-                    return finish(TampStatus.TIME_LIMIT)
-            if plan is None:
-                ts = time.perf_counter()
-                remaining = None if deadline is None else max(1e-3, deadline - time.perf_counter())
-                res = solve(task, search=search, heuristic=heuristic, costs=costs, timeout=remaining, seed=search_seed,
-                            improve=False, lookahead=LOOKAHEAD)
-                searches += 1
-                expanded += res.statistics.expanded
-                lap("search", ts)
-                report("search", f"search {searches}: {res.status.value}" + (f", {len(res.plan)} steps" if res.plan else ""))
-                if res.status in (Status.TIME_LIMIT, Status.MEMORY_LIMIT):
-                    return finish(TampStatus.TIME_LIMIT)
-                if res.plan is None:
-                    break  # more samples
-                plan = res.plan
-            rejected, first_blocked[0] = plan, 1 << 30
-            new_coll = lazy_check(task, plan)
-            report("check", f"{new_coll} collision(s) found" if new_coll else "every relied-on pair is free")
-            if new_coll:
-                continue
-            outcome = dense_check(plan)
-            if isinstance(outcome, Collision):
-                continue
-            if first_problem is not problem:  # warm start: improve over free orders
-                ts = time.perf_counter()
-                objs = tuple(TypedName(n, ("trajectory",)) for n in sorted(certified, key=lambda x: int(x[1:])))
-                grounder = Grounder(stripped or domain, replace(problem, objects=tuple(problem.objects) + objs))
-                folder = None
-                task = make_task(grounder)
-                lap("ground", ts)
-            task, plan, outcome = improve(task, plan, outcome)
-            last_task = task
-            ts = time.perf_counter()
-            outcome = certify(geo, domain, plan, density=density)  # the same dense check, with clearances
-            lap("certify", ts)
-            if isinstance(outcome, Collision):  # it passed moments ago: a bug
-                raise TampError(f"internal error: the certified plan failed its final check: {outcome}")
-            ts = time.perf_counter()
-            check = validate_plan(task, plan)
-            full = validate_plan((domain, _full_problem(problem, certified, collision_facts)), plan)
-            lap("validate", ts)
-            if not (check.valid and full.valid):  # a bug, never bad input
-                raise TampError(f"internal error: the TAMP plan failed validation: {check if not check.valid else full}")
-            return finish(TampStatus.SOLVED, plan, outcome)
-
-
 def _op_indices(c: Compiled, task: Task, plan: Plan) -> list[int]:
     """The operator indices ``plan`` applies on ``task`` (the first applicable one per step)."""
     by: dict[tuple, list[int]] = {}
@@ -689,7 +945,7 @@ def _op_indices(c: Compiled, task: Task, plan: Plan) -> list[int]:
                 s = (s & c.keep_mask[k]) | c.add_mask[k]
                 break
         else:
-            raise TampError(f"internal error: plan step {a} does not apply on the grounded task")
+            raise InternalError(f"internal error: plan step {a} does not apply on the grounded task")
     # artificial goal operators (disjunctive goals) are left to the search's own plans
     return out
 
@@ -703,4 +959,36 @@ def _full_problem(problem, certified: Mapping[str, list], collisions) -> object:
     return replace(problem, objects=tuple(problem.objects) + objs, init=init)
 
 
-__all__ = ["IMPROVE_STATES", "Progress", "TampError", "TampResult", "TampStatistics", "TampStatus", "plan_tamp"]
+def plan_tamp(
+    design: Design,
+    experiment: str,
+    *,
+    rng: np.random.Generator,
+    cell: Workcell | None = None,
+    progress: Callable[[Progress], None] | None = None,
+    on_plan: Callable[[TampResult], None] | None = None,
+    reuse: MotionMemo | dict | None = None,
+    options: TampOptions | None = None,
+    **option_kwargs,
+) -> TampResult:
+    """Plan ``experiment`` (E04 or E06) for ``design`` with geometry in the loop (:class:`TampLoop`).
+
+    Keyword options are the fields of :class:`TampOptions` (``free_order``, ``costs``, ``timeout``,
+    ``max_level``, ``improve_states``, ``warm_start``, …), or pass ``options``. ``reuse``: a
+    :class:`MotionMemo` (or a dict the caller keeps between runs on one ``cell``; the memo is kept in
+    it) shares sampled motions between runs. With free order and no order to start from, the
+    first plan's order is derived from the geometry (:func:`robarch.tamp.order.plan_free_order`).
+    """
+    opts = replace(options, **option_kwargs) if options is not None else TampOptions(**option_kwargs)
+    memo = reuse
+    if isinstance(reuse, dict):
+        memo = reuse.setdefault("memo", MotionMemo())
+    if opts.free_order and opts.warm_start and experiment.upper() == "E06":
+        from robarch.tamp.order import plan_free_order
+
+        return plan_free_order(design, experiment, rng=rng, options=opts, cell=cell, progress=progress, on_plan=on_plan, memo=memo)
+    return TampLoop(design, experiment, rng=rng, options=opts, cell=cell, progress=progress, on_plan=on_plan, memo=memo).run()
+
+
+__all__ = ["DEFAULT_LEVELS", "IMPROVE_STATES", "LoopState", "MotionMemo", "Progress", "TIMED_LEVELS", "TampError", "TampLoop",
+           "TampOptions", "TampResult", "TampStatistics", "TampStatus", "plan_tamp", "required_before"]

@@ -36,5 +36,5 @@ def test_run_tamp_unsolvable_exits_10_with_the_diagnosis(tmp_path, capsys):
     code = run_tamp(Terminal(), design, experiment="E04", as_json=True)
     assert code == 10
     doc = json.loads(capsys.readouterr().out)
-    assert doc["status"] == "unsolvable at the sampling budget"
+    assert doc["status"] == "unsolvable_proven"  # an analytic proof (robarch.tamp.proofs)
     assert doc["diagnosis"]["missing_motions"][0]["element"] == "far"

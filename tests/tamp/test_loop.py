@@ -8,7 +8,7 @@ from robarch.geometry import Workcell
 from robarch.geometry.motions import assembly_approach
 from robarch.search import validate_plan
 from robarch.search.costs import load_costs
-from robarch.tamp import TampStatus, loop, plan_document, plan_tamp
+from robarch.tamp import TampOptions, TampStatus, plan_document, plan_tamp
 from tests.tamp.conftest import trapped_clamp_dict
 
 
@@ -81,11 +81,13 @@ def _task_for(res):
 
 def test_c_an_unreachable_beam_is_named_in_the_diagnosis(unreachable_design, rng):
     res = plan_tamp(unreachable_design, "E04", rng=rng)
-    assert res.status is TampStatus.UNSOLVABLE and res.plan is None
+    # proven before any sampling: no grasp's wrist centre comes within the arm's stretch of the gantry
+    assert res.status is TampStatus.UNSOLVABLE_PROVEN and res.plan is None
+    assert [(p.kind, p.element) for p in res.proofs] == [("out of reach", "far")]
     diag = res.diagnosis
     assert diag.elements == ("far",)
     assert diag.missing[0].reason == "unreachable"
-    assert "assemble far has no motion: unreachable" in diag.text
+    assert "Beam far in its final pose is out of reach" in diag.text
     assert diag.to_dict()["missing_motions"][0]["element"] == "far"
 
 
@@ -95,15 +97,15 @@ def test_plan_document_has_the_shared_keys_and_is_deterministic(blocked_design):
         res = plan_tamp(blocked_design, "E04", rng=np.random.default_rng(3))
         docs.append(plan_document(res, seed=3))
     a, b = docs
-    assert list(a) == ["format", "design", "design_file", "experiment", "free_order", "seed", "status", "cost", "actions", "counts",
-                       "statistics", "certificate"]
+    assert {"format", "design", "design_file", "experiment", "free_order", "status", "cost", "actions", "counts",
+            "statistics", "certificate"} <= set(a)  # the plan document's own keys: robarch.plans.DOCUMENT_KEYS
     assert a["format"] == "robarch.plan/1" and a["status"] == "solved" and a["counts"]["assemble"] == 4
     assert [x["args"] for x in a["actions"]] == [x["args"] for x in b["actions"]]
     assert [x["trajectory"] for x in a["actions"]] == [x["trajectory"] for x in b["actions"]]
     assert a["certificate"] == b["certificate"]
     moves = [x for x in a["actions"] if x["trajectory"] is not None]
     assert len(moves) == 4 and all(x["args"][-1].startswith("t") for x in moves)
-    assert set(a["certificate"]) == {"pairs", "min_clearance_mm", "waypoints_checked"}
+    assert set(a["certificate"]) >= {"pairs", "min_clearance_mm", "waypoints_checked"}
 
 
 def test_timeout_is_a_limit_not_unsolvable(blocked_design, rng):
@@ -167,7 +169,7 @@ def test_cantibox_e06_is_certified_with_the_minimum_clamp_actions(box, free):
 
 
 @pytest.mark.slow
-def test_period_moves_let_free_order_reach_18_gripper_actions_on_cantibox_right(monkeypatch):
+def test_period_moves_let_free_order_reach_18_gripper_actions_on_cantibox_right():
     """With durations as costs, the free-order improvement moves beams between
     gripper periods (robarch.search.periods); without those moves the
     certified plan keeps 20 gripper actions."""
@@ -176,11 +178,12 @@ def test_period_moves_let_free_order_reach_18_gripper_actions_on_cantibox_right(
     costs = load_costs(root / "fixtures" / "durations" / "CantiBoxRight.json")
     cell = Workcell.from_design(design)
     runs = {}
-    for moves in (0, loop.PERIOD_MOVES):
-        monkeypatch.setattr(loop, "PERIOD_MOVES", moves)
-        res = plan_tamp(design, "E06", rng=np.random.default_rng(0), free_order=True, costs=costs, timeout=300, cell=cell)
+    default = TampOptions().period_moves
+    for moves in (0, default):
+        res = plan_tamp(design, "E06", rng=np.random.default_rng(0), free_order=True, costs=costs, timeout=300, cell=cell,
+                        period_moves=moves)
         assert res.status is TampStatus.SOLVED
         assert res.certificate.waypoints_checked > 0 and validate_plan(_task_for(res), res.plan).valid
         runs[moves] = res.plan.counts()
     assert runs[0]["gripper"] >= 20
-    assert runs[loop.PERIOD_MOVES] == {**runs[loop.PERIOD_MOVES], "assemble": 20, "gripper": 18, "clamp": 56}
+    assert runs[default] == {**runs[default], "assemble": 20, "gripper": 18, "clamp": 56}

@@ -1,0 +1,145 @@
+"""Plan improvement: the one pipeline that ``solve()`` and the TAMP loop share.
+
+A round takes the incumbent plan (operator indices on a compiled task) and
+returns a candidate:
+
+1. ``polish`` (optional first step): greedy action elimination, then block
+   relocation along the black variable (what the robot holds), when there is one;
+2. period moves (:func:`robarch.search.periods.improve_periods`), when asked:
+   beams moved between the periods of one gripper, stopping at the first
+   cheaper plan;
+3. plan neighbourhood graph search within ``size`` states;
+4. ``polish`` again.
+
+:func:`improve_plan` runs rounds on a schedule: the neighbourhood starts at
+``first_states`` and doubles whenever a round finds nothing cheaper, up to
+``max_states`` (a count, not a time, so the result is deterministic). Every
+cheaper candidate is *offered* to the caller, which answers with a
+:class:`Verdict`: ``solve()`` accepts every cheaper plan; the TAMP loop first
+checks it against the geometry (a collision found changes the task, and the
+round is repeated on the new task; a motion that hits the static cell stops
+the improvement). The caller's :class:`Incumbent` says what the current task
+and plan are, so a task that changes under the improvement is no special case.
+"""
+
+from __future__ import annotations
+
+import enum
+import random
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
+
+from robarch.search.compiled import Compiled
+from robarch.search.engine import Budget, Limit, eliminate_actions, neighbourhood_search, plan_cost, relocate_blocks
+
+
+class Verdict(enum.Enum):
+    """The caller's answer to a cheaper candidate."""
+
+    BETTER = "better"  # accepted: it is the incumbent now
+    WORSE = "worse"  # not accepted, nothing changed: the next round looks further
+    RETRY = "retry"  # not accepted, the task changed (e.g. a collision fact): the same round again
+    STOP = "stop"  # stop improving, keep the incumbent
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ImproveOptions:
+    """Tunables of :func:`improve_plan` (counts, never times: deterministic)."""
+
+    #: first and largest neighbourhood (states); ``first_states > max_states`` turns improvement off
+    first_states: int = 1000
+    max_states: int = 1000
+    #: polish the incumbent before the round's other steps (the TAMP loop's first plan is unpolished)
+    polish_first: bool = True
+    #: candidate skeletons per round for period moves (0: none), and the state budget of one gap
+    period_moves: int = 0
+    gap_states: int = 1000
+    #: seed of the period walk's generator (one per round, so rounds repeat exactly)
+    seed: int = 0
+
+
+@dataclass(frozen=True, slots=True)
+class View:
+    """The incumbent as the improvement sees it."""
+
+    compiled: Compiled
+    ops: list[int]
+    var: object | None = None  # the black variable (robarch.search.invariants.black_variable), if any
+    sym: object | None = None  # symmetries for the neighbourhood search and the period walk, if any
+
+
+class Incumbent(Protocol):
+    def view(self) -> View: ...
+
+    def offer(self, candidate: list[int], what: str) -> Verdict: ...
+
+
+def polish(c: Compiled, ops: list[int], var, budget: Budget) -> list[int]:
+    """Action elimination, then block relocation along ``var``; at the deadline the eliminated plan."""
+    ops = eliminate_actions(c, ops)
+    if var is not None:
+        try:
+            ops = relocate_blocks(c, ops, var, budget=budget)
+        except Limit:
+            pass
+    return ops
+
+
+def improvement_round(view: View, size: int, options: ImproveOptions, budget: Budget, *, periods: bool = True) -> list[int]:
+    """One round on ``view``'s incumbent (see the module docstring); raises :class:`Limit` at the deadline."""
+    c, var, sym = view.compiled, view.var, view.sym
+    cand = list(view.ops)
+    if options.polish_first:
+        cand = eliminate_actions(c, cand)
+        cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
+    if periods and options.period_moves and var is not None:
+        from robarch.search.periods import improve_periods
+
+        cand = improve_periods(c, cand, var, budget=budget, rng=random.Random(options.seed), moves=options.period_moves,
+                               gap_states=options.gap_states, sym=sym, record=lambda o: True)
+    cand = neighbourhood_search(c, cand, max_states=size, budget=budget, sym=sym)
+    return polish(c, cand, var, budget)
+
+
+def improve_plan(incumbent: Incumbent, *, options: ImproveOptions, deadline: float | None = None,
+                 bound: float | None = None, stopped: Callable[[], bool] | None = None) -> bool:
+    """Improve ``incumbent`` on the schedule of ``options``; True when its cost reached ``bound``
+    (an admissible lower bound: the plan is then optimal). Returns at the deadline, after the
+    largest neighbourhood found nothing, or when the caller answers :attr:`Verdict.STOP`.
+
+    A period walk that found nothing on a (task, plan) pair is not repeated on it (it is
+    deterministic)."""
+    size = options.first_states
+    no_periods: set = set()
+    periods_on = None
+    while size <= options.max_states:
+        if stopped is not None and stopped():
+            return False
+        view = incumbent.view()
+        c = view.compiled
+        cost = plan_cost(c, view.ops)
+        if bound is not None and cost <= bound + 1e-9:
+            return True
+        if periods_on is not c:
+            periods_on, no_periods = c, set()
+        budget = Budget(deadline, None)
+        try:
+            key = tuple(view.ops)
+            cand = improvement_round(view, size, options, budget, periods=key not in no_periods)
+        except Limit:
+            return False
+        if options.period_moves and plan_cost(c, cand) >= cost - 1e-9:
+            no_periods.add(key)
+        if plan_cost(c, cand) >= cost - 1e-9:
+            size *= 2
+            continue
+        verdict = incumbent.offer(cand, f"neighbourhood {size}")
+        if verdict is Verdict.STOP:
+            return False
+        if verdict is Verdict.WORSE:
+            size *= 2
+    return False
+
+
+__all__ = ["ImproveOptions", "Incumbent", "Verdict", "View", "improve_plan", "improvement_round", "polish"]

@@ -329,7 +329,13 @@ class Grounder:
             bound = {a for j in s.join for a in j.args}
             s.free = [p for p in s.params if p.name not in bound]
         self.metric = problem.metric is not None
-        self.numeric = {(n.function.name, n.function.args): n.value for n in problem.numeric_init}
+        self.numeric = {}
+        for n in problem.numeric_init:
+            k = (n.function.name, n.function.args)
+            if k in self.numeric and self.numeric[k] != n.value:
+                raise InputError([Problem(problem.source, f"expected one value for ({' '.join((k[0], *k[1]))}) in :init, found {self.numeric[k]:g} and {n.value:g}")],
+                                 problem.source)
+            self.numeric[k] = n.value
         self.goal = nnf(problem.goal)
 
     # ------------------------------------------------------------------ helpers

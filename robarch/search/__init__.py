@@ -7,6 +7,12 @@ Configurations (``search`` × ``heuristic``):
   ``ff`` when there is none) and YAHSP-style lookahead along the heuristic's
   plan: fast first plans, then greedy action elimination and block
   relocation along that invariant;
+* ``lama`` — LAMA's first search: lazy greedy best-first over h_FF and the
+  landmark count in alternating open lists with preferred operators of both
+  (:mod:`robarch.search.lama`); the default ``lazy-gbfs`` without an explicit
+  heuristic runs it on tasks the red-black heuristic has no black variable
+  for, and hands over to it when the red-black search passes
+  ``LAMA_SWITCH_STATES`` states;
 * ``gbfs`` — eager greedy best-first;
 * ``wastar`` / ``lazy-wastar`` — weighted A* (``weight``, default 2);
 * ``astar`` — A*; optimal with an admissible heuristic (``max``, ``lmcut``,
@@ -46,7 +52,7 @@ from robarch.search.heuristics import HEURISTICS
 from robarch.search.result import SearchResult, Statistics, Status
 from robarch.search.validate import ValidationResult, validate_plan
 
-SEARCHES = ("lazy-gbfs", "gbfs", "wastar", "lazy-wastar", "astar")
+SEARCHES = ("lazy-gbfs", "lama", "gbfs", "wastar", "lazy-wastar", "astar")
 DEFAULT_SEARCH = "lazy-gbfs"
 DEFAULT_HEURISTIC = "rb"
 #: plan neighbourhood graph search: first neighbourhood size, and the largest
@@ -58,6 +64,11 @@ PNGS_DEFAULT_MAX = 1000
 #: E01-E05 problems or of the unit-cost test tasks; 250 cost 5-8 ms on E05)
 PNGS_UNIT = 250
 PNGS_ANYTIME_MAX = 1_048_576
+#: the default lazy-gbfs(rb) hands over to LAMA's search (h_FF and landmarks,
+#: :mod:`robarch.search.lama`) after this many states: robarch's E01-E05 tasks
+#: need under 300, fixed-order E06 searches under 10 000 (docs/tamp.md); a task without a
+#: black variable (or with conditional effects or axioms) starts with LAMA
+LAMA_SWITCH_STATES = 20_000
 #: anytime restarts: lazy weighted A* weights, one per round (the last repeats),
 #: and the state budget of the first round (doubled every round)
 ANYTIME_WEIGHTS = (5.0, 3.0, 2.0, 1.5)
@@ -229,6 +240,7 @@ def solve(
         if heuristic is None or not HEURISTICS.get(heuristic, (None, False))[1]:
             heuristic = "lmcut"
         weight = 1.0
+    auto = heuristic is None and search == "lazy-gbfs"
     heuristic = heuristic or DEFAULT_HEURISTIC
     if search not in SEARCHES:
         raise ValueError(f"unknown search {search!r}; expected one of {', '.join(SEARCHES)}")
@@ -283,13 +295,29 @@ def solve(
         status = Status.UNSOLVABLE
     else:
         try:
-            if search == "lazy-gbfs":
+            if search == "lama" or (auto and getattr(greedy_h, "var", None) is None):
+                from robarch.search.lama import lama
+
+                out = lama(c, budget=budget, counters=counters, rng=rng)
+                config = "lama(ff, lmcount, preferred)"
+            elif search == "lazy-gbfs":
                 # --anytime starts from the plain search's plan (LAMA's boost,
                 # no lookahead: 0.1-0.5 s on E05), from which its improvement
                 # loop got further within 30 s (20 gripper actions per E05 box
                 # in two runs, against 22 from the lookahead plan)
-                out = lazy_greedy(c, h, budget=budget, counters=counters, rng=rng, preferred=preferred,
-                                  look=lookahead and not anytime, strict_pref=not anytime)
+                cap = LAMA_SWITCH_STATES if auto else None
+                first = Budget(deadline, cap if max_states is None else min(cap, max_states)) if cap else budget
+                try:
+                    out = lazy_greedy(c, h, budget=first, counters=counters, rng=rng, preferred=preferred,
+                                      look=lookahead and not anytime, strict_pref=not anytime)
+                except Limit as exc:
+                    if exc.kind != "memory" or first is budget or (max_states is not None and max_states <= cap):
+                        raise
+                    from robarch.search.lama import lama
+
+                    note(f"lazy-gbfs(rb) passed {cap} states: LAMA's search takes over")
+                    out = lama(c, budget=budget, counters=counters, rng=rng)
+                    config += f", then lama(ff, lmcount, preferred) after {cap} states"
             elif search == "lazy-wastar":
                 out = lazy_greedy(c, h, budget=budget, counters=counters, rng=rng, preferred=preferred, weight=weight)
             elif search == "gbfs":
@@ -362,16 +390,23 @@ def solve(
                                        counters=counters, note=note, seed=seed):
                         status = Status.SOLVED_OPTIMALLY
                 else:
+                    from robarch.search.improve import ImproveOptions, PlanIncumbent, improve_plan
+
+                    def better(ops: list[int]) -> None:
+                        nonlocal best
+                        best = ops
+                        improvements.append((time.perf_counter() - start, plan_cost(c, ops), len(ops)))
+                        note(f"plan found: cost {plan_cost(c, ops):g}, {len(ops)} steps, {time.perf_counter() - start:.2f} s")
+
                     size = PNGS_START if not unit else PNGS_UNIT
-                    while 0 < size <= (PNGS_DEFAULT_MAX if not unit else PNGS_UNIT):
-                        if plan_cost(c, best) <= bound + 1e-9:
-                            status = Status.SOLVED_OPTIMALLY
-                            break
-                        new = neighbourhood_search(c, best, max_states=size, budget=budget)
-                        before = plan_cost(c, best)
-                        record(new)
-                        if plan_cost(c, best) >= before - 1e-9:
-                            size *= 2
+                    largest = PNGS_DEFAULT_MAX if not unit else PNGS_UNIT
+                    # the shared improvement pipeline (robarch.search.improve, also the TAMP loop's): neighbourhood
+                    # search, then action elimination and block relocation, the neighbourhood doubling when a round
+                    # finds nothing cheaper
+                    if improve_plan(PlanIncumbent(c, best, var, on_better=better),
+                                    options=ImproveOptions(first_states=size, max_states=largest, polish_first=False),
+                                    bound=bound, budget=budget):
+                        status = Status.SOLVED_OPTIMALLY
             except Limit:
                 pass
     search_time = time.perf_counter() - start

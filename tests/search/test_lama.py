@@ -1,0 +1,105 @@
+"""Landmarks, the landmark-count heuristic and LAMA's first search."""
+
+import random
+import sys
+from pathlib import Path
+
+import pytest
+
+from robarch.pddl import ground, parse_domain_file, parse_problem, parse_problem_file
+from robarch.pddl.ground import Operator, Task
+from robarch.search import Status, solve, validate_plan
+from robarch.search.compiled import Compiled
+from robarch.search.engine import Budget, Counters
+from robarch.search.lama import Lama
+from robarch.search.landmarks import LandmarkCount, LandmarkGraph
+
+ROOT = Path(__file__).parents[2]
+FOREIGN = ROOT / "tests" / "pddl" / "data" / "foreign"
+sys.path.insert(0, str(ROOT / "bench" / "domains"))
+from generate import FAMILIES  # noqa: E402
+
+
+def _chain() -> Task:
+    # a -> b -> c (goal); 'x' is a detour that also gives b
+    facts = ("(a)", "(b)", "(c)", "(x)", "(s)")
+    ops = (
+        Operator("ab", (), (0,), (), (1,), ()),
+        Operator("sx", (), (4,), (), (3,), ()),
+        Operator("xb", (), (3, 0), (), (1,), ()),
+        Operator("bc", (), (1,), (), (2,), ()),
+        Operator("sa", (), (4,), (), (0,), (4,)),
+    )
+    return Task("chain", facts, ops, frozenset({4}), (2,))
+
+
+def test_landmarks_of_a_chain_with_orderings():
+    c = Compiled(_chain())
+    g = LandmarkGraph(c)
+    facts = {lm.facts: i for i, lm in enumerate(g.landmarks)}
+    assert set(facts) >= {(2,), (1,), (0,)}
+    assert facts[(1,)] in g.parents[facts[(2,)]]  # b before c
+    assert facts[(0,)] in g.parents[facts[(1,)]]  # a before b (both achievers need it)
+    assert (3,) not in facts  # x is not needed
+
+
+def test_landmark_count_is_path_dependent():
+    c = Compiled(_chain())
+    h = LandmarkCount(c)
+    acc0 = h.initial(c.init)
+    v0, pref = h(c.init, acc0)
+    assert v0 == 3 and pref == [4]  # a, b, c missing; 'sa' achieves a
+    s1 = c.apply(c.init, 4)
+    acc1 = h.progress(acc0, s1)
+    assert h(s1, acc1)[0] == 2
+
+
+def _plan_states(c, t, plan):
+    ops = {(o.name, o.args): i for i, o in enumerate(t.operators)}
+    s = c.init
+    out = [s]
+    for a in plan.actions:
+        s = c.apply(s, ops[(a.name, tuple(a.args))])
+        out.append(s)
+    return out
+
+
+def _tasks():
+    for name in ("typepred", "axioms", "condeff", "staticwhen", "adl"):
+        d = parse_domain_file(FOREIGN / f"{name}_domain.pddl")
+        yield name, ground(d, parse_problem_file(FOREIGN / f"{name}_problem.pddl", domain=d))
+    for fam in sorted(FAMILIES):
+        d = parse_domain_file(ROOT / "bench" / "domains" / fam / "domain.pddl")
+        yield fam, ground(d, parse_problem(FAMILIES[fam](1, random.Random(f"{fam}/1/0")), domain=d))
+
+
+@pytest.mark.parametrize("name,task", list(_tasks()), ids=lambda x: x if isinstance(x, str) else "")
+def test_every_landmark_is_true_somewhere_on_every_plan_found(name, task):
+    c = Compiled(task)
+    g = LandmarkGraph(c)
+    for search in ("lama", "lazy-gbfs", "gbfs"):
+        r = solve(task, search=search, heuristic=None if search != "gbfs" else "ff", timeout=60)
+        assert r.solved
+        assert validate_plan(task, r.plan).valid
+        visited = 0
+        for s in _plan_states(c, task, r.plan):
+            visited |= s
+        for lm in g.landmarks:
+            assert visited & lm.mask, (search, [task.facts[f] for f in lm.facts])
+
+
+def test_lama_is_deterministic_and_default_without_a_black_variable():
+    d = parse_domain_file(ROOT / "bench" / "domains" / "snacks" / "domain.pddl")
+    p = parse_problem(FAMILIES["snacks"](2, random.Random("snacks/2/0")), domain=d)
+    t = ground(d, p)
+    a = Lama(Compiled(t), budget=Budget(None, 200_000), counters=Counters()).run()
+    b = Lama(Compiled(t), budget=Budget(None, 200_000), counters=Counters()).run()
+    assert a.ops is not None and a.ops == b.ops
+    r = solve(t)
+    assert r.status.solved and "lama" in r.configuration
+    assert validate_plan((d, p), r.plan).valid
+
+
+def test_lama_exhausts_an_unsolvable_task():
+    t = Task("u", ("(a)", "(b)"), (Operator("x", (), (0,), (), (0,), ()),), frozenset({0}), (1,))
+    assert solve(t, search="lama").status is Status.UNSOLVABLE

@@ -42,9 +42,11 @@ def _durations_for(designs, files, term: Terminal):
     return out
 
 
-def _rows(designs, plan_files: tuple[str, ...]):
-    from robarch.baseline import plan_label, read_plan_file
+def _rows(designs, plan_files: tuple[str, ...], docs: dict):
+    """Plan rows for :func:`robarch.baseline.compare`; ``docs`` gets each file's plan document."""
+    from robarch.baseline import plan_label
     from robarch.errors import InputError, Problem
+    from robarch.plans import read_plan
 
     n = len(designs)
     if len(plan_files) % n:
@@ -66,12 +68,18 @@ def _rows(designs, plan_files: tuple[str, ...]):
         while label in labels or label == "Flowchart":
             label += "'"
         labels.add(label)
-        rows.append((label, [(read_plan_file(f), f) for f in chunk]))
+        parts = []
+        for f in chunk:
+            doc = read_plan(f)
+            if doc.plan is None:
+                raise InputError([Problem(f, f"expected a plan, found a plan document without one (status {doc.status})")])
+            docs[f] = doc
+            parts.append((doc.plan, f))
+        rows.append((label, parts))
     return rows
 
 
-def _validate(rows, designs, experiment: str, domains: tuple[str, ...], problems: tuple[str, ...]) -> None:
-    from robarch.baseline.planio import plan_experiment
+def _validate(rows, designs, experiment: str, domains: tuple[str, ...], problems: tuple[str, ...], docs: dict) -> None:
     from robarch.baseline.validation import replay, replay_on_design
     from robarch.errors import InputError, Problem
 
@@ -92,14 +100,14 @@ def _validate(rows, designs, experiment: str, domains: tuple[str, ...], problems
                 replay(plan, texts[dom], texts[problems[k]], domain_source=dom, problem_source=problems[k],
                        plan_source=source)
             else:
-                # a robarch plan document says which experiment it solves; other plans use --experiment
-                replay_on_design(plan, d, plan_experiment(source) or experiment, plan_source=source)
+                # a robarch plan document says which experiment it solves and whether the
+                # assembly order was free; other plans use --experiment
+                doc = docs[source]
+                replay_on_design(plan, d, doc.experiment or experiment, plan_source=source, free_order=doc.free_order)
 
 
-def _replay_experiments(rows, experiment: str) -> list[str]:
-    from robarch.baseline.planio import plan_experiment
-
-    return sorted({plan_experiment(source) or experiment for _, plans in rows for _, source in plans})
+def _replay_experiments(rows, experiment: str, docs: dict) -> list[str]:
+    return sorted({docs[source].experiment or experiment for _, plans in rows for _, source in plans})
 
 
 def _cell(values: list[str], sep: str = " + ") -> str:
@@ -151,11 +159,12 @@ def print_tables(term: Terminal, comparison) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print the comparison as JSON.")
 @click.option("--chart", type=click.Path(dir_okay=False), metavar="FILE.png|svg",
               help="Write a stacked bar chart per plan and action group.")
+@click.option("--timeline", is_flag=True, help="With --chart: each plan's timeline (Gantt, minutes) instead of the bars.")
 @guarded
 @batch_hook("compare")
 def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], durations: tuple[str, ...],
             experiment: str, action_map: str | None, domains: tuple[str, ...], problems: tuple[str, ...],
-            no_validate: bool, as_json: bool, chart: str | None) -> int:
+            no_validate: bool, as_json: bool, chart: str | None, timeline: bool = False) -> int:
     """Compare plans for DESIGN... with the flowchart baseline (Fig. 5a).
 
     Several designs are added up like the paper's "20 + 20 + 20" columns.
@@ -186,10 +195,11 @@ def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], du
             term.warning(str(w))
     tables = _durations_for(loaded, durations, term)
     amap = load_action_map(action_map) if action_map else None
-    rows = _rows(loaded, plans)
+    docs: dict = {}
+    rows = _rows(loaded, plans, docs)
     if rows and not no_validate:
         try:
-            _validate(rows, loaded, experiment, domains, problems)
+            _validate(rows, loaded, experiment, domains, problems, docs)
         except InvalidPlanError as exc:
             term.error(f"invalid plan: {exc}")
             return exitcodes.INVALID_PLAN
@@ -197,7 +207,17 @@ def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], du
         term.warning("plans priced without replaying them (--no-validate)")
     result = compare(loaded, tables, rows, action_map=amap, experiment=experiment)
     if chart is not None:
-        write_file(chart, render_chart(result, fmt))
+        from cli.interrupt import STOP
+
+        if timeline:
+            from robarch.baseline.gantt import comparison_timeline
+
+            data = comparison_timeline(loaded, tables, rows, fmt, action_map=amap)
+        else:
+            data = render_chart(result, fmt)
+        STOP.check()
+        STOP.commit()
+        write_file(chart, data)
     if as_json:
         term.json({**result.to_json(), "validated": bool(rows) and not no_validate})
     else:
@@ -205,7 +225,7 @@ def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], du
         if rows:
             how = "not replayed" if no_validate else (
                 f"replayed on {', '.join(domains)}" if domains else
-                f"replayed on the designs' {'/'.join(_replay_experiments(rows, experiment))} domains")
+                f"replayed on the designs' {'/'.join(_replay_experiments(rows, experiment, docs))} domains")
             term.out.print(f"plans {how}; minutes from measured average durations per action")
         if chart is not None:
             term.out.print(f"chart written to {chart}")

@@ -43,6 +43,8 @@ ERRORS: dict[str, int] = {
     "robarch.pddl.ground.GroundingBug": INTERNAL,
     "robarch.export.model.UnsupportedRobot": BAD_INPUT,
     "robarch.export.model.ExportError": INVALID_PLAN,
+    # the plan does not fit the construction state, or a motion of its robot process was not found
+    "robarch.geometry.process.ProcessError": INVALID_PLAN,
     "robarch.baseline.validation.InvalidPlanError": INVALID_PLAN,
     "robarch.baseline.validation.ValidatorUnavailable": INTERNAL,
     # the planner produced a plan its own validator rejects: a bug
@@ -50,6 +52,8 @@ ERRORS: dict[str, int] = {
     # raised for requests the CLI never makes (an experiment without streams) and
     # for failed internal checks: a bug either way
     "robarch.tamp.loop.TampError": INTERNAL,
+    # a deadline passed outside the planners' own limit handling: no result, not a proof
+    "robarch.deadline.TimeLimitReached": LIMIT,
     "robarch.errors.RobarchError": INTERNAL,
 }
 

@@ -72,6 +72,10 @@ def command(term: Terminal, design: str, experiment: str, out: str | None, free_
             click.echo(f";; ==> {name} <==")
             click.echo(text, nl=False)
         return 0
+    from cli.interrupt import STOP
+
+    STOP.check()
+    STOP.commit()  # from here a signal no longer changes the outcome: the folder is written whole
     written = write_tree(out, files)
     summary = {
         "design": d.name,

@@ -55,5 +55,7 @@ def main() -> None:
 
 
 
-if __name__ == "__main__":
-    main()
+if __name__ == "__main__":  # python -m cli.main: the console script's entry (signal handlers first)
+    from cli.entry import run
+
+    run()

@@ -61,6 +61,18 @@ class Terminal:
             self.err.print(message, markup=False, highlight=False)
 
 
+def verbosity_options(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """``-q/--quiet`` and ``-v/--verbose`` for a command (read by :func:`guarded`)."""
+    fn = click.option("--verbose", "-v", count=True, help="More detail on stderr: the full progress log.")(fn)
+    fn = click.option("--quiet", "-q", count=True, help="Only errors and results (no progress, no warnings).")(fn)
+    return fn
+
+
+def examples(*lines: str) -> str:
+    """An "Examples" block for a command's ``--help`` (click keeps \b blocks as written)."""
+    return "\b\nExamples:\n" + "\n".join(f"  {line}" for line in lines)
+
+
 def _problems(exc: RobarchError):
     return getattr(exc, "problems", None) or ()
 

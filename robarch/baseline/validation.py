@@ -97,8 +97,10 @@ def check_fixed_order(plan: Plan, design: Design, *, plan_source: str = "<plan>"
             k += 1
 
 
-def replay_on_design(plan: Plan, design: Design, experiment: str, *, plan_source: str = "<plan>") -> Replayed:
-    """Replay a robarch plan on the domain and problem generated for ``design``."""
+def replay_on_design(plan: Plan, design: Design, experiment: str, *, plan_source: str = "<plan>",
+                     free_order: bool = False) -> Replayed:
+    """Replay a robarch plan on the domain and problem generated for ``design``; an E06 plan
+    follows the design's assembly order unless ``free_order`` (the plan document says so)."""
     from robarch.generate import generate
 
     experiment = experiment.upper()
@@ -110,7 +112,7 @@ def replay_on_design(plan: Plan, design: Design, experiment: str, *, plan_source
             raise InvalidPlanError(plan_source, i, str(a),
                                    f"'{a.name}' is not an action of the {symbolic} domain "
                                    "(for a plan from another domain pass --domain and --problem)")
-    if experiment == "E06" and design.assembly_order is not None:
+    if experiment == "E06" and design.assembly_order is not None and not free_order:
         check_fixed_order(plan, design, plan_source=plan_source)
     return replay(skeleton(plan, experiment), files.domain, files.problem,
                   domain_source=f"{design.name} {symbolic} domain", problem_source=f"{design.name} {symbolic} problem",

@@ -7,36 +7,28 @@ from pathlib import Path
 
 from robarch.errors import InputError, Problem, located
 from robarch.export.expand import PlanInput
-from robarch.plans import read_sas_plan
 
 
 def read_plan_input(path: str | Path) -> tuple[PlanInput, dict]:
-    """(plan input, raw JSON document or {} for sas_plan text)."""
-    from robarch.baseline.planio import parse_plan_json, read_plan_source
+    """(plan input, the plan document as JSON, or {} for sas_plan text), read with the one
+    plan reader :func:`robarch.plans.read_plan`."""
+    from robarch.plans import read_plan
 
     path = Path(path)
-    text = read_plan_source(path)
+    doc = read_plan(path)
+    if doc.plan is None:
+        raise InputError([Problem(str(path), f"expected a plan, found a plan document without one (status {doc.status})")])
+    source: dict[str, object] = {"plan": path.name}
+    text = path.read_text(encoding="utf-8")
     if not text.lstrip().startswith(("{", "[")):
-        return PlanInput(read_sas_plan(text, str(path)), (), {"plan": path.name}), {}
-    from robarch.io import parse_json
-
-    data = parse_json(text, str(path))
-    if isinstance(data, dict) and "actions" not in data and isinstance(data.get("plan"), list):
-        data = {**data, "actions": data["plan"]}  # `robarch plan --json` output
-    plan = parse_plan_json(data, str(path))
-    raw = data.get("actions", []) if isinstance(data, dict) else data
-    trajs = []
-    for i, item in enumerate(raw):
-        t = item.get("trajectory") if isinstance(item, dict) else None
-        if t is not None and not isinstance(t, dict):
-            raise InputError([located(f"{path}: actions[{i}].trajectory", "an object (Trajectory.to_dict()) or null", type(t).__name__)])
-        trajs.append(t)
-    source = {"plan": path.name}
-    if isinstance(data, dict):
-        for k in ("format", "experiment", "seed", "status", "free_order"):
-            if k in data and isinstance(data[k], (str, int, float, bool)):
-                source[k] = data[k]
-    return PlanInput(plan, tuple(trajs), source), data if isinstance(data, dict) else {}
+        return PlanInput(doc.plan, (), source), {}
+    data = doc.to_json()
+    for k in ("format", "experiment", "status", "free_order"):
+        if data.get(k) is not None:
+            source[k] = data[k]
+    source["seed"] = doc.seed
+    motions = tuple(a.extra.get("robot_motions") or () for a in doc.actions or ())
+    return (PlanInput(doc.plan, doc.trajectories, source, motions if any(motions) else ()), data)
 
 
 def find_design(plan_path: str | Path, doc: dict, design: str | None) -> Path:

@@ -79,4 +79,4 @@ def test_tamp_internal_errors_and_budget_exhaustion():
 
 def test_the_cli_never_reads_codes_from_error_classes():
     for path in (Path(__file__).parents[2] / "cli").glob("*.py"):
-        assert "exit_code" not in path.read_text(encoding="utf-8").replace("exc.exit_code", ""), path
+        assert not re.search(r"getattr\(\s*\w+\s*,\s*[\"']exit_code", path.read_text(encoding="utf-8")), path

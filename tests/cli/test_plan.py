@@ -33,7 +33,8 @@ def test_out_file_and_json(runner, tmp_path):
     assert doc["length"] == 6 and doc["cost"] == 6
     assert doc["counts"] == {"assemble": 0, "gripper": 0, "clamp": 0, "other": 6}
     assert set(doc["statistics"]["times_s"]) >= {"parse", "ground", "search", "validate", "total"}
-    assert read_sas_plan(out.read_text()).actions == tuple(read_sas_plan("\n".join(doc["plan"])).actions)
+    assert [str(a) for a in read_sas_plan(out.read_text()).actions] == [
+        "(" + " ".join([a["name"], *a["args"]]) + ")" for a in doc["actions"]]
 
 
 def test_optimal_with_costs_file(runner, tmp_path):

@@ -102,14 +102,33 @@ def improvement_round(view: View, size: int, options: ImproveOptions, budget: Bu
     return polish(c, cand, var, budget)
 
 
+class PlanIncumbent:
+    """An incumbent that every cheaper candidate replaces, no questions asked (``solve()``'s);
+    ``on_better(ops)`` hears of each."""
+
+    def __init__(self, c: Compiled, ops: list[int], var=None, sym=None, on_better: Callable[[list[int]], None] | None = None):
+        self.compiled, self.ops, self.var, self.sym, self.on_better = c, list(ops), var, sym, on_better
+
+    def view(self) -> View:
+        return View(self.compiled, self.ops, self.var, self.sym)
+
+    def offer(self, candidate: list[int], what: str) -> Verdict:
+        self.ops = list(candidate)
+        if self.on_better is not None:
+            self.on_better(self.ops)
+        return Verdict.BETTER
+
+
 def improve_plan(incumbent: Incumbent, *, options: ImproveOptions, deadline: float | None = None,
-                 bound: float | None = None, stopped: Callable[[], bool] | None = None) -> bool:
+                 bound: float | None = None, stopped: Callable[[], bool] | None = None,
+                 budget: Budget | None = None) -> bool:
     """Improve ``incumbent`` on the schedule of ``options``; True when its cost reached ``bound``
     (an admissible lower bound: the plan is then optimal). Returns at the deadline, after the
     largest neighbourhood found nothing, or when the caller answers :attr:`Verdict.STOP`.
 
-    A period walk that found nothing on a (task, plan) pair is not repeated on it (it is
-    deterministic)."""
+    ``budget``: one budget for every round (default: a fresh one per round with ``deadline`` and no
+    state limit). A period walk that found nothing on a (task, plan) pair is not repeated on it (it
+    is deterministic)."""
     size = options.first_states
     no_periods: set = set()
     periods_on = None
@@ -123,10 +142,9 @@ def improve_plan(incumbent: Incumbent, *, options: ImproveOptions, deadline: flo
             return True
         if periods_on is not c:
             periods_on, no_periods = c, set()
-        budget = Budget(deadline, None)
         try:
             key = tuple(view.ops)
-            cand = improvement_round(view, size, options, budget, periods=key not in no_periods)
+            cand = improvement_round(view, size, options, budget or Budget(deadline, None), periods=key not in no_periods)
         except Limit:
             return False
         if options.period_moves and plan_cost(c, cand) >= cost - 1e-9:
@@ -142,4 +160,4 @@ def improve_plan(incumbent: Incumbent, *, options: ImproveOptions, deadline: flo
     return False
 
 
-__all__ = ["ImproveOptions", "Incumbent", "Verdict", "View", "improve_plan", "improvement_round", "polish"]
+__all__ = ["ImproveOptions", "Incumbent", "PlanIncumbent", "Verdict", "View", "improve_plan", "improvement_round", "polish"]

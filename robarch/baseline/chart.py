@@ -36,11 +36,13 @@ def render_chart(comparison: Comparison, fmt: str) -> bytes:
     for x, r in enumerate(rows):
         text = f"{r.minutes():.1f}"
         if r is not comparison.baseline:
-            text += f"\n({r.difference_percent(comparison.baseline):+.2f} %)"
+            text += f"\n({r.difference_percent(comparison.baseline):+.2f} % vs flowchart)"
         ax.text(x, bottom[x], text, ha="center", va="bottom", fontsize=8)
     ax.set_ylabel("robot time (min)")
     ax.set_ylim(0, max(bottom) * 1.2 if max(bottom) > 0 else 1)
-    ax.set_title(" + ".join(comparison.designs), fontsize=9)
+    exp = f" {comparison.experiment}" if comparison.experiment else ""
+    ax.set_title(f"{' + '.join(comparison.designs)}: robot time per action group,{exp} plans vs the flowchart baseline",
+                 fontsize=9, wrap=True)
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
     fig.tight_layout()
     buf = io.BytesIO()

@@ -27,7 +27,8 @@ FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf", "html")
               help="Design JSON [default: the plan's design_file, or <plan folder>/<design>.json].")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the motion sampling (deterministic output).")
 @click.option("--render", "render", type=click.Path(file_okay=False),
-              help="Also write a PNG per beam and a .glb of the finished structure into this folder.")
+              help="Also write a captioned PNG per beam (robot at its placement), a storyboard PNG and a .glb of the "
+                   "finished structure into this folder.")
 @click.option("--durations", "durations", type=click.Path(dir_okay=False), metavar="FILE",
               help="gltf/html/--render: measured durations for the timeline [default: <design folder>/../durations/<name>.json "
                    "where it exists, else the speed-class estimate].")
@@ -64,7 +65,8 @@ def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durat
     if fmt in VIEW_FORMATS or render:
         replay = _replay(term, program, cell, plan_input, doc, d, durations)
     files = view_files(fmt, replay, cell) if fmt in VIEW_FORMATS else WRITERS[fmt](program)
-    pictures = render_pictures(replay, cell) if render else {}
+    pictures = render_pictures(replay, cell, progress=lambda k, n, name: term.err.print(
+        f"render {k}/{n}: {name}", markup=False, highlight=False)) if render else {}
     from cli.interrupt import STOP
 
     STOP.check()

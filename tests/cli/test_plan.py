@@ -107,3 +107,21 @@ def test_design_experiments(runner, experiment, gripper):
     assert doc["counts"]["assemble"] == 20
     if gripper is not None:
         assert doc["counts"]["gripper"] == gripper
+
+
+FRAME3 = ROOT / "fixtures" / "designs" / "frame3.json"
+
+
+@pytest.mark.parametrize("option", [["--optimal"], ["--anytime", "--timeout", "5"], ["--weight", "3"]])
+@pytest.mark.parametrize("experiment", ["E04", "E06"])
+def test_tamp_rejects_the_options_it_does_not_use(runner, option, experiment):
+    r = runner.invoke(main, ["plan", str(FRAME3), "-e", experiment, *option])
+    assert r.exit_code == 2, r.output
+    assert f"expected no {option[0]} with --experiment {experiment}" in r.stderr
+
+
+def test_help_says_what_the_seed_means_and_shows_examples(runner):
+    r = runner.invoke(main, ["plan", "--help"])
+    text = " ".join(r.output.split())
+    assert "Symbolic runs: tie-breaking" in text and "E04/E06: seeds the motion samplers" in text
+    assert "Examples:" in r.output and "[default: lazy-gbfs]" in text

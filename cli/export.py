@@ -42,6 +42,15 @@ def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durat
     check_dir("--out", out)
     if render:
         check_dir("--render", render)
+    from cli.progress import progress_for
+
+    show = progress_for(term, enabled=not as_json, delay=0.0, title="export")
+    with show:
+        return _export(term, show, plan, fmt, out, design, seed, render, as_json, durations)
+
+
+def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json, durations) -> int:
+    show.note("reading the plan and the design")
     from robarch.design import load_design
     from robarch.export import ExpandOptions, expand
     from robarch.export.planfile import find_design, read_plan_input
@@ -60,13 +69,15 @@ def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durat
         from robarch.export.urscript import check_robot
 
         check_robot(cell.model, cell.kin)
+    show.note(f"expanding {len(plan_input.plan)} plan steps into robot actions and movements")
     program = expand(cell, plan_input, options=ExpandOptions(seed=seed))
+    show.note(f"{len(program.actions)} robot actions; writing {fmt}")
     replay = None
     if fmt in VIEW_FORMATS or render:
         replay = _replay(term, program, cell, plan_input, doc, d, durations)
     files = view_files(fmt, replay, cell) if fmt in VIEW_FORMATS else WRITERS[fmt](program)
-    pictures = render_pictures(replay, cell, progress=lambda k, n, name: term.err.print(
-        f"render {k}/{n}: {name}", markup=False, highlight=False)) if render else {}
+    pictures = render_pictures(replay, cell, progress=lambda k, n, name: show.step("rendering pictures", k, n)
+                               ) if render else {}
     from cli.interrupt import STOP
 
     STOP.check()

@@ -121,6 +121,14 @@ class Reporter:
         important = new_phase or "rejected" in (p.message or "") or p.phase in ("done", "certify")
         self._line(line, force=self.verbose or important)
 
+    def note(self, text: str) -> None:
+        """A new phase of a command (one line in a pipe, the spinner's text on a terminal)."""
+        STOP.check()
+        if not self.enabled:
+            return
+        self.phase, self.counts, self.text = text, "", ""
+        self._line(text, force=True)
+
     def step(self, what: str, done: int, total: int) -> None:
         """A counted phase (movements exported, scenes rendered)."""
         STOP.check()

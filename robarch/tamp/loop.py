@@ -227,6 +227,10 @@ class TampOptions:
     period_gap_states: int = 1000
     #: state budget of the search that proves a task unsolvable with every motion assumed free
     proof_states: int = 200_000
+    #: collision facts steer the samplers: after the improvement, each assembly sampler whose motion a beam
+    #: was found to block samples one motion with that beam in its scene, and the improvement runs again,
+    #: up to this many times; None: 2 for E04 (free order by nature), 0 otherwise
+    steer_rounds: int | None = None
 
     def levels(self) -> int:
         if self.max_level is not None:
@@ -305,6 +309,8 @@ class LoopState:
     last_task: Task | None = None
     times: dict[str, float] = field(default_factory=dict)
     proofs: list[Proof] = field(default_factory=list)
+    #: (stream, inputs, beam) already sampled with that beam in the sampler's scene (see TampLoop.steer)
+    steered: set = field(default_factory=set)
     #: the best certified result so far
     best: TampResult | None = None
     best_cost: float | None = None
@@ -716,14 +722,44 @@ class TampLoop:
         first, largest = o.improve_states if o.improve_states is not None else IMPROVE_STATES["free" if o.free_order else "fixed"]
         inc = _LoopIncumbent(self, task, plan, cert)
         ts = time.perf_counter()
+        # period moves wherever the order is free: free-order E06, and E04 (its task has no fixed order)
+        unordered = o.free_order or self.experiment == "E04"
         try:
             improve_plan(inc, options=ImproveOptions(first_states=first, max_states=largest, polish_first=True,
-                                                     period_moves=o.period_moves if o.free_order else 0,
+                                                     period_moves=o.period_moves if unordered else 0,
                                                      gap_states=o.period_gap_states, seed=o.search_seed),
                          deadline=self.deadline)
         finally:
             self.lap("improve", ts - inc.outside)
         return inc.task, inc.plan, inc.cert
+
+    def steer(self) -> int:
+        """Collision facts steering the samplers: for every assembly motion found blocked by a beam, its
+        sampler draws one motion with that beam in its scene (once per sampler and beam). Returns the
+        number of new motions (the task is grounded anew when there are any)."""
+        st = self.state
+        ts = time.perf_counter()
+        owner = {n: inst for inst in self.insts for n in inst.outputs}
+        new = 0
+        for traj, key, _ in list(st.blocked):
+            inst = owner.get(traj)
+            if len(key) != 1 or inst is None or inst.stream != "sample_assembly_motion":
+                continue
+            mark = (inst.stream, inst.inputs, key[0])
+            if mark in st.steered:
+                continue
+            st.steered.add(mark)
+            m = next(inst.binding.fn(*inst.inputs, avoid=key), None)
+            if m is None:
+                continue
+            inst.outputs.append(m.name)
+            st.certified[m.name] = certified_facts(self.sdefs[inst.stream], inst.inputs, (m.name,))
+            new += 1
+        self.lap("sample", ts)
+        if new:
+            self.regrounding()
+            self.report("sample", f"{new} motion(s) sampled clear of the beams that blocked earlier ones")
+        return new
 
     # ------------------------------------------------------------------ 7. the final certificate
     def certify(self, task: Task, plan: Plan) -> Certificate:
@@ -788,6 +824,12 @@ class TampLoop:
                     task = self.ground(self.problem)
                 self.publish(plan, cert, task)
                 task, plan, cert = self.improve(task, plan, cert)
+                rounds = self.options.steer_rounds
+                for _ in range(rounds if rounds is not None else (2 if self.experiment == "E04" else 0)):
+                    if self.out_of_time() or not self.steer():
+                        break
+                    task = self.ground(st.grounded_problem)
+                    task, plan, cert = self.improve(task, plan, cert)
                 cert = self.certify(task, plan)
                 return self.finish(TampStatus.SOLVED, plan, cert)
         except _OutOfTime:

@@ -359,7 +359,7 @@ class GeometryStreams:
         lowest = T[2, 3] - float(np.abs(T[2, :3]) @ half)
         return lowest <= tolerance
 
-    def _assembly_prep(self, beam_id: str, gtype: str, max_grasps: int | None = None) -> _SamplerPrep | Failure:
+    def _assembly_prep(self, beam_id: str, gtype: str, max_grasps: int | None = None, avoid: tuple[str, ...] = ()) -> _SamplerPrep | Failure:
         cell, design = self.cell, self.cell.design
         beam = design.beam(beam_id)
         label = f"assemble {beam_id}"
@@ -373,7 +373,7 @@ class GeometryStreams:
         allowed += [(beam_id, self.clamp_obstacle_id(j.key)) for j in design.clamped_joints() if j.later == beam_id]
         if beam.method == "ground_connection" or self._rests_on_platform(beam_id):
             allowed.append((beam_id, "platform"))
-        req = tuple((x,) for x in sorted(self.required.get(beam_id, ())))
+        req = tuple((x,) for x in sorted(set(self.required.get(beam_id, ())) | set(avoid)))
         scene = self._static_scene([gid], req)
         d = cell.assembly_direction(beam_id)
         TB = cell.beam_pose(beam_id)
@@ -454,7 +454,7 @@ class GeometryStreams:
         k = 0
         misses = 0
         limit = self.patience * len(prep.attached)
-        n_gantry = self.n_gantry << (max(1, level) - 1)  # level L: 2^(L-1) x the gantry samples per try
+        n_gantry = self.n_gantry << min(max(1, level) - 1, 4)  # level L: 2^(L-1) x the gantry samples per try (at most 16 x)
         while misses < limit:
             if first is not None:  # found already (the placement probe): yield it before sampling more
                 r, first, v = first, None, 0
@@ -479,10 +479,12 @@ class GeometryStreams:
 
     # -- the samplers (stream callables)
     # ``level`` (the TAMP loop's sampling level, 1 first): a sampler asked again after it ran out at a
-    # lower level gets 2^(level-1) x the gantry samples per try and level x ``max_grasps`` grasps
-    def sample_assembly(self, beam: str, grippertype: str, *, level: int = 1) -> Iterator[Motion]:
+    # lower level gets 2^(level-1) (at most 16) x the gantry samples per try and level x ``max_grasps`` grasps
+    def sample_assembly(self, beam: str, grippertype: str, *, level: int = 1, avoid: tuple[str, ...] = ()) -> Iterator[Motion]:
+        """``avoid``: design ids of more beams in the sampler's scene (the TAMP loop asks for motions clear
+        of a beam a collision test found in the way)."""
         rng = np.random.default_rng(self.rng.integers(0, 2**63))
-        prep = self._assembly_prep(self.did(beam), self.did(grippertype), self.max_grasps * max(1, level))
+        prep = self._assembly_prep(self.did(beam), self.did(grippertype), self.max_grasps * max(1, level), tuple(avoid))
         return self._generate("sample_assembly_motion", (beam, grippertype), prep, rng, level=level)
 
     def _sample_clamp(self, stream: str, clamptype: str, beam1: str, beam2: str, detach: bool, level: int = 1) -> Iterator[Motion]:

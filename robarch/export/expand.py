@@ -116,7 +116,7 @@ def expand(cell, plan_input: PlanInput, *, options: ExpandOptions | None = None)
     plan = plan_input.plan
     recorded = None
     if opt.replay and plan_input.robot_motions:
-        recorded = tuple(plan_input.robot_motions) + ((),) * (len(plan.actions) + 1 - len(plan_input.robot_motions))
+        recorded = tuple(plan_input.robot_motions) + ((),) * (len(plan.actions) - len(plan_input.robot_motions))
     try:
         proc = run_process(cell, plan.actions, plan_input.trajectories, options=popt, recorded=recorded)
     except ProcessError as exc:

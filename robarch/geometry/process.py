@@ -112,8 +112,10 @@ class ProcessError(RobarchError):
     object a repair would replace (None: none would help, e.g. a tool's storage)."""
 
     def __init__(self, step: int, where: str, message: str, *, failure: MotionFailure | None = None,
-                 trajectory: str | None = None, held: tuple[str, ...] = ()) -> None:
+                 trajectory: str | None = None, held: tuple[str, ...] = (), keys: Mapping | None = None) -> None:
         self.step = step
+        #: movable obstacles at the time: scene object id -> (beam,) assembled or (earlier, later) a clamp's joint
+        self.keys = dict(keys or {})
         self.where = where
         self.message = message
         self.failure = failure
@@ -216,8 +218,10 @@ class RobotProcess:
         #: recorded motions to replay (one list per plan step, the return home last); None: compute them
         self.recorded = recorded
         self._cursor: dict[int, int] = {}
-        #: what this run computed, in the same layout (what `recorded` replays)
-        self.record: list[list[dict]] = [[] for _ in range(len(self.plan_actions) + 1)]
+        #: what this run computed, in the same layout (what `recorded` replays): one list per plan step, the
+        #: return home at the end of the last step's
+        self.record: list[list[dict]] = [[] for _ in range(max(1, len(self.plan_actions)))]
+        self._rec = 0  # the record entry the current step's motions go to
         #: motions found before (the TAMP streams): pick-up segments by (beam, grasp), storage segments by tool
         self.pickups = dict(pickups or {})
         self.storage = dict(storage or {})
@@ -246,8 +250,10 @@ class RobotProcess:
 
     # ---------------------------------------------------------------- helpers
     def fail(self, message: str, failure: MotionFailure | None = None, *, blame: str | None = None) -> ProcessError:
+        keys = {b: (b,) for b in self.assembled}
+        keys.update({c: tuple(p.joint) for c, p in self.clamps.items()})
         return ProcessError(self.step, f"plan step {self.step + 1} {self.step_text}", message, failure=failure,
-                            trajectory=blame, held=self.attached_ids())
+                            trajectory=blame, held=self.attached_ids(), keys=keys)
 
     def beam(self, name: str) -> str:
         b = self.beam_ids.get(name.lower())
@@ -351,22 +357,23 @@ class RobotProcess:
     def _computed(self, kind: str, fn):
         """``fn()`` — a motion this process computes (a path, or None for a motion left out) — or,
         replaying, the next recorded motion of this plan step, which must be of the same ``kind``."""
+        rec = self._rec
         if self.recorded is None:
             out = fn()
-            self.record[self.step].append({"kind": kind, "q": None if out is None else np.asarray(out, dtype=float)})
+            self.record[rec].append({"kind": kind, "q": None if out is None else np.asarray(out, dtype=float)})
             return out
-        items = self.recorded[self.step] if self.step < len(self.recorded) else ()
-        k = self._cursor.get(self.step, 0)
+        items = self.recorded[rec] if rec < len(self.recorded) else ()
+        k = self._cursor.get(rec, 0)
         if k >= len(items):
             raise self.fail(f"robot_motions[{k}]: expected a recorded {kind} motion, found {len(items)} recorded")
         item = items[k]
-        self._cursor[self.step] = k + 1
+        self._cursor[rec] = k + 1
         found = item.get("kind") if isinstance(item, Mapping) else type(item).__name__
         if found != kind:
             raise self.fail(f"robot_motions[{k}]: expected a {kind} motion, found {found!r}")
         q = item.get("q")
         if q is None:
-            self.record[self.step].append({"kind": kind, "q": None})
+            self.record[rec].append({"kind": kind, "q": None})
             return None
         try:
             q = np.asarray(q, dtype=float)
@@ -374,7 +381,7 @@ class RobotProcess:
             raise self.fail(f"robot_motions[{k}].q: expected waypoints of {self.model.dof} numbers, found other values") from None
         if q.ndim != 2 or q.shape[1] != self.model.dof or q.shape[0] < 1 or not np.isfinite(q).all():
             raise self.fail(f"robot_motions[{k}].q: expected finite waypoints of shape (K, {self.model.dof}), found {q.shape}")
-        self.record[self.step].append({"kind": kind, "q": q})
+        self.record[rec].append({"kind": kind, "q": q})
         return q
 
     def _computed_task(self, fn):
@@ -382,13 +389,13 @@ class RobotProcess:
         (grasp, side or the details) recorded beside the path."""
         if self.recorded is None:
             path, detail = fn()
-            self.record[self.step].append({"kind": "task", "q": np.asarray(path, dtype=float), "detail": detail})
+            self.record[self._rec].append({"kind": "task", "q": np.asarray(path, dtype=float), "detail": detail})
             return path, detail
-        k = self._cursor.get(self.step, 0)
+        k = self._cursor.get(self._rec, 0)
         q = self._computed("task", lambda: None)
-        items = self.recorded[self.step]
+        items = self.recorded[self._rec]
         detail = items[k].get("detail") if isinstance(items[k], Mapping) else None
-        self.record[self.step][-1]["detail"] = detail
+        self.record[self._rec][-1]["detail"] = detail
         if q is None or len(q) < 2:
             raise self.fail(f"robot_motions[{k}]: expected a task motion of 2 waypoints or more, found none")
         return q, detail
@@ -817,7 +824,7 @@ class RobotProcess:
         """The robot actions of every plan action (and the return home), computed or replayed."""
         for i, a in enumerate(self.plan_actions):
             traj = self.trajectories[i]
-            self.step, self.step_text = i, str(a)
+            self.step, self.step_text, self._rec = i, str(a), i
             self.traj_name = a.args[-1] if traj is not None and a.args else ""
             self.pending = []
             self.dispatch(a, traj)
@@ -826,6 +833,7 @@ class RobotProcess:
         if self.opt.return_home and self.home is not None and self.q is not None:
             n = len(self.plan_actions)
             self.step, self.step_text, self.traj_name = n, "(end of plan)", ""
+            self._rec = max(0, n - 1)
             self.pending = []
             mv = self.begin("ReturnHome", "Free move back to the home configuration")
             self.free_to(mv, self.home, "Free move to home")

@@ -59,13 +59,33 @@ class Certificate:
     min_clearance_mm: float | None
     waypoints_checked: int
     density: int
+    #: the robot process (:mod:`robarch.geometry.process`), per plan step and one more for the return home:
+    #: every motion it computed ({"kind", "q"}); empty when the process was not certified
+    process: tuple[tuple[dict, ...], ...] = ()
+    process_motions: int = 0
+    process_waypoints: int = 0
 
     def to_dict(self) -> dict:
-        return {
+        out = {
             "pairs": [p.to_dict() for p in self.pairs],
             "min_clearance_mm": None if self.min_clearance_mm is None else round(self.min_clearance_mm, 1),
             "waypoints_checked": self.waypoints_checked,
         }
+        if self.process:
+            out["process"] = {"certified": True, "motions": self.process_motions, "waypoints": self.process_waypoints}
+        return out
+
+    def robot_motions(self) -> tuple[list[dict], ...]:
+        """JSON-ready robot motions per plan step (the last entry: the return home)."""
+        return tuple([_motion_json(m) for m in step] for step in self.process)
+
+
+def _motion_json(m: dict) -> dict:
+    q = m.get("q")
+    out = {"kind": m["kind"], "q": None if q is None else [[round(float(x), 6) for x in row] for row in np.asarray(q)]}
+    if "detail" in m:
+        out["detail"] = m["detail"]
+    return out
 
 
 @dataclass(frozen=True, slots=True)
@@ -73,10 +93,14 @@ class Collision:
     """A dense check that failed: the motion hits ``key`` (a movable object) or the static cell (``key`` None)."""
 
     step: int
-    trajectory: str
+    trajectory: str | None
     obstacle: str
     robot_part: str
     key: tuple[str, ...] | None
+    #: "task": a plan trajectory hits something; "process": a motion of the robot process (pick-up, storage,
+    #: retract, free move) was not found — ``trajectory`` the one a repair would replace (None: none would help)
+    phase: str = "task"
+    message: str = ""
 
 
 def densify(q: np.ndarray, density: int) -> np.ndarray:
@@ -265,13 +289,47 @@ def replay(geo: GeometryStreams, domain: Domain, plan: Plan):
             on_robot = None
 
 
-def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5, clearance: bool = True) -> Certificate | Collision:
+def plan_trajectories(geo: GeometryStreams, domain: Domain, plan: Plan) -> list[dict | None]:
+    """Per plan action, its motion's trajectory as the plan document holds it (``Trajectory.to_dict()``), or None."""
+    out: list[dict | None] = []
+    for a in plan.actions:
+        traj = _bind(domain, a.name, a.args).get("?traj")
+        m = geo.motions.get(traj) if traj is not None else None
+        out.append(m.trajectory.to_dict() if m is not None else None)
+    return out
+
+
+def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: int = 0):
+    """The robot process of ``plan`` (:func:`robarch.geometry.process.run_process`: pick-ups, tool storage,
+    retracts and free moves, each checked in its step's scene), from the plan's trajectories as the plan
+    document stores them; the :class:`~robarch.geometry.process.RobotProcess`, or a :class:`Collision`
+    (phase "process") naming the step and what was not found."""
+    from robarch.geometry.process import ProcessError, ProcessOptions, run_process
+
+    try:
+        return run_process(geo.cell, plan.actions, plan_trajectories(geo, domain, plan), options=ProcessOptions(seed=seed),
+                           pickups=geo.pickups, storage=geo.storage)
+    except ProcessError as exc:
+        f = exc.failure
+        key = None
+        if f is not None and f.obstacle:
+            key = exc.keys.get(f.obstacle)
+        return Collision(exc.step, geo.pddl(exc.trajectory) if exc.trajectory else None, (f.obstacle if f else None) or "?",
+                         (f.robot_part if f else None) or "?", key, "process", str(exc))
+
+
+def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5, clearance: bool = True,
+            process: bool | None = None) -> Certificate | Collision:
     """Replay ``plan`` on the geometry; a :class:`Certificate`, or the first :class:`Collision`.
 
     ``clearance=False`` decides collision only (the same dense check) and leaves the
     pairs and clearances out of the certificate: the loop uses it for candidate plans
-    and computes the full certificate once for the plan it returns.
+    and computes the full certificate once for the plan it returns. ``process`` (default:
+    as ``clearance``) also computes and checks the robot process (:func:`certify_process`)
+    and keeps its motions in the certificate, which the plan document then carries.
     """
+    if process is None:
+        process = clearance
     cell = geo.cell
     pairs: list[CheckedPair] = []
     waypoints = 0
@@ -317,4 +375,11 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
             pairs.append(CheckedPair(st.index, st.action, m.name, o.id, kind, clear[o.id], o.id in allowed_objs))
             if o.id not in allowed_objs:  # contacts a motion may make are listed, not counted
                 min_clear = clear[o.id] if min_clear is None else min(min_clear, clear[o.id])
-    return Certificate(tuple(pairs), min_clear, waypoints, density)
+    if not process:
+        return Certificate(tuple(pairs), min_clear, waypoints, density)
+    proc = certify_process(geo, domain, plan)
+    if isinstance(proc, Collision):
+        return proc
+    record = tuple(tuple(step) for step in proc.record)
+    motions = [m for step in record for m in step if m.get("q") is not None]
+    return Certificate(tuple(pairs), min_clear, waypoints, density, record, len(motions), sum(len(m["q"]) for m in motions))

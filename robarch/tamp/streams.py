@@ -34,6 +34,7 @@ Every random choice draws from a generator spawned from the run's
 from __future__ import annotations
 
 import itertools
+import zlib
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 
@@ -46,6 +47,7 @@ from robarch.geometry.motions import (
     FailureReason, MotionFailure, MotionResult, Trajectory, approach_way_in, clamp_attach, clamp_detach, flange_for_interface,
     linear_motion,
 )
+from robarch.geometry.process import pickup_segment, storage_segment
 from robarch.geometry.scene import ClampPlacement, beam_box, beam_pose
 from robarch.geometry.transforms import inverse, translation
 from robarch.pddl.ast import And, Atom, StreamDef, StreamFile
@@ -266,6 +268,11 @@ class GeometryStreams:
         self._probed: dict[tuple[tuple[str, str], bool], tuple[_SamplerPrep, Trajectory]] = {}
         #: (motion, density, carried ids, scene object ids) found free by a dense check (certify)
         self.dense_free: set[tuple] = set()
+        #: the robot process's station segments (plan and export take these): pick-up by (beam, grasp),
+        #: storage by tool; found once each in the static cell (the certificate re-checks them in each step's scene)
+        self.pickups: dict[tuple[str, str], np.ndarray] = {}
+        self.storage: dict[str, np.ndarray] = {}
+        self._stations: dict[tuple, MotionResult] = {}
 
     # -- names
     def did(self, name: str) -> str:
@@ -386,7 +393,7 @@ class GeometryStreams:
             end = flange_for_interface(cell.kin, TB @ inverse(g.beam_in_tool))
             # the held beam may touch its neighbours (final pose); the approach's start, where the
             # free move ends, must be clear with no contact allowed (as in geometry's assembly_approach)
-            variants.append([att, end, None])  # its two checkers are built on the variant's first try
+            variants.append([att, end, None, g])  # its two checkers are built on the variant's first try
             attached.append(att)
             extra.append({"grasp": g.name, "gripper": gid, "beam": beam_id})
         if not variants:
@@ -395,7 +402,11 @@ class GeometryStreams:
 
         def attempt(v: int, rng: np.random.Generator, n: int) -> MotionResult:
             var = variants[v]
-            att, end, checkers = var
+            att, end, checkers, grasp = var
+            # the robot must be able to fetch the gripper and pick the beam up with this grasp
+            station = self.storage_motion(gtype) or self.pickup_motion(beam_id, grasp, gid)
+            if station is not None:
+                return station
             if checkers is None:
                 checkers = var[2] = (CollisionChecker(cell.model, scene, attached=att, allowed=allowed),
                                      CollisionChecker(cell.model, scene, attached=att))
@@ -433,11 +444,67 @@ class GeometryStreams:
         prefer = [b.id for b in cell.design.beams] if escape else None
 
         def attempt(v: int, rng: np.random.Generator, n: int) -> MotionResult:
+            station = self.storage_motion(joint.clamp_type)
+            if station is not None:
+                return station
             return fn(cell, key, rng, clamp_id=cid, placement=pl, assembled=assembled, other_clamps={},
                       distance=distance, step=step, n_gantry=n, extra_gantry=0, escape=escape, escape_prefer=prefer)
 
         return _SamplerPrep(label, verb, (), [att], attempt, None, joint.key,
                             [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}], req, -1 if detach else 0)
+
+    # -- the stations (tool storage, beam pick-up), as the robot process runs them
+    #: tries (gantry samples each) for a station segment before it counts as not found
+    STATION_TRIES = 4
+
+    def _station(self, key: tuple, checker: CollisionChecker, fn) -> MotionResult:
+        """``fn(rng, checker)`` (a station segment) tried :attr:`STATION_TRIES` times with a generator
+        of its own (seeded by ``key``: the same segment whatever the samplers drew before); cached."""
+        if key in self._stations:
+            return self._stations[key]
+        rng = np.random.default_rng(zlib.crc32(repr(key).encode()))
+        r: MotionResult | None = None
+        for _ in range(self.STATION_TRIES):
+            r = fn(rng, checker)
+            self.counters.waypoint_checks += getattr(r, "checks", 0) or 0
+            if r.ok:
+                break
+        assert r is not None
+        self._stations[key] = r
+        return r
+
+    def storage_motion(self, tool_type: str) -> MotionFailure | None:
+        """None when every tool of ``tool_type`` can be docked at and taken from its storage frame
+        (:func:`~robarch.geometry.process.storage_segment`, kept in :attr:`storage`); else why not."""
+        cell = self.cell
+        for tid in cell.tools_of_type(tool_type):
+            if tid not in self.storage:
+                tm = cell.tool_model(tid)
+                checker = CollisionChecker(cell.model, self._static_scene([tid]), attached=[attach_tool(tid, tm)])
+                r = self._station(("storage", tid), checker,
+                                  lambda rng, ch, t=tid: storage_segment(cell, t, rng, ch, n_gantry=self.n_gantry))
+                if not r.ok:
+                    return MotionFailure(r.reason, f"storage of {tid}: {r.message}", f"storage of {tid}", r.robot_part, r.obstacle)
+                self.storage[tid] = np.asarray(r.q, float)
+        return None
+
+    def pickup_motion(self, beam_id: str, grasp, gid: str) -> MotionFailure | None:
+        """None when ``beam_id`` can be picked up at the pickup station with ``grasp``
+        (:func:`~robarch.geometry.process.pickup_segment`, kept in :attr:`pickups`); else why not."""
+        key = (beam_id, grasp.name)
+        if key in self.pickups:
+            return None
+        cell = self.cell
+        gm = cell.tool_model(gid)
+        beam = cell.design.beam(beam_id)
+        checker = CollisionChecker(cell.model, self._static_scene([gid]), attached=[attach_tool(gid, gm), attach_beam(beam, gm, grasp)],
+                                   allowed=[(beam_id, "pickup_table")])
+        r = self._station(("pickup", beam_id, grasp.name), checker,
+                          lambda rng, ch: pickup_segment(cell, beam_id, grasp, rng, ch, n_gantry=self.n_gantry))
+        if not r.ok:
+            return MotionFailure(r.reason, f"pick up {beam_id} (grasp {grasp.name}): {r.message}", f"pick up {beam_id}", r.robot_part, r.obstacle)
+        self.pickups[key] = np.asarray(r.q, float)
+        return None
 
     def _try(self, prep: _SamplerPrep, k: int, rng: np.random.Generator, n_gantry: int | None = None) -> MotionResult:
         self.counters.sampler_calls += 1

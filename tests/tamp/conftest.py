@@ -10,7 +10,8 @@ from robarch.design import build_design
 
 
 def _frame(x: float) -> dict:
-    return {"origin": [x, -1500.0, 900.0], "xaxis": [1.0, 0.0, 0.0], "yaxis": [0.0, -1.0, 0.0]}
+    # 1500 mm apart: a PG1500 docked 700 mm from a stored clamp overlaps it (the process checks the storage)
+    return {"origin": [x * 15 / 7, -1500.0, 900.0], "xaxis": [1.0, 0.0, 0.0], "yaxis": [0.0, -1.0, 0.0]}
 
 
 def _tools(clamps: bool) -> tuple[dict, list]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections import Counter
 from typing import Any
 
+from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.design.contacts import TOUCH_TOLERANCE, all_contacts
 from robarch.design.model import Design
 from robarch.errors import Problem
@@ -14,18 +15,20 @@ def _dupes(ids: list[str]) -> set[str]:
     return {i for i, n in Counter(ids).items() if n > 1}
 
 
-def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
-    """Every semantic problem of the design (errors and warnings)."""
+def check_design(design: Design, data: dict[str, Any], *, deadline: Deadline = NO_DEADLINE) -> list[Problem]:
+    """Every semantic problem of the design (errors and warnings); :class:`TimeLimitReached` at the deadline."""
     p: list[Problem] = []
     beams = {b.id: b for b in design.beams}
     types = {t.id: t for t in design.tool_types}
+    deadline.check("validating the design")
 
     # ids
-    for i in (i for i, b in enumerate(data["beams"]) if b["id"] in _dupes([b["id"] for b in data["beams"]])):
+    beam_dupes = _dupes([b["id"] for b in data["beams"]])
+    for i in (i for i, b in enumerate(data["beams"]) if b["id"] in beam_dupes):
         p.append(Problem(f"beams[{i}].id", f"duplicate beam id '{data['beams'][i]['id']}'"))
-    tool_ids = [t["id"] for t in data["tools"]]
+    tool_dupes = _dupes([t["id"] for t in data["tools"]])
     for i, t in enumerate(data["tools"]):
-        if t["id"] in _dupes(tool_ids):
+        if t["id"] in tool_dupes:
             p.append(Problem(f"tools[{i}].id", f"duplicate tool id '{t['id']}'"))
         if t["id"] in beams:
             p.append(Problem(f"tools[{i}].id", f"tool id '{t['id']}' is also a beam id"))
@@ -91,10 +94,13 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
                              f"clamped beam '{later.id}' needs a clamp type at its joint with '{j.earlier}'; it {why}"))
 
     # clamps needed at once by one beam
+    joints_into: dict[str, list] = {}
+    for j in design.joints:
+        joints_into.setdefault(j.later, []).append(j)
     for i, b in enumerate(design.beams):
         if b.method != "clamped":
             continue
-        into = design.joints_into(b.id)
+        into = joints_into.get(b.id, [])
         if not into:
             p.append(Problem(f"beams[{i}].method", f"clamped beam '{b.id}' has no joint to an earlier beam to clamp"))
         need = Counter(j.clamp_type for j in into if j.clamp_type)
@@ -104,6 +110,7 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
                                  f"beam '{b.id}' needs {n} {ct} clamps at once, tools have {tools_by_type[ct]}"))
 
     # order: cycles, and the fixed order
+    deadline.check("validating the design")
     p.extend(_cycle_problems(design))
     if design.assembly_order is not None:
         order = list(design.assembly_order)
@@ -112,7 +119,8 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
                 p.append(Problem(f"assembly_order[{k}]", f"'{bid}' is not a beam id"))
         for bid in sorted(_dupes(order)):
             p.append(Problem("assembly_order", f"beam '{bid}' appears more than once"))
-        missing = [b.id for b in design.beams if b.id not in order]
+        in_order = set(order)
+        missing = [b.id for b in design.beams if b.id not in in_order]
         if missing:
             p.append(Problem("assembly_order", f"expected every beam, missing {', '.join(missing)}"))
         pos: dict[str, int] = {}
@@ -126,7 +134,7 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
     # geometry: joints are contacts, nothing else touches (needs unique ids)
     if len(beams) != len(design.beams):
         return p
-    contacts = all_contacts(design.beams)
+    contacts = all_contacts(design.beams, deadline=deadline)
     index = {b.id: k for k, b in enumerate(design.beams)}
     for i, j in enumerate(design.joints):
         key = tuple(sorted((j.earlier, j.later), key=index.__getitem__))
@@ -145,27 +153,29 @@ def check_design(design: Design, data: dict[str, Any]) -> list[Problem]:
 
 
 def _cycle_problems(design: Design) -> list[Problem]:
+    """The first joint cycle met by a depth-first search; iterative, so a chain of any length is fine."""
     succ: dict[str, list[str]] = {b.id: [] for b in design.beams}
     for j in design.joints:
         succ[j.earlier].append(j.later)
     state: dict[str, int] = {}
-    stack_path: list[str] = []
     found: list[list[str]] = []
-
-    def visit(n: str) -> None:
-        state[n] = 1
-        stack_path.append(n)
-        for m in succ[n]:
-            if state.get(m) == 1 and not found:
-                found.append(stack_path[stack_path.index(m):] + [m])
-            elif m not in state:
-                visit(m)
-        stack_path.pop()
-        state[n] = 2
-
     for b in design.beams:
-        if b.id not in state:
-            visit(b.id)
+        if b.id in state or found:
+            continue
+        state[b.id] = 1
+        path = [b.id]
+        todo = [iter(succ[b.id])]
+        while todo and not found:
+            m = next(todo[-1], None)
+            if m is None:
+                todo.pop()
+                state[path.pop()] = 2
+            elif state.get(m) == 1:
+                found.append(path[path.index(m):] + [m])
+            elif m not in state:
+                state[m] = 1
+                path.append(m)
+                todo.append(iter(succ[m]))
     if found:
         return [Problem("joints", f"joint order has a cycle: {' -> '.join(found[0])}")]
     return []

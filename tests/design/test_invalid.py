@@ -37,7 +37,11 @@ def test_invalid_design_is_answered_as_expected(name):
     assert str(hits[0]) in str(info.value)
 
 
-@pytest.mark.parametrize("name", sorted(n for n in EXPECTED if n not in {"invalid_json.json", "not_an_object.json"}))
+#: files whose defect is in the JSON text itself (no object with a description to read)
+UNREADABLE = {"invalid_json.json", "not_an_object.json", "json_nested_too_deep.json", "integer_literal_5000_digits.json"}
+
+
+@pytest.mark.parametrize("name", sorted(n for n in EXPECTED if n not in UNREADABLE))
 def test_invalid_fixture_says_what_its_defect_is(name):
     data = json.loads((INVALID / name).read_text(encoding="utf-8"))
     assert isinstance(data.get("description"), str) and data["description"].strip()

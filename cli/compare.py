@@ -9,7 +9,7 @@ import click
 
 from cli import exitcodes
 from cli.batch import batch_hook
-from cli.terminal import Terminal, guarded
+from cli.terminal import Terminal, examples, guarded, verbosity_options
 
 EXPERIMENTS = ("E01", "E02", "E03", "E04", "E05", "E06")
 GROUP_TITLES = (("assemble", "Assemble"), ("gripper", "Gripper"), ("clamp", "Clamp"))
@@ -114,33 +114,75 @@ def _cell(values: list[str], sep: str = " + ") -> str:
     return sep.join(values)
 
 
-def print_tables(term: Terminal, comparison) -> None:
-    """The two tables (counts, minutes) of a comparison; also used by the demo."""
-    from rich.table import Table
+#: output formats of ``compare`` (``--json`` is ``--format json``)
+TABLE_FORMATS = ("table", "markdown", "csv", "json")
 
+
+def comparison_tables(comparison) -> list[tuple[str, list[str], list[list[str]]]]:
+    """The two tables (counts, minutes) of a comparison as (title, header, rows) of text cells."""
     title = " + ".join(comparison.designs)
-    counts = Table(title=f"Planned actions (count): {title}")
-    times = Table(title=f"Execution time for actions (min): {title}")
-    counts.add_column("Plan")
-    times.add_column("Plan")
-    for _, t in GROUP_TITLES:
-        counts.add_column(f"{t} actions", justify="right")
-        times.add_column(f"{t} actions", justify="right")
-    times.add_column("Total", justify="right")
-    times.add_column("vs flowchart", justify="right")
+    groups = [f"{t} actions" for _, t in GROUP_TITLES]
+    counts: list[list[str]] = []
+    times: list[list[str]] = []
     for row in comparison.all_rows:
-        counts.add_row(row.label, *(_cell([str(p.count(g)) for p in row.parts]) for g, _ in GROUP_TITLES))
+        counts.append([row.label, *(_cell([str(p.count(g)) for p in row.parts]) for g, _ in GROUP_TITLES)])
         total = f"{row.minutes():.1f}"
         if len(row.parts) > 1:
             total = _cell([f"{p.minutes():.1f}" for p in row.parts], "+") + " = " + total
         diff = "-" if row is comparison.baseline else f"{row.difference_percent(comparison.baseline):+.2f} %"
-        times.add_row(row.label, *(_cell([f"{p.minutes(g):.1f}" for p in row.parts], "+") for g, _ in GROUP_TITLES),
-                      total, diff)
-    term.out.print(counts)
-    term.out.print(times)
+        times.append([row.label, *(_cell([f"{p.minutes(g):.1f}" for p in row.parts], "+") for g, _ in GROUP_TITLES),
+                      total, diff])
+    return [(f"Planned actions (count): {title}", ["Plan", *groups], counts),
+            (f"Execution time for actions (min): {title}", ["Plan", *groups, "Total", "vs flowchart"], times)]
 
 
-@click.command("compare")
+def print_tables(term: Terminal, comparison, fmt: str = "table") -> None:
+    """The two tables of a comparison: a rich table (never cut: a pipe gets the full width),
+    GitHub markdown, or CSV (one blank line between the tables)."""
+    tables = comparison_tables(comparison)
+    if fmt == "csv":
+        import csv
+        import io
+
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        for k, (title, header, rows) in enumerate(tables):
+            if k:
+                buf.write("\n")
+            w.writerow([title])
+            w.writerow(header)
+            w.writerows(rows)
+        click.echo(buf.getvalue(), nl=False)
+        return
+    if fmt == "markdown":
+        lines: list[str] = []
+        for title, header, rows in tables:
+            lines += [f"**{title}**", "", "| " + " | ".join(header) + " |",
+                      "|" + "|".join(["---"] + ["---:"] * (len(header) - 1)) + "|"]
+            lines += ["| " + " | ".join(r) + " |" for r in rows]
+            lines.append("")
+        click.echo("\n".join(lines), nl=False)
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    console = term.out
+    if not console.is_terminal:  # a pipe: as wide as the tables need, never '…'
+        console = Console(soft_wrap=True, highlight=False, width=10_000, no_color=True)
+    for title, header, rows in tables:
+        t = Table(title=title)
+        for i, h in enumerate(header):
+            t.add_column(h, justify="left" if i == 0 else "right", no_wrap=True)
+        for r in rows:
+            t.add_row(*r)
+        console.print(t)
+
+
+@click.command("compare", epilog=examples(
+    "robarch compare fixtures/designs/CantiBoxLeft.json --plan out/E05.plan --plan out/E06.json",
+    "robarch compare fixtures/designs/CantiBox{Left,Mid,Right}.json --plan l.json --plan m.json --plan r.json",
+    "robarch compare fixtures/designs/CantiBoxLeft.json --plan out/E06.json --format markdown",
+    "robarch compare fixtures/designs/CantiBoxLeft.json --plan out/E06.json --chart out/bars.svg"))
 @click.argument("designs", nargs=-1, required=True, type=click.Path())  # a batch folder: cli/batch.py
 @click.option("--plan", "plans", multiple=True, metavar="FILE",
               help="Plan to price (sas_plan text or robarch JSON); one per design, in design order; "
@@ -156,15 +198,18 @@ def print_tables(term: Terminal, comparison) -> None:
 @click.option("--domain", "domains", multiple=True, metavar="D", help="Replay the plans on this domain instead.")
 @click.option("--problem", "problems", multiple=True, metavar="P", help="Problem for --domain, one per design.")
 @click.option("--no-validate", is_flag=True, help="Price the plans without replaying them (reported as not validated).")
-@click.option("--json", "as_json", is_flag=True, help="Print the comparison as JSON.")
+@click.option("--format", "-f", "out_format", type=click.Choice(TABLE_FORMATS), default="table", show_default=True,
+              help="Output: rich tables (full width in a pipe), GitHub markdown, CSV or JSON.")
+@click.option("--json", "as_json", is_flag=True, help="Print the comparison as JSON (same as --format json).")
 @click.option("--chart", type=click.Path(dir_okay=False), metavar="FILE.png|svg",
               help="Write a stacked bar chart per plan and action group.")
 @click.option("--timeline", is_flag=True, help="With --chart: each plan's timeline (Gantt, minutes) instead of the bars.")
+@verbosity_options
 @guarded
 @batch_hook("compare")
 def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], durations: tuple[str, ...],
             experiment: str, action_map: str | None, domains: tuple[str, ...], problems: tuple[str, ...],
-            no_validate: bool, as_json: bool, chart: str | None, timeline: bool = False) -> int:
+            no_validate: bool, out_format: str, as_json: bool, chart: str | None, timeline: bool = False) -> int:
     """Compare plans for DESIGN... with the flowchart baseline (Fig. 5a).
 
     Several designs are added up like the paper's "20 + 20 + 20" columns.
@@ -218,8 +263,10 @@ def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], du
         STOP.check()
         STOP.commit()
         write_file(chart, data)
-    if as_json:
+    if as_json or out_format == "json":
         term.json({**result.to_json(), "validated": bool(rows) and not no_validate})
+    elif out_format != "table":
+        print_tables(term, result, out_format)
     else:
         print_tables(term, result)
         if rows:

@@ -14,18 +14,21 @@ from __future__ import annotations
 import click
 
 from cli.batch import batch_hook
-from cli.terminal import Terminal, guarded
+from cli.terminal import Terminal, examples, guarded, verbosity_options
 
 FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf", "html")
 
 
-@click.command("export")
+@click.command("export", epilog=examples(
+    "robarch export out/E06.json --format rapid --out out/rapid",
+    "robarch export out/E06.json --format report --out out/report --render out/pictures",
+    "robarch export out/E05.plan --design fixtures/designs/CantiBoxLeft.json --format json --out out/json"))
 @click.argument("plan", type=click.Path())  # a batch folder: cli/batch.py
 @click.option("--format", "-f", "fmt", type=click.Choice(FORMATS), required=True, help="Output format.")
 @click.option("--out", "-o", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
 @click.option("--design", "-d", "design", type=click.Path(dir_okay=False),
               help="Design JSON [default: the plan's design_file, or <plan folder>/<design>.json].")
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the motion sampling (deterministic output).")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seeds the sampling of the movements the plan does not carry (free moves); same seed, same bytes.")
 @click.option("--render", "render", type=click.Path(file_okay=False),
               help="Also write a captioned PNG per beam (robot at its placement), a storyboard PNG and a .glb of the "
                    "finished structure into this folder.")
@@ -33,6 +36,7 @@ FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf", "html")
               help="gltf/html/--render: measured durations for the timeline [default: <design folder>/../durations/<name>.json "
                    "where it exists, else the speed-class estimate].")
 @click.option("--json", "as_json", is_flag=True, help="Print the files written and the counts as JSON.")
+@verbosity_options
 @guarded
 @batch_hook("export")
 def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durations=None) -> int:

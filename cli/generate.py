@@ -6,12 +6,15 @@ import json
 
 import click
 
-from cli.terminal import Terminal, guarded
+from cli.terminal import Terminal, examples, guarded, verbosity_options
 
 EXPERIMENT_CHOICES = ("E01", "E02", "E03", "E04", "E05", "E06", "all")
 
 
-@click.command("generate")
+@click.command("generate", epilog=examples(
+    "robarch generate fixtures/designs/CantiBoxLeft.json --out out/pddl",
+    "robarch generate fixtures/designs/CantiBoxLeft.json -e E06 --free-order --out out/e06-free",
+    "robarch generate fixtures/designs/frame3.json -e E05 --out -"))
 @click.argument("design", type=click.Path(dir_okay=False))
 @click.option("--experiment", "-e", type=click.Choice(EXPERIMENT_CHOICES, case_sensitive=False), default="all",
               show_default=True, help="Experiment to generate, or all six (one sub-folder each).")
@@ -22,6 +25,7 @@ EXPERIMENT_CHOICES = ("E01", "E02", "E03", "E04", "E05", "E06", "all")
               help="Also write the design as robarch.design/1 JSON (for a compas_timber model: the converted design).")
 @click.option("--mapping", type=click.Path(dir_okay=False),
               help="compas_timber models: JSON overriding the conversion defaults (docs/design-format.md).")
+@verbosity_options
 @guarded
 def command(term: Terminal, design: str, experiment: str, out: str | None, free_order: bool, as_json: bool,
             design_out: str | None, mapping: str | None) -> int:

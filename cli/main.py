@@ -44,13 +44,20 @@ class LazyGroup(click.Group):
                 formatter.write_dl(rows)
 
 
-@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"], "show_default": True},
+             epilog="\b\nExamples:\n  robarch generate fixtures/designs/CantiBoxLeft.json --out out/pddl\n"
+                    "  robarch plan fixtures/designs/CantiBoxLeft.json -e E06 --out out/E06.json\n"
+                    "  robarch compare fixtures/designs/CantiBoxLeft.json --plan out/E06.json\n"
+                    "  robarch export out/E06.json --format rapid --out out/rapid\n"
+                    "  robarch COMMAND --help")
 @click.version_option(__version__, prog_name="robarch")
 def main() -> None:
     """robarch: task-and-motion planning for robotic timber assembly.
 
-    Exit codes: 0 success, 2 bad input, 10 proven unsolvable, 11 limit
-    reached, 12 invalid plan, 1 internal error (see docs/cli.md).
+    Exit codes: 0 success, 1 internal error, 2 bad input, 3 stopped early
+    with the best plan written, 10 proven unsolvable, 11 no plan at a limit,
+    12 invalid plan, 13 batch with failures, 130/143 interrupted with nothing
+    written (see docs/cli.md).
     """
 
 

@@ -63,8 +63,10 @@ class Terminal:
 
 def verbosity_options(fn: Callable[..., Any]) -> Callable[..., Any]:
     """``-q/--quiet`` and ``-v/--verbose`` for a command (read by :func:`guarded`)."""
-    fn = click.option("--verbose", "-v", count=True, help="More detail on stderr: the full progress log.")(fn)
-    fn = click.option("--quiet", "-q", count=True, help="Only errors and results (no progress, no warnings).")(fn)
+    fn = click.option("--verbose", "-v", count=True, show_default=False,
+                       help="More detail on stderr: the full progress log.")(fn)
+    fn = click.option("--quiet", "-q", count=True, show_default=False,
+                       help="Only errors and results (no progress, no warnings).")(fn)
     return fn
 
 
@@ -75,6 +77,13 @@ def examples(*lines: str) -> str:
 
 def _problems(exc: RobarchError):
     return getattr(exc, "problems", None) or ()
+
+
+def _with_file(where: str, source: str | None) -> str:
+    """``where`` with the file in front when it is a bare JSON path (every error line names its file)."""
+    if not source or where.startswith(source) or where.startswith("--") or ":" in where.split(" ")[0]:
+        return where
+    return f"{source}: {where}"
 
 
 def guarded(fn: Callable[..., int | None]) -> Callable[..., None]:
@@ -97,11 +106,13 @@ def guarded(fn: Callable[..., int | None]) -> Callable[..., None]:
             code = fn(term, *args, **kwargs)
         except RobarchError as exc:
             problems = _problems(exc)
+            source = getattr(exc, "source", None)
             for problem in problems:
+                where = _with_file(str(problem.where), source)
                 if getattr(problem, "severity", "error") == "warning":
-                    term.warning(str(problem.where) + ": " + problem.message)
+                    term.warning(f"{where}: {problem.message}")
                 else:
-                    term.error(f"{problem.where}: {problem.message}")
+                    term.error(f"{where}: {problem.message}")
             if not problems:
                 term.error(str(exc))
             sys.exit(exitcodes.code_for_error(exc))

@@ -276,6 +276,46 @@ def tiles(n: int, rng: random.Random) -> str:
                     init, goal, metric=True)
 
 
+#: E05 vocabulary -> the composite-style domain's
+_E05_WORDS = {
+    "beam_at_storage": "stored", "beam_assembled": "placed", "joint": "link", "clamped_joint": "clamped-link",
+    "joint_needs_clamp": "link-needs", "beam_needs_gripper": "member-needs", "gripper_of_type": "hand-kind",
+    "clamp_of_type": "jaw-kind", "gripper_at_storage": "hand-home", "robot_empty": "arm-free", "clamp_at_storage": "jaw-home",
+    "method_clamped": "fix-by-clamps", "method_screwed": "fix-by-screws", "method_ground": "fix-on-ground",
+}
+_E05_TYPES = {"element": "member", "gripper": "hand", "gripper_type": "handkind", "clamp": "jaw", "clamp_type": "jawkind"}
+BOXES = ("Left", "Mid", "Right")
+
+
+def assembly_composite(n: int, rng: random.Random) -> str:
+    """The CantiBox box ``BOXES[n - 1]``'s E05 task (robarch's generator) in
+    the composite-style vocabulary: same objects, facts and goal."""
+    root = HERE.parents[1]
+    if str(root) not in sys.path:
+        sys.path.insert(0, str(root))
+    from robarch.design import load_design
+    from robarch.generate import generate
+    from robarch.pddl import parse_domain, parse_problem
+
+    box = BOXES[(n - 1) % len(BOXES)]
+    files = generate(load_design(root / "fixtures" / "designs" / f"CantiBox{box}.json"), "E05")
+    p = parse_problem(files.problem, domain=parse_domain(files.domain))
+    objs: dict[str, list[str]] = {}
+    for o in p.objects:
+        objs.setdefault(_E05_TYPES[o.types[0]], []).append(o.name)
+    init = [f"({_E05_WORDS[a.predicate]}{''.join(' ' + x for x in a.args)})" for a in p.init]
+    goal = [f"({_E05_WORDS[a.predicate]}{''.join(' ' + x for x in a.args)})" for a in _conjuncts(p.goal)]
+    return _problem(f"assembly-composite-{box.lower()}", "assembly-composite", objs, init, goal)
+
+
+def _conjuncts(f):
+    from robarch.pddl.ast import And
+
+    if isinstance(f, And):
+        return [x for part in f.parts for x in _conjuncts(part)]
+    return [f]
+
+
 #: family folder -> problem generator (size, rng) -> problem text
 FAMILIES = {
     "gripper": gripper,
@@ -290,6 +330,7 @@ FAMILIES = {
     "parking": parking,
     "snacks": snacks,
     "tiles": tiles,
+    "assembly-composite": assembly_composite,
 }
 
 

@@ -385,8 +385,9 @@ class DaskBackend:
         self._futures = client.map(runner, list(specs), key=[f"robarch-{s.name}-{s.key[:12]}" for s in specs], pure=False)
         by_key = {f.key: s for f, s in zip(self._futures, specs)}
         try:
-            for fut in as_completed(self._futures):
-                yield _collect(fut.result, by_key[fut.key])
+            # with_results: results arrive with their futures (one result() round trip each costs ~10 ms)
+            for fut, result in as_completed(self._futures, with_results=True, raise_errors=False):
+                yield _collect(lambda: _dask_result(fut, result), by_key[fut.key])
         finally:
             self.close()
 
@@ -401,6 +402,14 @@ class DaskBackend:
         if self._own and self._client is not None:
             client, self._client = self._client, None
             client.close()
+
+
+def _dask_result(fut: Any, result: Any) -> Any:
+    if fut.status == "error":  # (type, exception, traceback)
+        raise result[1]
+    if fut.status != "finished":
+        raise RuntimeError(f"task {fut.key} {fut.status}")
+    return result
 
 
 def _collect(result: Callable[[], RunOutcome], spec: RunSpec) -> RunOutcome:
@@ -430,6 +439,7 @@ class Batch:
         self.retry_failed = retry_failed
         self.outcomes: dict[str, RunOutcome] = {}  # run name -> outcome (cached or new)
         self.todo: list[RunSpec] = list(self.specs)
+        self._by_key = {s.key: s for s in self.specs}  # keys hash JSON: computed once
         self._lock = None
         if self.out.exists() and not self.out.is_dir():
             raise InputError([Problem(str(self.out), "expected an output folder for the batch, found a file")])
@@ -454,7 +464,7 @@ class Batch:
         if outcome.document is not None:
             write_file(self.out / doc_name, outcome.document)
             digest = hashlib.sha256(outcome.document).hexdigest()
-        spec = next(s for s in self.specs if s.key == outcome.key)
+        spec = self._by_key[outcome.key]
         rec = {"format": RECORD_FORMAT, "key": outcome.key, "name": outcome.name, "design": spec.design,
                "design_file": spec.design_file.path, "experiment": spec.experiment, "variant": spec.variant,
                "options": dict(spec.options), "seed": spec.seed, "version": spec.version,
@@ -465,7 +475,7 @@ class Batch:
         if outcome.exit_code in FINAL_CODES:
             write_file(self.out / RECORDS / f"{outcome.key}.json", json.dumps(rec, indent=1) + "\n")
         self.outcomes[outcome.name] = outcome
-        self.todo = [s for s in self.todo if s.key != outcome.key]
+        self.todo = [s for s in self.todo if s is not spec]
         return outcome
 
     def run(self, backend: Any, runner: Runner, *, on_outcome: Callable[[RunOutcome], None] | None = None) -> "Summary":

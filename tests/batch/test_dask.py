@@ -14,35 +14,36 @@ distributed = pytest.importorskip("dask.distributed")
 
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                  worker_dashboard_address=None) as c:
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as c:
         yield c
 
 
-@pytest.mark.slow
 def test_cli_batch_through_dask_equals_local(cluster, tmp_path):
-    designs = [DESIGNS / "frame3.json", DESIGNS / "frame8.json", DESIGNS / "CantiBoxLeft.json"]
-    args = [designs[0], designs[1], "-e", "E05", "--seeds", "0-1"]  # and one E06 below
+    designs = [DESIGNS / "frame3.json", DESIGNS / "frame8.json"]
+    args = [*designs, "-e", "E05", "--seeds", "0-1"]
     dask_out, local_out = tmp_path / "dask", tmp_path / "local"
     proc = robarch("plan", *args, "--out", dask_out, "--backend", "dask", "--address", cluster.scheduler_address,
                    "--json", check=True)
     data = json.loads(proc.stdout)
     assert (data["runs"], data["solved"], data["computed"]) == (4, 4, 4)
     robarch("plan", *args, "--out", local_out, "--jobs", "2", check=True)
-    robarch("plan", designs[2], "-e", "E06", "--out", dask_out, "--address", cluster.scheduler_address, check=True)
-    single = tmp_path / "single-E06.json"
-    robarch("plan", designs[2], "-e", "E06", "--out", single, check=True)
     for name in ("frame3-E05-s0", "frame3-E05-s1", "frame8-E05-s0", "frame8-E05-s1"):
         assert load_doc(dask_out / f"{name}.json") == load_doc(local_out / f"{name}.json")
-    assert load_doc(dask_out / "CantiBoxLeft-E06-s0.json") == load_doc(single)
-    # the runs went to the cluster's workers, not to this machine's pool
-    workers = {r["worker"] for r in
-               (json.loads(p.read_text()) for p in (dask_out / ".robarch-batch").glob("*.json") if p.name != "lock")}
-    assert len(workers) >= 1 and all(":" in w for w in workers)
+    # the runs went to the cluster's worker processes, not to this machine's pool
+    records = [json.loads(p.read_text()) for p in (dask_out / ".robarch-batch").glob("*.json")]
+    assert len(records) == 4 and all(r["worker"].rsplit(":", 1)[1].isdigit() for r in records)
     # resumed through Dask: nothing recomputed
     again = json.loads(robarch("plan", *args, "--out", dask_out, "--address", cluster.scheduler_address, "--json",
                                check=True).stdout)
     assert (again["computed"], again["cached"]) == (0, 4)
+
+
+@pytest.mark.slow
+def test_e06_through_dask_equals_single_run(cluster, tmp_path):
+    box = DESIGNS / "CantiBoxLeft.json"
+    robarch("plan", box, "-e", "E06", "--out", tmp_path / "dask", "--address", cluster.scheduler_address, check=True)
+    robarch("plan", box, "-e", "E06", "--out", tmp_path / "single.json", check=True)
+    assert load_doc(tmp_path / "dask" / "CantiBoxLeft-E06-s0.json") == load_doc(tmp_path / "single.json")
 
 
 def test_engine_dask_backend_with_client(cluster, tmp_path):

@@ -12,7 +12,7 @@ Each run is one ``robarch plan DESIGN -e E --seed S [options] --out TMP.json
 --json`` in a fresh process (:func:`run_plan`), so a batch document is
 exactly what the single command writes, whatever the backend and worker count.
 
-Exit codes of a batch: 0 every run solved (or exported); :data:`SOME_FAILED`
+Exit codes of a batch: 0 every run solved (or exported); :data:`exitcodes.SOME_FAILED` (13)
 every run finished and was recorded but at least one did not solve (the
 summary gives each run's own code and diagnosis); 2 bad input before any run
 (inputs, manifest, --out); 130/143 interrupted (finished runs are kept: the
@@ -37,8 +37,6 @@ import click
 from cli import exitcodes
 from cli.terminal import Terminal
 
-#: batch finished, at least one run did not solve (requested for cli/exitcodes.py, see CONTRACTS.md 2026-12-18 H)
-SOME_FAILED = getattr(exitcodes, "SOME_FAILED", 13)
 BACKENDS = ("local", "dask")
 #: plan options a batch passes through: click parameter name -> robarch.batch option name
 PLAN_PASSTHROUGH = {"search": "search", "heuristic": "heuristic", "weight": "weight", "optimal": "optimal",
@@ -293,7 +291,7 @@ def plan_batch(term: Terminal, kw: dict, batch: dict) -> int:
         term.json(summary.to_json())
     else:
         _print_summary(term, summary)
-    return exitcodes.OK if not summary.failed else SOME_FAILED
+    return exitcodes.OK if not summary.failed else exitcodes.SOME_FAILED
 
 
 def _dry_run(term: Terminal, specs, out: str, as_json: bool) -> int:
@@ -416,7 +414,7 @@ def export_batch(term: Terminal, fn, kw: dict) -> int:
     else:
         term.out.print(f"{len(results) - len(failed)} of {len(results)} plans exported to {kw['out']}",
                        markup=False, highlight=False)
-    return exitcodes.OK if not failed else SOME_FAILED
+    return exitcodes.OK if not failed else exitcodes.SOME_FAILED
 
 
 # ---------------------------------------------------------------------------------------------- the hook

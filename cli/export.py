@@ -68,6 +68,16 @@ def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json,
     d = load_design(find_design(plan, doc, design))
     for w in d.warnings:
         term.warning(str(w))
+    # before any motion is planned or file written: finite trajectories (exit 2), a plan that replays (exit 12)
+    from robarch.errors import InputError
+    from robarch.export.validate import replay_plan, trajectory_problems
+
+    bad = trajectory_problems(plan_input.trajectories, source=str(plan))
+    if bad:
+        raise InputError(bad, str(plan))
+    show.note("replaying the plan on its design")
+    replay_plan(plan_input.plan, d, declared=plan_input.source.get("experiment"),
+                free_order=bool(plan_input.source.get("free_order")), source=str(plan))
     cell = Workcell.from_design(d)
     if fmt == "urscript":  # refused for the robot alone: say so before minutes of motion planning
         from robarch.export.urscript import check_robot

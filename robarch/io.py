@@ -189,8 +189,14 @@ def _value_problems(data: Any, limits: JsonLimits, prefix: str) -> list[Problem]
             problems.append(Problem(prefix + json_path(path), f"expected {what}, found {_describe_number(t)}"))
         elif isinstance(node, str) and _SURROGATE.search(node):
             problems.append(Problem(prefix + json_path(path), "expected a string of valid Unicode, found a lone surrogate"))
-    problems.sort(key=lambda p: p.where)
+    if len(problems) > MAX_REPORTED:  # (in document order)
+        rest = len(problems) - MAX_REPORTED
+        problems = problems[:MAX_REPORTED] + [Problem(prefix + "$", f"... and {rest} more such values")]
     return problems
+
+
+#: value problems listed one by one; beyond this, one line counts the rest
+MAX_REPORTED = 20
 
 
 def parse_json(text: str, source: str, *, limits: JsonLimits = DEFAULT_JSON_LIMITS, path_prefix: str | None = None) -> Any:

@@ -110,3 +110,67 @@ def validate(program: Program, *, identifiers: Iterable[tuple[str, str]] = (), r
         problems += identifier_problems(identifiers, rule)
     if problems:
         raise ExportError(problems)
+
+
+# ---------------------------------------------------------------------------
+# Before anything is expanded: the plan replays on its design, its trajectories are finite
+# ---------------------------------------------------------------------------
+
+_STREAM_OF = {"E03": "E04", "E05": "E06"}
+
+
+def plan_experiment(plan, declared: str | None = None) -> str:
+    """The experiment a plan is replayed on: the one its document declares, else told by its
+    actions (E05 names; E03 names with ``assemble_beam``), E04/E06 when an action carries more
+    arguments than its symbolic skeleton (the trajectory argument)."""
+    from robarch.generate.domains import domain_spec
+
+    if isinstance(declared, str) and declared.upper() in ("E01", "E02", "E03", "E04", "E05", "E06"):
+        return declared.upper()
+    names = {a.name for a in plan.actions}
+    symbolic = "E03" if names and not any(n.startswith("assemble_beam_by_") for n in names) and "assemble_beam" in names else "E05"
+    arity = {a.name: len(a.parameters) for a in domain_spec(symbolic).actions}
+    if symbolic == "E03" and all(len(a.args) <= 1 for a in plan.actions if a.name == "assemble_beam") \
+            and names <= {"assemble_beam"}:
+        return "E02"
+    if any(a.name in arity and len(a.args) > arity[a.name] for a in plan.actions):
+        return _STREAM_OF[symbolic]
+    return symbolic
+
+
+def replay_plan(plan, design, *, declared: str | None = None, free_order: bool = False, source: str = "plan") -> str:
+    """Replay ``plan`` on ``design``'s generated domain (its symbolic skeleton for E04/E06, and the
+    fixed order for E06 unless ``free_order``) before anything is expanded or written;
+    :class:`ExportError` (exit 12) naming the first failing step. Returns the experiment replayed."""
+    from robarch.baseline.validation import InvalidPlanError, replay_on_design
+
+    experiment = plan_experiment(plan, declared)
+    try:
+        replay_on_design(plan, design, experiment, plan_source=source, free_order=free_order)
+    except InvalidPlanError as exc:
+        where = f"{source}: step {exc.step} {exc.action}" if exc.step else f"{source}: after the last step"
+        raise ExportError([Problem(where, f"the plan does not replay on the design's {experiment} problem: {exc.reason}")]) from None
+    return experiment
+
+
+def trajectory_problems(trajectories, *, source: str = "plan") -> list[Problem]:
+    """Every non-finite number in the plan's stored trajectories (waypoints, escapes, anything numeric),
+    by JSON path; they would otherwise be silently dropped or reach numpy and FCL."""
+    import math
+
+    problems: list[Problem] = []
+    for i, t in enumerate(trajectories):
+        if t is None:
+            continue
+        stack = [(t, f"actions[{i}].trajectory")]
+        while stack:
+            node, where = stack.pop()
+            if isinstance(node, dict):
+                stack.extend((v, f"{where}.{k}") for k, v in node.items())
+            elif isinstance(node, (list, tuple)):
+                stack.extend((v, f"{where}[{k}]") for k, v in enumerate(node))
+            elif isinstance(node, float) and not math.isfinite(node):
+                found = "NaN" if node != node else ("Infinity" if node > 0 else "-Infinity")
+                problems.append(Problem(f"{source}: {where}", f"expected a finite number, found {found}"))
+    problems.sort(key=lambda p: p.where)
+    return problems

@@ -56,5 +56,7 @@ def test_plan_that_does_not_fit_exits_12(mini_files, tmp_path):
     bad.write_text("(place_gripper_to_storage g3)\n")
     r = _run(bad, "--design", design, "--format", "rapid", "--out", tmp_path / "r")
     assert r.exit_code == 12
-    assert "plan step 1 (place_gripper_to_storage g3): expected PG1500 ('g3') on the robot, found none" in r.output
+    # replayed on the design's problem before anything is expanded (issue 14)
+    assert ("step 1 (place_gripper_to_storage g3): the plan does not replay on the design's E05 problem: "
+            "precondition (gripper_at_robot g3) does not hold") in r.output
     assert not (tmp_path / "r").exists()

@@ -120,7 +120,7 @@ class SynthDesign:
 
 
 def design_name(kind: str, size: int, seed: int) -> str:
-    return f"synth-{kind}-{size}-s{seed}"
+    return f"synth_{kind}_{size}_s{seed}"
 
 
 def synthesize(kind: str, size: int, seed: int = 0) -> SynthDesign:

@@ -287,7 +287,11 @@ def _report_symbolic(term: Terminal, doc, writer, as_json: bool, out: str | None
     total = doc.statistics.get("times_s", {}).get("total", 0.0)
     what = (f"stopped early ({doc.stopped}), best plan so far" if doc.status == "stopped_early"
             else doc.status.replace("_", " "))
-    summary = (f"{what}: {len(plan)} steps, cost {cost:g} "
+    bound = doc.statistics.get("lower_bound")
+    gap = doc.statistics.get("gap_percent")
+    # F: the admissible lower bound solve() proved and the plan's gap to it
+    proof = f", lower bound {bound:g}, gap {gap:.1f} %" if bound is not None and gap is not None else ""
+    summary = (f"{what}: {len(plan)} steps, cost {cost:g}{proof} "
                f"(assemble {counts['assemble']}, gripper {counts['gripper']}, clamp {counts['clamp']}"
                + (f", other {counts['other']}" if counts.get("other") else "")
                + f"); {doc.configuration.description or doc.configuration.search}; {total:.2f} s")

@@ -53,6 +53,8 @@ from robarch.search.result import SearchResult, Statistics, Status
 from robarch.search.validate import ValidationResult, validate_plan
 
 SEARCHES = ("lazy-gbfs", "lama", "gbfs", "wastar", "lazy-wastar", "astar")
+#: how solve() finds the lower bound it reports (see solve's ``bound``)
+BOUNDS = ("auto", "lmcut", "lp", "ip")
 DEFAULT_SEARCH = "lazy-gbfs"
 DEFAULT_HEURISTIC = "rb"
 #: plan neighbourhood graph search: first neighbourhood size, and the largest
@@ -218,6 +220,7 @@ def solve(
     on_plan: Callable[[Plan], None] | None = None,
     symmetry: bool = True,
     lookahead: bool = True,
+    bound: str = "auto",
 ) -> SearchResult:
     """Search ``task`` for a plan; the result always carries a :class:`Status`.
 
@@ -227,7 +230,12 @@ def solve(
     optimal A* expand each orbit of interchangeable objects once (see
     :mod:`robarch.search.symmetry`). ``lookahead`` lets ``lazy-gbfs`` follow
     the heuristic's red-black or relaxed plan from every evaluated state
-    (:func:`robarch.search.engine.lookahead`). ``on_plan`` is called with
+    (:func:`robarch.search.engine.lookahead`). ``bound`` says how the lower
+    bound on the optimal cost reported with a plan is found: ``"lmcut"``
+    (LM-cut at the initial state), ``"lp"`` / ``"ip"`` (the operator-counting
+    program of :mod:`robarch.search.bounds` over LM-cut's landmarks and the
+    state equation, needs ``highspy``), ``"auto"``: ``"ip"`` with
+    ``anytime`` or ``optimal`` when HiGHS is installed, ``"lmcut"`` otherwise. ``on_plan`` is called with
     each new best plan as it is found (not yet validated; the final plan is),
     so a caller keeps its best plan when the search is interrupted.
     """
@@ -248,6 +256,8 @@ def solve(
         raise ValueError(f"unknown heuristic {heuristic!r}; expected one of {', '.join(HEURISTICS)}")
     if weight is None:
         weight = 2.0 if search in ("wastar", "lazy-wastar") else 1.0
+    if bound not in BOUNDS:
+        raise ValueError(f"unknown bound {bound!r}; expected one of {', '.join(BOUNDS)}")
     unit = task.unit_cost and costs is None
     c = Compiled(task)
     make, admissible = HEURISTICS[heuristic]
@@ -265,6 +275,26 @@ def solve(
     best: list[int] | None = None
     status: Status
     lower_bound = None
+    bound_method = None
+    bound_choice = bound
+
+    def initial_bound() -> float:
+        """The admissible bound at the initial state chosen by ``bound``."""
+        nonlocal bound_method
+        from robarch.search.bounds import highs_available, operator_counting_bound
+
+        method = bound_choice
+        if method == "auto":
+            method = "ip" if (anytime or optimal) and highs_available() else "lmcut"
+        if method == "lmcut":
+            from robarch.search.heuristics import LMCut
+
+            value, _ = LMCut(c)(c.init)
+            bound_method = "lmcut" if not c.has_cond else "hmax"
+            return value
+        b = operator_counting_bound(c, integer=method == "ip")
+        bound_method = b.method if not c.has_cond else "hmax"
+        return b.value
 
     def note(msg: str) -> None:
         if progress is not None:
@@ -324,6 +354,9 @@ def solve(
                 out = eager(c, h, greedy=True, budget=budget, counters=counters, rng=rng)
             else:
                 sym = None
+                if proven_optimal:
+                    # the bound first: a time limit then still reports it
+                    lower_bound = initial_bound()
                 if proven_optimal and symmetry:
                     from robarch.search.symmetry import find_symmetries
 
@@ -337,7 +370,7 @@ def solve(
             else:
                 if proven_optimal:
                     best = out.ops
-                    lower_bound = plan_cost(c, best)
+                    lower_bound, bound_method = plan_cost(c, best), "astar"
                     improvements.append((time.perf_counter() - start, lower_bound, len(best)))
                     status = Status.SOLVED_OPTIMALLY
                     if on_plan is not None:
@@ -347,24 +380,13 @@ def solve(
                     status = Status.SOLVED
         except Limit as exc:
             status = Status.TIME_LIMIT if exc.kind == "time" else Status.MEMORY_LIMIT
-            lower_bound = exc.lower_bound
+            if exc.lower_bound is not None and (lower_bound is None or exc.lower_bound > lower_bound):
+                lower_bound = exc.lower_bound
+                bound_method = "astar"
         if status is Status.SOLVED and (improve or anytime):
-            # an admissible bound at the initial state: a plan that meets it is optimal
-            from robarch.search.heuristics import LMCut, Relaxed
-
-            if anytime:
-                bound, _ = LMCut(c)(c.init)
-            else:
-                # LM-cut is at most h+, which is at most the cost of h_FF's
-                # relaxed plan: when that is already below the plan's cost,
-                # LM-cut cannot prove the plan optimal and h_max (one cheap
-                # exploration) is reported as the bound instead
-                ff, _ = Relaxed(c, "ff")(c.init)
-                if plan_cost(c, best) > ff + 1e-9:
-                    bound, _ = Relaxed(c, "max")(c.init)
-                else:
-                    bound, _ = LMCut(c)(c.init)
-            lower_bound = bound
+            # an admissible bound at the initial state: a plan that meets it is
+            # optimal, and the gap to it is reported with the plan
+            bound = lower_bound = initial_bound()
             try:
                 if anytime:
                     from robarch.search.symmetry import find_symmetries
@@ -419,7 +441,12 @@ def solve(
         if not check.valid:
             raise InvalidPlanError(f"internal error: the planner produced an invalid plan: {check}")
         times.append(("validate", time.perf_counter() - t0))
-    stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound)
+    if status is Status.SOLVED_OPTIMALLY and best is not None:
+        lower_bound = plan_cost(c, best)
+    if status is Status.SOLVED and best is not None and lower_bound is not None and plan_cost(c, best) <= lower_bound + 1e-9:
+        status = Status.SOLVED_OPTIMALLY
+    stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound,
+                       bound_method, None if best is None else plan_cost(c, best))
     if anytime:
         config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+periods+visit-windows+windows+pngs+ae+reloc]"
     elif improve and search != "astar":

@@ -225,7 +225,9 @@ class LMCut:
                             push(heap, (v, e))
         return hm, pcf
 
-    def __call__(self, s: int):
+    def __call__(self, s: int, cuts: list | None = None):
+        """``(h, [])``; with ``cuts`` (a list) each cut's operators are appended
+        to it: disjunctive action landmarks (relaxed operator ids)."""
         if self.fallback is not None:
             return self.fallback(s)
         s_facts = bits(s) + [self.T]
@@ -267,6 +269,8 @@ class LMCut:
                             reached.add(e)
                             stack.append(e)
             m = min(cost[o] for o in cut)
+            if cuts is not None:
+                cuts.append(sorted(o for o in cut if o != self.gop))
             h += m
             for o in cut:
                 cost[o] -= m

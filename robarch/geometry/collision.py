@@ -173,12 +173,22 @@ class CollisionChecker:
         return T[:, self._m_link] @ self._m_local[None]
 
     # -- fast path
-    def colliding(self, Q: np.ndarray) -> np.ndarray:
-        """Bool (N,): configuration i collides with the scene or itself."""
+    def colliding(self, Q: np.ndarray, *, margin: float | None = None, self_margin: float | None = None) -> np.ndarray:
+        """Bool (N,): configuration i collides with the scene or itself.
+
+        With ``margin`` (mm), "collides" means closer than ``margin`` to a scene object (a
+        lower bound of the distance decides: the separating-axis gap, and FCL's distance for
+        shapes that are not boxes), and closer than ``self_margin`` (default ``margin``) between
+        two robot parts; the contact ``tolerance`` no longer applies. Allowed pairs never count."""
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
         out = np.zeros(Q.shape[0], dtype=bool)
+        if margin is None:
+            tol = (self.tolerance, self.tolerance, 0.0, 0.0)
+        else:
+            sm = margin if self_margin is None else self_margin
+            tol = (-float(margin), -float(sm), max(0.0, float(margin)), max(0.0, float(sm)))
         for k in range(0, Q.shape[0], CHUNK):
-            out[k : k + CHUNK] = self._colliding_chunk(Q[k : k + CHUNK])
+            out[k : k + CHUNK] = self._colliding_chunk(Q[k : k + CHUNK], tol)
         return out
 
     def free(self, Q: np.ndarray) -> np.ndarray:
@@ -190,7 +200,10 @@ class CollisionChecker:
         idx = np.flatnonzero(c)
         return int(idx[0]) if idx.size else -1
 
-    def _colliding_chunk(self, Q: np.ndarray) -> np.ndarray:
+    def _colliding_chunk(self, Q: np.ndarray, tol=None) -> np.ndarray:
+        # tolerances: (env, self) penetration beyond which a pair collides (negative: a required gap),
+        # and (env, self) inflation of the bounding boxes (the gap a pair may still not have)
+        t_env, t_self, g_env, g_self = tol if tol is not None else (self.tolerance, self.tolerance, 0.0, 0.0)
         W = self._robot_boxes(Q)
         n = Q.shape[0]
         out = np.zeros(n, dtype=bool)
@@ -200,7 +213,7 @@ class CollisionChecker:
         if self._s_centre.shape[0]:
             lo, hi = c - ha, c + ha
             # level 1: each group's union box (gantry structure / arm and attachments) against scene boxes
-            slo, shi = self._s_centre - self._s_aabb, self._s_centre + self._s_aabb
+            slo, shi = self._s_centre - self._s_aabb - g_env, self._s_centre + self._s_aabb + g_env
             cand_ns = np.zeros((n, slo.shape[0]), dtype=bool)
             for g in self._groups:
                 glo, ghi = lo[:, g].min(axis=1), hi[:, g].max(axis=1)
@@ -218,11 +231,11 @@ class CollisionChecker:
             else:
                 mi = ni
             if ni.size:
-                hit = obb_overlap(c[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si], self.tolerance)
+                hit = obb_overlap(c[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si], t_env)
                 inexact = ~self._m_exact[mi]
                 if inexact.any():
                     for k in np.flatnonzero(inexact & hit):
-                        hit[k] = self._fcl_pair_env(W[ni[k], mi[k]], mi[k], si[k])
+                        hit[k] = self._fcl_pair_env(W[ni[k], mi[k]], mi[k], si[k], t_env)
                 out[ni[hit]] = True
         if self._self_a.size:
             a, b = self._self_a, self._self_b
@@ -231,18 +244,18 @@ class CollisionChecker:
                 idx = np.flatnonzero(live)
                 cl, hl = c[idx], ha[idx]
                 # only the pairs whose boxes over all these configurations meet
-                blo, bhi = (cl - hl).min(axis=0), (cl + hl).max(axis=0)
+                blo, bhi = (cl - hl).min(axis=0) - g_self, (cl + hl).max(axis=0)
                 near = np.flatnonzero(_all3((blo[a] <= bhi[b]) & (bhi[a] >= blo[b])))
                 a, b = a[near], b[near]
-                cand = _all3(np.abs(cl[:, a] - cl[:, b]) <= hl[:, a] + hl[:, b])
+                cand = _all3(np.abs(cl[:, a] - cl[:, b]) <= hl[:, a] + hl[:, b] + g_self)
                 ni, pi = np.nonzero(cand)
                 if ni.size:
                     n_, a_, b_ = idx[ni], a[pi], b[pi]
-                    hit = obb_overlap(c[n_, a_], R[n_, a_], self._m_half[a_], c[n_, b_], R[n_, b_], self._m_half[b_], self.tolerance)
+                    hit = obb_overlap(c[n_, a_], R[n_, a_], self._m_half[a_], c[n_, b_], R[n_, b_], self._m_half[b_], t_self)
                     inexact = ~(self._m_exact[a[pi]] & self._m_exact[b[pi]])
                     for k in np.flatnonzero(inexact & hit):
                         w = W[idx[ni[k]]]
-                        hit[k] = self._fcl_pair_self(w, a[pi[k]], b[pi[k]])
+                        hit[k] = self._fcl_pair_self(w, a[pi[k]], b[pi[k]], t_self)
                     out[idx[ni[hit]]] = True
         return out
 
@@ -305,15 +318,51 @@ class CollisionChecker:
             g = self._m_geom[m] = fcl.Box(*g.extents)
         return g
 
-    def _fcl_pair_env(self, Wm: np.ndarray, m: int, s: int) -> bool:
+    def _fcl_pair_env(self, Wm: np.ndarray, m: int, s: int, tol: float | None = None) -> bool:
         oa = fcl.CollisionObject(self._geom(m), fcl.Transform(Wm[:3, :3], Wm[:3, 3]))
         ob = fcl.CollisionObject(fcl.Box(*(2 * self._s_half[s])), fcl.Transform(self._s_rot[s], self._s_centre[s]))
-        return _fcl_penetrates(oa, ob, self.tolerance)
+        return _fcl_penetrates(oa, ob, self.tolerance if tol is None else tol)
 
-    def _fcl_pair_self(self, W: np.ndarray, a: int, b: int) -> bool:
+    def _fcl_pair_self(self, W: np.ndarray, a: int, b: int, tol: float | None = None) -> bool:
         oa = fcl.CollisionObject(self._geom(a), fcl.Transform(W[a][:3, :3], W[a][:3, 3]))
         ob = fcl.CollisionObject(self._geom(b), fcl.Transform(W[b][:3, :3], W[b][:3, 3]))
-        return _fcl_penetrates(oa, ob, self.tolerance)
+        return _fcl_penetrates(oa, ob, self.tolerance if tol is None else tol)
+
+    def closest(self, q: np.ndarray, *, margin: float, self_margin: float | None = None) -> tuple[float, Hit | None]:
+        """FCL's exact distance at one configuration over the pairs closer than the margins by the
+        separating-axis bound: ``(smallest distance less its margin, that pair)``; ``(inf, None)``
+        when every pair keeps its margin (the same pairs :meth:`colliding` with the margins looks at).
+        A negative first value is a pair closer than its margin (or penetrating)."""
+        sm = margin if self_margin is None else self_margin
+        q = np.asarray(q, dtype=float).reshape(1, -1)
+        W = self._robot_boxes(q)[0]
+        c, R = W[:, :3, 3], W[:, :3, :3]
+        ha = _aabb_half(R[None], self._m_half)[0]
+        best, hit = np.inf, None
+        if self._s_centre.shape[0]:
+            slo, shi = self._s_centre - self._s_aabb - margin, self._s_centre + self._s_aabb + margin
+            near = _all3(((c - ha)[:, None] <= shi[None]) & ((c + ha)[:, None] >= slo[None])) & self._env_mask
+            mi, si = np.nonzero(near)
+            sat = obb_overlap(c[mi], R[mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si], -margin)
+            for k in np.flatnonzero(sat):
+                m, s_ = mi[k], si[k]
+                oa = fcl.CollisionObject(self._geom(m), fcl.Transform(W[m][:3, :3], W[m][:3, 3]))
+                ob = fcl.CollisionObject(fcl.Box(*(2 * self._s_half[s_])), fcl.Transform(self._s_rot[s_], self._s_centre[s_]))
+                d = _fcl_distance(oa, ob) - margin
+                if d < best:
+                    best, hit = d, Hit(self._m_part[m], self._s_obj[s_], self._m_name[m], self._s_name[s_])
+        if self._self_a.size:
+            a, b = self._self_a, self._self_b
+            k = np.flatnonzero(_all3(np.abs(c[a] - c[b]) <= ha[a] + ha[b] + sm))
+            a, b = a[k], b[k]
+            sat = obb_overlap(c[a], R[a], self._m_half[a], c[b], R[b], self._m_half[b], -sm)
+            for k in np.flatnonzero(sat):
+                oa = fcl.CollisionObject(self._geom(a[k]), fcl.Transform(W[a[k]][:3, :3], W[a[k]][:3, 3]))
+                ob = fcl.CollisionObject(self._geom(b[k]), fcl.Transform(W[b[k]][:3, :3], W[b[k]][:3, 3]))
+                d = _fcl_distance(oa, ob) - sm
+                if d < best:
+                    best, hit = d, Hit(self._m_part[a[k]], self._m_part[b[k]], self._m_name[a[k]], self._m_name[b[k]], True)
+        return best, hit
 
     # -- introspection for renderers and cross-checks
     def robot_world_boxes(self, q: np.ndarray) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
@@ -350,7 +399,16 @@ def _fcl_geometry(kind, extents, params, vertices, faces):
     return fcl.Box(*extents)
 
 
+def _fcl_distance(oa, ob) -> float:
+    """FCL's distance between two objects; 0 where they touch or overlap."""
+    if fcl.collide(oa, ob, fcl.CollisionRequest(), fcl.CollisionResult()):
+        return 0.0
+    return max(0.0, float(fcl.distance(oa, ob, fcl.DistanceRequest(), fcl.DistanceResult())))
+
+
 def _fcl_penetrates(oa, ob, tol: float) -> bool:
+    if tol < 0:  # a required gap of -tol: closer than that collides
+        return _fcl_distance(oa, ob) < -tol
     req = fcl.CollisionRequest(num_max_contacts=4, enable_contact=True)
     res = fcl.CollisionResult()
     if fcl.collide(oa, ob, req, res) == 0:

@@ -8,7 +8,7 @@ DURATIONS ?= fixtures/durations/$(BOX).json
 OUT ?= out/demo
 RB := $(VENV)/bin/robarch
 
-.PHONY: demo test setup bench clean
+.PHONY: demo test setup bench clean lint
 
 $(PY):
 	python3 -m venv $(VENV)
@@ -17,7 +17,7 @@ $(PY):
 # An editable install compiles no byte code (a wheel install does); compiling it
 # here saves every `robarch` run ~40 ms of start-up (see docs/planner.md).
 $(STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[test,chart,viewer]'
+	$(PY) -m pip install --quiet -e '.[test,chart,viewer,lint]'
 	$(PY) -m compileall -q robarch cli
 	touch $(STAMP)
 
@@ -36,6 +36,11 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -q
+
+# ruff (pyflakes rules) and mypy, configured in pyproject.toml; .ci/run calls it
+lint: $(STAMP)
+	$(PY) -m ruff check robarch cli tests bench
+	$(PY) -m mypy
 
 bench: $(STAMP)
 	$(PY) bench/symbolic.py

@@ -4,8 +4,6 @@ option and the path, nothing written."""
 import os
 from pathlib import Path
 
-import pytest
-
 from cli.main import main
 
 ROOT = Path(__file__).parents[2]

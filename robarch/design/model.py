@@ -138,6 +138,9 @@ class Tool:
 class Robot:
     builtin: str | None = "gantry-irb4600"
     urdf: str | None = None  # path, resolved against the design file's folder
+    mount: str | None = None  # hang the URDF's arm under this built-in gantry (the URDF is an arm alone)
+    arm: str | None = None  # multi-arm URDF: the arm planned with (its flange is <arm>_tool0); the others parked
+    flange: str | None = None  # the flange link, if not tool0 / <arm>_tool0
 
 
 @dataclass(frozen=True, slots=True)

@@ -186,13 +186,24 @@ def _builtin(name: str) -> RobotModel:
 
 
 def robot_for_design(design) -> RobotModel:
-    """The robot a :class:`~robarch.design.Design` names (built-in or a URDF path)."""
-    if design.robot.urdf:
-        path = Path(design.robot.urdf)
+    """The robot a :class:`~robarch.design.Design` names: built-in, a URDF, a URDF arm on the built-in
+    gantry (``mount``), or one arm of a multi-arm URDF (``arm``)."""
+    r = design.robot
+    if r.urdf:
+        path = Path(r.urdf)
         if not path.is_absolute() and design.source:
             path = Path(design.source).parent / path
-        return load_robot(path)
-    return builtin_robot(design.robot.builtin or "gantry-irb4600")
+        return _user_robot(str(path), getattr(r, "mount", None), getattr(r, "arm", None), getattr(r, "flange", None))
+    return builtin_robot(r.builtin or "gantry-irb4600")
+
+
+@lru_cache(maxsize=8)
+def _user_robot(path: str, mount: str | None, arm: str | None, flange: str | None) -> RobotModel:
+    # models are immutable; a path names the file as it was when first loaded in this process
+    if mount:
+        text = arm_on_gantry(path, gantry=mount, flange=flange or "tool0")
+        return load_robot(path, text=text, flange=flange or "tool0")
+    return load_robot(path, arm=arm, flange=flange or "tool0")
 
 
 def resolve_package_path(
@@ -234,17 +245,29 @@ def load_robot(
     package_dirs: Mapping[str, Path] | Sequence[Path] = (),
     flange: str = "tool0",
     tool_interface: str = "tool_interface",
+    arm: str | None = None,
+    text: str | None = None,
 ) -> RobotModel:
     """Load any URDF with yourdfpy into a :class:`RobotModel` (lengths × ``scale``).
 
     ``flange`` and ``tool_interface`` name the flange frame and the frame where a
     tool's attachment frame sits; when the URDF lacks them the deepest link is
     used for both. Mesh collision geometry is loaded with trimesh (convex hull).
+    ``arm`` (a multi-arm cell such as compas_fab's RFL model): the arm whose
+    flange is the link ``<arm>_tool0`` (or ``flange``) is planned with; every
+    actuated joint off the path from the root to that flange is parked at 0
+    (clipped to its limits) and its links stay in the model as fixed obstacles;
+    the links fixed to the root in the URDF (the hall: floor, columns, rails)
+    get no collision shapes, the design's own cell stands in for them.
+    ``text``: the URDF itself (``path`` then only names it and anchors relative
+    mesh paths).
     """
+    import io
+
     import yourdfpy
 
     path = Path(path)
-    if not path.exists():
+    if text is None and not path.exists():
         raise InputError([Problem(str(path), "expected a URDF file, found nothing")])
     urdf_dir = path.parent.resolve()
 
@@ -252,7 +275,8 @@ def load_robot(
         return str(resolve_package_path(fname, urdf_dir=urdf_dir, package_dirs=package_dirs))
 
     try:
-        urdf = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False, filename_handler=handler)
+        source = io.StringIO(text) if text is not None else str(path)
+        urdf = yourdfpy.URDF.load(source, build_scene_graph=False, load_meshes=False, filename_handler=handler)
     except InputError:
         raise
     except Exception as exc:  # yourdfpy raises assorted errors on malformed files
@@ -274,6 +298,20 @@ def load_robot(
         order.append(n)
         stack.extend(j.child for j in children.get(n, []))
     actuated = list(urdf.actuated_joint_names)
+    parked: dict[str, float] = {}
+    if arm is not None:
+        fl_name = flange if flange in order and flange != "tool0" else f"{arm}_tool0"
+        if fl_name not in order:
+            raise InputError([Problem("robot.arm", f"expected the arm's flange link '{fl_name}' in {path.name}, found "
+                                                   f"no such link (arms: {_arm_prefixes(link_names_all)})")])
+        flange = fl_name
+        active: set[str] = set()
+        n = fl_name
+        while n in joints_by_child:
+            active.add(joints_by_child[n].name)
+            n = joints_by_child[n].parent
+        parked = _park(robot, order, joints_by_child, [a for a in actuated if a not in active], fl_name)
+        actuated = [a for a in actuated if a in active]
     L = len(order)
     parent = np.full(L, -1, dtype=int)
     origin = np.tile(np.eye(4), (L, 1, 1))
@@ -291,6 +329,10 @@ def load_robot(
         o = np.array(j.origin if j.origin is not None else np.eye(4), dtype=float)
         o[:3, 3] *= scale
         origin[i] = o
+        if j.name in parked:  # another arm's joint: fixed where it is parked
+            a = np.array(j.axis if j.axis is not None else (1.0, 0.0, 0.0), dtype=float)
+            origin[i] = o @ _joint_motion(a / np.linalg.norm(a), parked[j.name], j.type == "prismatic", scale)
+            continue
         if j.type == "fixed":
             continue
         if j.type not in ("revolute", "continuous", "prismatic"):
@@ -306,21 +348,21 @@ def load_robot(
         prism[i] = j.type == "prismatic"
         jpris[k] = prism[i]
         lim = j.limit
-        if j.type == "continuous" or lim is None or lim.lower is None or lim.upper is None:
+        if j.type == "continuous" or lim is None or (lim.lower is None and lim.upper is None):
             lower[k], upper[k] = (-np.inf, np.inf) if j.type != "prismatic" else (0.0, 0.0)
-        else:
+        else:  # the URDF spec: a missing lower or upper limit (the other given) is 0
             f = scale if prism[i] else 1.0
-            lower[k], upper[k] = lim.lower * f, lim.upper * f
+            lower[k], upper[k] = (lim.lower or 0.0) * f, (lim.upper or 0.0) * f
     if problems:
         raise InputError(problems, str(path))
 
     links_by_name = {lk.name: lk for lk in robot.links}
     shapes: list[LinkShape] = []
     for i, n in enumerate(order):
+        if arm is not None and _fixed_to_root(n, joints_by_child):
+            continue  # a multi-arm cell's hall (floor, columns, rails): the design's own cell stands in for it
         for c in links_by_name[n].collisions:
-            s = _shape(n, i, c, scale, urdf_dir, package_dirs, problems, path)
-            if s is not None:
-                shapes.append(s)
+            shapes.extend(_shapes(n, i, c, scale, urdf_dir, package_dirs, problems, path))
     if problems:
         raise InputError(problems, str(path))
 
@@ -341,11 +383,125 @@ def load_robot(
         lower=_ro(lower),
         upper=_ro(upper),
         shapes=tuple(shapes),
-        self_pairs=_self_pairs(order, parent, ljoint, prism, shapes),
+        self_pairs=_self_pairs(order, parent, ljoint, prism, shapes, _srdf_disabled(path)),
         flange=fl,
         tool_interface=ti,
     )
     return model
+
+
+def _park(robot, order, joints_by_child, joints: list[str], flange: str) -> dict[str, float]:
+    """Parking values of the other arms' joints: revolute joints at 0 (clipped to their limits); a prismatic
+    joint at the end of its travel that lifts its link highest when its axis is mostly vertical, else at the end
+    farthest from the active arm's flange (all measured with every joint at 0) — out of the active arm's way."""
+    by_name = {j.name: j for j in robot.joints}
+    world: dict[str, np.ndarray] = {}
+    for n in order:  # link frames with every joint at 0 (URDF metres)
+        j = joints_by_child.get(n)
+        world[n] = np.eye(4) if j is None else world[j.parent] @ np.array(j.origin if j.origin is not None else np.eye(4), dtype=float)
+    ref = world[flange][:3, 3]
+    out: dict[str, float] = {}
+    for name in joints:
+        j = by_name[name]
+        lim = j.limit
+        lo = lim.lower if lim is not None and lim.lower is not None else 0.0
+        hi = lim.upper if lim is not None and lim.upper is not None else 0.0
+        if j.type != "prismatic":
+            out[name] = min(max(0.0, lo), hi)
+            continue
+        a = world[j.child][:3, :3] @ np.array(j.axis if j.axis is not None else (1.0, 0.0, 0.0), dtype=float)
+        p = world[j.child][:3, 3]
+        if abs(a[2]) > 0.7:
+            out[name] = lo if a[2] * lo > a[2] * hi else hi
+        else:
+            out[name] = lo if np.linalg.norm(p + a * lo - ref) > np.linalg.norm(p + a * hi - ref) else hi
+    return out
+
+
+def _fixed_to_root(link: str, joints_by_child) -> bool:
+    """True when no movable joint of the URDF lies between ``link`` and the root."""
+    while link in joints_by_child:
+        j = joints_by_child[link]
+        if j.type != "fixed":
+            return False
+        link = j.parent
+    return True
+
+
+def _joint_motion(axis: np.ndarray, value: float, prismatic: bool, scale: float) -> np.ndarray:
+    """The child frame's motion for a joint value (a rotation about or a translation along ``axis``)."""
+    T = np.eye(4)
+    if prismatic:
+        T[:3, 3] = axis * value * scale
+        return T
+    x, y, z = axis
+    c, s_, C = np.cos(value), np.sin(value), 1.0 - np.cos(value)
+    T[:3, :3] = [[c + x * x * C, x * y * C - z * s_, x * z * C + y * s_],
+                 [y * x * C + z * s_, c + y * y * C, y * z * C - x * s_],
+                 [z * x * C - y * s_, z * y * C + x * s_, c + z * z * C]]
+    return T
+
+
+def _arm_prefixes(links: Sequence[str]) -> str:
+    names = sorted(n[: -len("_tool0")] for n in links if n.endswith("_tool0"))
+    return ", ".join(names) if names else "none with a '<arm>_tool0' link"
+
+
+#: links of the built-in gantry kept when a user's arm is mounted on it (world → gantry_z_link), and the tool changer
+#: hung on the arm's flange (tool_changer → tool_interface)
+_GANTRY_LINKS = ("world", "gantry_x_link", "gantry_y_link", "gantry_z_link")
+_GANTRY_JOINTS = ("gantry_x", "gantry_y", "gantry_z", "arm_mount")
+_CHANGER_LINKS = ("tool_changer", "tool_interface")
+_CHANGER_JOINTS = ("tool_changer_mount", "tool_changer_tip")
+
+
+def arm_on_gantry(arm_urdf: str | Path, *, gantry: str = "gantry-irb4600", flange: str = "tool0",
+                  package_dirs: Mapping[str, Path] | Sequence[Path] = ()) -> str:
+    """URDF text of a user's arm (a URDF of the arm alone, e.g. compas_fab's ``abb_irb4600_40_255``) hung under
+    robarch's built-in gantry in place of the built-in arm, with the built-in tool changer on its ``flange``.
+
+    Mesh file names are resolved to absolute paths, so the text loads from anywhere. Name clashes between the
+    arm's links and joints and the kept gantry parts are errors.
+    """
+    import xml.etree.ElementTree as ET
+
+    arm_urdf = Path(arm_urdf)
+    try:
+        arm_root = ET.parse(arm_urdf).getroot()
+        base = ET.parse(builtin_urdf_path(gantry)).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise InputError([Problem(str(arm_urdf), f"expected a readable URDF, found: {exc}")]) from None
+    links = [e.get("name") for e in arm_root.findall("link")]
+    joints = arm_root.findall("joint")
+    children = {j.find("child").get("link") for j in joints if j.find("child") is not None}
+    roots = [n for n in links if n not in children]
+    if len(roots) != 1:
+        raise InputError([Problem(str(arm_urdf), f"expected one root link, found {roots}")])
+    if flange not in links:
+        raise InputError([Problem("robot.flange", f"expected a link '{flange}' in {arm_urdf.name}, found {links}")])
+    clash = sorted(set(links) & set(_GANTRY_LINKS + _CHANGER_LINKS)
+                   | {j.get("name") for j in joints} & set(_GANTRY_JOINTS + _CHANGER_JOINTS))
+    if clash:
+        raise InputError([Problem(str(arm_urdf), f"expected no links or joints named like the gantry's, found {clash}")])
+    urdf_dir = arm_urdf.parent.resolve()
+    out = ET.Element("robot", {"name": f"{gantry}+{arm_root.get('name', 'arm')}"})
+    for e in base:
+        name = e.get("name")
+        if (e.tag == "link" and name in _GANTRY_LINKS + _CHANGER_LINKS) or (e.tag == "joint" and name in _GANTRY_JOINTS + _CHANGER_JOINTS):
+            out.append(e)
+    for e in out.findall("joint"):
+        if e.get("name") == "arm_mount":
+            e.find("child").set("link", roots[0])
+        if e.get("name") == "tool_changer_mount":
+            e.find("parent").set("link", flange)
+    for e in arm_root:
+        if e.tag in ("link", "joint", "material"):
+            for mesh in e.iter("mesh"):
+                fname = mesh.get("filename")
+                if fname:
+                    mesh.set("filename", str(resolve_package_path(fname, urdf_dir=urdf_dir, package_dirs=package_dirs)))
+            out.append(e)
+    return ET.tostring(out, encoding="unicode")
 
 
 def _ro(a: np.ndarray) -> np.ndarray:
@@ -362,50 +518,100 @@ def _depth(parent: np.ndarray, i: int) -> int:
     return d
 
 
-def _shape(link, index, collision, scale, urdf_dir, package_dirs, problems, path) -> LinkShape | None:
+#: a mesh of at most this many separate pieces gets one convex hull per piece (a hall's floor and columns,
+#: a pair of rails), more pieces one hull for the whole
+MAX_MESH_PIECES = 32
+
+
+def _shapes(link, index, collision, scale, urdf_dir, package_dirs, problems, path) -> list[LinkShape]:
+    """Collision primitives of one ``<collision>`` element: a box, cylinder or sphere as it is; a mesh as the
+    convex hull of each of its connected pieces (so a floor with columns is not one hull over the hall)."""
     g = collision.geometry
     local = np.array(collision.origin if collision.origin is not None else np.eye(4), dtype=float)
     local[:3, 3] *= scale
     if g.box is not None:
         ext = np.asarray(g.box.size, dtype=float) * scale
-        return LinkShape(link, index, "box", _ro(ext), _ro(local))
+        return [LinkShape(link, index, "box", _ro(ext), _ro(local))]
     if g.cylinder is not None:
         r, h = g.cylinder.radius * scale, g.cylinder.length * scale
-        return LinkShape(link, index, "cylinder", _ro(np.array([2 * r, 2 * r, h])), _ro(local), (r, h))
+        return [LinkShape(link, index, "cylinder", _ro(np.array([2 * r, 2 * r, h])), _ro(local), (r, h))]
     if g.sphere is not None:
         r = g.sphere.radius * scale
-        return LinkShape(link, index, "sphere", _ro(np.array([2 * r] * 3)), _ro(local), (r,))
-    if g.mesh is not None:
-        import trimesh
+        return [LinkShape(link, index, "sphere", _ro(np.array([2 * r] * 3)), _ro(local), (r,))]
+    if g.mesh is None:
+        return []
+    import trimesh
 
-        try:
-            fname = resolve_package_path(g.mesh.filename, urdf_dir=urdf_dir, package_dirs=package_dirs)
-            mesh = trimesh.load(str(fname), force="mesh")
-        except InputError as exc:
-            problems.extend(exc.problems)
-            return None
-        except Exception as exc:
-            problems.append(Problem(f"{path.name}: link {link}", f"expected a readable mesh {g.mesh.filename}, found: {exc}"))
-            return None
-        s = np.asarray(g.mesh.scale if g.mesh.scale is not None else (1.0, 1.0, 1.0), dtype=float) * scale
-        v = np.asarray(mesh.convex_hull.vertices) * s
+    try:
+        fname = resolve_package_path(g.mesh.filename, urdf_dir=urdf_dir, package_dirs=package_dirs)
+        mesh = trimesh.load(str(fname), force="mesh")
+    except InputError as exc:
+        problems.extend(exc.problems)
+        return []
+    except Exception as exc:
+        problems.append(Problem(f"{path.name}: link {link}", f"expected a readable mesh {g.mesh.filename}, found: {exc}"))
+        return []
+    s = np.asarray(g.mesh.scale if g.mesh.scale is not None else (1.0, 1.0, 1.0), dtype=float) * scale
+    if len(mesh.vertices) == 0 or not np.all(np.isfinite(mesh.vertices)):
+        problems.append(Problem(f"{path.name}: link {link}", f"expected a mesh with finite vertices in {g.mesh.filename}"))
+        return []
+    pieces = mesh.split(only_watertight=False) if len(mesh.faces) else [mesh]
+    if not 1 < len(pieces) <= MAX_MESH_PIECES:
+        pieces = [mesh]
+    out = []
+    for piece in pieces:
+        v = np.asarray(piece.vertices) * s
+        if len(v) < 4:
+            continue
         lo, hi = v.min(axis=0), v.max(axis=0)
         c = (lo + hi) / 2
         box_local = local @ np.array([[1, 0, 0, c[0]], [0, 1, 0, c[1]], [0, 0, 1, c[2]], [0, 0, 0, 1.0]])
-        hull = trimesh.Trimesh(v - c, process=True).convex_hull
-        return LinkShape(
-            link, index, "mesh", _ro(hi - lo), _ro(box_local), (), _ro(np.asarray(hull.vertices)), _ro(np.asarray(hull.faces))
-        )
-    return None
+        try:
+            hull = trimesh.Trimesh(v - c, process=True).convex_hull
+        except Exception:  # a flat piece has no 3-D hull: keep its bounding box
+            out.append(LinkShape(link, index, "box", _ro(np.maximum(hi - lo, 1e-3)), _ro(box_local)))
+            continue
+        out.append(LinkShape(link, index, "mesh", _ro(hi - lo), _ro(box_local), (),
+                             _ro(np.asarray(hull.vertices)), _ro(np.asarray(hull.faces))))
+    return out
 
 
-def _self_pairs(order, parent, ljoint, prism, shapes) -> tuple[tuple[int, int], ...]:
+def _srdf_disabled(urdf_path: Path) -> frozenset[frozenset[str]]:
+    """Link pairs a MoveIt SRDF beside the URDF (its folder or the one above) disables for self-collision.
+
+    Robot packages with mesh geometry (ROS-Industrial, compas_fab's robot library) ship one: its
+    ``disable_collisions`` lists the pairs that touch by design (adjacent links, links whose convex hulls
+    overlap at the wrist) or never meet. Unreadable files are ignored (the SRDF is optional)."""
+    import xml.etree.ElementTree as ET
+
+    pairs: set[frozenset[str]] = set()
+    folder = urdf_path.parent
+    for d in (folder, folder.parent):
+        try:
+            candidates = sorted(d.glob("*.srdf"))
+        except OSError:
+            continue
+        for f in candidates:
+            try:
+                root = ET.parse(f).getroot()
+            except (OSError, ET.ParseError):
+                continue
+            for e in root.iter("disable_collisions"):
+                a, b = e.get("link1"), e.get("link2")
+                if a and b:
+                    pairs.add(frozenset((a, b)))
+        if pairs:
+            break
+    return frozenset(pairs)
+
+
+def _self_pairs(order, parent, ljoint, prism, shapes, disabled=frozenset()) -> tuple[tuple[int, int], ...]:
     """Shape pairs to test for self-collision.
 
     Excluded: shapes of the same link; a link and its nearest ancestor that has
-    collision shapes (adjacent links, skipping shapeless frames); and pairs of
+    collision shapes (adjacent links, skipping shapeless frames); pairs of
     links that are both moved by prismatic joints only (the gantry structure,
-    designed to slide through itself).
+    designed to slide through itself); and link pairs an SRDF disables.
     """
     has_shape = {s.link_index for s in shapes}
 
@@ -429,6 +635,8 @@ def _self_pairs(order, parent, ljoint, prism, shapes) -> tuple[tuple[int, int], 
             if la == lb or collision_parent(la) == lb or collision_parent(lb) == la:
                 continue
             if structural(la) and structural(lb):
+                continue
+            if frozenset((order[la], order[lb])) in disabled:
                 continue
             pairs.append((a, b))
     return tuple(pairs)

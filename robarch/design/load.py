@@ -11,6 +11,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.design.model import (
     Beam,
     Design,
@@ -25,10 +26,12 @@ from robarch.design.model import (
     unit,
 )
 from robarch.errors import InputError, Problem
-from robarch.io import json_path, read_json
+from robarch.io import DEFAULT_JSON_LIMITS, json_path, read_json
 from robarch.io import parse_json as _parse_json
 
-DEFAULT_PICKUP = Frame((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+#: the built-in cell's pickup station (the case study's: x along +Y, z down), reachable by the built-in gantry; the
+#: world frame (the old default) is not, so a design without a station could plan but never export
+DEFAULT_PICKUP = Frame((8500.0, 3000.0, 900.0), (0.0, 1.0, 0.0), (1.0, 0.0, 0.0))
 
 
 @lru_cache(maxsize=1)
@@ -48,12 +51,16 @@ COORD_LIMIT = 1e6
 
 
 def _number_problems(data: Any) -> list[Problem]:
-    """Non-finite numbers by JSON path (a document built in code may hold them; jsonschema lets NaN
-    through every bound)."""
+    """Non-finite numbers and too deep nesting by JSON path (a document built in code may hold
+    them; jsonschema lets NaN through every bound and recurses once per level)."""
     problems: list[Problem] = []
     stack: list[tuple[Any, tuple[Any, ...]]] = [(data, ())]
     while stack:
         node, path = stack.pop()
+        if len(path) > DEFAULT_JSON_LIMITS.max_depth and isinstance(node, (dict, list, tuple)):
+            problems.append(Problem(json_path(list(path)),
+                                    f"expected nesting at most {DEFAULT_JSON_LIMITS.max_depth} deep, found deeper"))
+            continue
         if isinstance(node, dict):
             stack.extend((v, (*path, k)) for k, v in node.items())
         elif isinstance(node, (list, tuple)):
@@ -99,11 +106,32 @@ def _validator_class():
     return jsonschema.validators.extend(jsonschema.Draft202012Validator, {"pattern": _strict_pattern})
 
 
-def _schema_problems(data: Any) -> list[Problem]:
-    validator = _validator_class()(schema())
+#: top-level arrays validated item by item, so the deadline is checked while a large design is validated
+_ARRAYS = ("beams", "tools", "joints", "assembly_order")
+
+
+def _schema_errors(data: Any, deadline: Deadline):
+    """(absolute path, error) of every schema violation."""
+    cls = _validator_class()
+    root = schema()
+    if not isinstance(data, dict):
+        yield from ((list(e.absolute_path), e) for e in cls(root).iter_errors(data))
+        return
+    arrays = {k: data[k] for k in _ARRAYS if isinstance(data.get(k), list) and len(data[k]) > 1}
+    skeleton = {**data, **{k: v[:1] for k, v in arrays.items()}}  # array-level rules still see >= 1 item
+    yield from ((list(e.absolute_path), e) for e in cls(root).iter_errors(skeleton))
+    for key, items in arrays.items():
+        item = cls({**root["properties"][key]["items"], "$defs": root["$defs"]})
+        for i in range(1, len(items)):
+            if i % 128 == 0:
+                deadline.check("validating the design (schema)")
+            yield from (([key, i, *e.absolute_path], e) for e in item.iter_errors(items[i]))
+
+
+def _schema_problems(data: Any, deadline: Deadline = NO_DEADLINE) -> list[Problem]:
     problems = []
-    for err in sorted(validator.iter_errors(data), key=lambda e: (list(map(str, e.absolute_path)), e.message)):
-        where = json_path(list(err.absolute_path))
+    for path, err in sorted(_schema_errors(data, deadline), key=lambda pe: (list(map(str, pe[0])), pe[1].message)):
+        where = json_path(path)
         if err.validator == "oneOf" and where.startswith("beams"):
             msg = "expected either 'start' and 'end' (optional 'up') or 'frame' and 'length'"
         elif err.validator in ("minimum", "maximum", "exclusiveMinimum"):
@@ -171,15 +199,16 @@ def _beam(d: dict[str, Any], where: str, problems: list[Problem]) -> Beam | None
     )
 
 
-def build_design(data: dict[str, Any], source: str | None = None) -> Design:
+def build_design(data: dict[str, Any], source: str | None = None, *, deadline: Deadline = NO_DEADLINE) -> Design:
     """Validate a parsed design document and build the :class:`Design`.
 
     Raises :class:`InputError` listing every error; warnings are kept on
-    ``Design.warnings``.
+    ``Design.warnings``. :class:`~robarch.deadline.TimeLimitReached` once ``deadline`` passes.
     """
     from robarch.design.validate import check_design
 
-    problems = _number_problems(data) or _schema_problems(data)
+    deadline.check("validating the design")
+    problems = _number_problems(data) or _schema_problems(data, deadline)
     if problems:
         raise InputError(problems, source)
 
@@ -233,7 +262,7 @@ def build_design(data: dict[str, Any], source: str | None = None) -> Design:
         units=data.get("units", "mm"),
         source=source,
     )
-    problems.extend(check_design(design, data))
+    problems.extend(check_design(design, data, deadline=deadline))
     errors = [p for p in problems if p.severity == "error"]
     if errors:
         raise InputError(problems, source)
@@ -244,7 +273,7 @@ def _with_warnings(design: Design, warnings: tuple[Problem, ...]) -> Design:
     return dataclasses.replace(design, warnings=warnings)
 
 
-def load_design(path: str | Path, *, mapping: dict[str, Any] | None = None) -> Design:
+def load_design(path: str | Path, *, mapping: dict[str, Any] | None = None, deadline: Deadline = NO_DEADLINE) -> Design:
     """Read, validate and build a design from a JSON file.
 
     A compas_timber ``TimberModel`` file (told by its ``dtype``) is converted
@@ -252,10 +281,11 @@ def load_design(path: str | Path, *, mapping: dict[str, Any] | None = None) -> D
     """
     path = Path(path)
     data = read_json(path, what="design file", path_prefix="")
+    deadline.check("reading the design")
     if not isinstance(data, dict):
         raise InputError([Problem("$", f"expected a JSON object, found {type(data).__name__}")], str(path))
     from robarch.design import compas
 
     if compas.is_model(data):
         return compas.build_from_model(data, source=str(path), mapping=mapping)
-    return build_design(data, str(path))
+    return build_design(data, str(path), deadline=deadline)

@@ -11,8 +11,10 @@ from cli import exitcodes
 from cli.batch import batch_hook
 from cli.terminal import Terminal, examples, guarded, verbosity_options
 
-EXPERIMENTS = ("E01", "E02", "E03", "E04", "E05", "E06")
-GROUP_TITLES = (("assemble", "Assemble"), ("gripper", "Gripper"), ("clamp", "Clamp"))
+from robarch.generate.domains import EXPERIMENTS  # the registry of experiments
+from robarch.plans import GROUPS  # the registry of action groups
+
+GROUP_TITLES = tuple((g, g.capitalize()) for g in GROUPS)
 
 
 def _durations_for(designs, files, term: Terminal):

@@ -16,6 +16,8 @@ import click
 from cli.batch import batch_hook
 from cli.terminal import Terminal, examples, guarded, verbosity_options
 
+#: robarch.export.writers.WRITERS then robarch.export.views.VIEW_FORMATS (importing them costs ~0.5 s,
+#: so the names are listed here; tests/cli/test_registries.py checks they agree)
 FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf", "html")
 
 

@@ -8,7 +8,9 @@ import click
 
 from cli.terminal import Terminal, examples, guarded, verbosity_options
 
-EXPERIMENT_CHOICES = ("E01", "E02", "E03", "E04", "E05", "E06", "all")
+from robarch.generate.domains import EXPERIMENTS  # the registry of experiments
+
+EXPERIMENT_CHOICES = (*EXPERIMENTS, "all")
 
 
 @click.command("generate", epilog=examples(

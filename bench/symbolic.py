@@ -239,6 +239,17 @@ def main(argv=None) -> int:
 _COST = re.compile(r"^;\s*cost\s*=\s*([0-9.eE+-]+)", re.M)
 
 
+#: tool-change actions counted per family (the gripper actions of the assembly domains)
+TOOL_ACTIONS = {"assembly-composite": ("take_hand", "return_hand")}
+
+
+def _tools(text: str | None, family: str) -> int | None:
+    names = TOOL_ACTIONS.get(family)
+    if text is None or names is None:
+        return None
+    return sum(1 for line in text.splitlines() if line.strip().startswith("(") and line.strip()[1:].split()[0] in names)
+
+
 def _plan_stats(text: str | None) -> tuple[int | None, float | None]:
     """Length and cost of a plan file (robarch's or FD's ``; cost = X`` line)."""
     if text is None:
@@ -271,9 +282,12 @@ def foreign(args) -> None:
             rl, rc = _plan_stats(rtext)
             fl, fc = _plan_stats(ftext)
             row = {"family": fam, "size": n, "robarch_s": rw, "robarch_solved": rtext is not None, "robarch_len": rl,
-                   "robarch_cost": rc, "fd_s": fw, "fd_solved": ftext is not None, "fd_len": fl, "fd_cost": fc}
+                   "robarch_cost": rc, "fd_s": fw, "fd_solved": ftext is not None, "fd_len": fl, "fd_cost": fc,
+                   "robarch_tools": _tools(rtext, fam), "fd_tools": _tools(ftext, fam)}
             rows.append(row)
             ratio = f" ratio {rw / fw:.2f}" if rtext is not None and ftext is not None and fw else ""
+            if row["robarch_tools"] is not None or row["fd_tools"] is not None:
+                ratio += f" | gripper actions robarch {_n(row['robarch_tools'])} FD {_n(row['fd_tools'])}"
             print(f"{fam:16} p{n:02d} robarch {rw:6.2f} s{'' if rtext is not None else ' (no plan)'} len {_n(rl):>4} cost {_n(rc):>6}"
                   f" | FD {fw if fw is None else round(fw, 2)!s:>6} s{'' if ftext is not None else ' (no plan)'} len {_n(fl):>4} cost {_n(fc):>6}{ratio}",
                   flush=True)
@@ -289,13 +303,14 @@ def foreign(args) -> None:
               f"geometric mean of ratios {geo:.2f}; plan cost ratio (geometric mean) {cost:.2f}")
     if args.markdown:
         print()
-        print("| family | size | robarch (s) | FD lama-first (s) | ratio | robarch cost | FD cost |")
-        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+        print("| family | size | robarch (s) | FD lama-first (s) | ratio | robarch cost | FD cost | gripper robarch/FD |")
+        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
         for r in rows:
             rt = f"{r['robarch_s']:.2f}" + ("" if r["robarch_solved"] else " (no plan)")
             ft = "" if r["fd_s"] is None else f"{r['fd_s']:.2f}" + ("" if r["fd_solved"] else " (no plan)")
             ratio = f"{r['robarch_s'] / r['fd_s']:.2f}" if r["robarch_solved"] and r["fd_solved"] else ""
-            print(f"| {r['family']} | {r['size']} | {rt} | {ft} | {ratio} | {_n(r['robarch_cost'])} | {_n(r['fd_cost'])} |")
+            tools = "" if r["robarch_tools"] is None else f"{r['robarch_tools']}/{_n(r['fd_tools'])}"
+            print(f"| {r['family']} | {r['size']} | {rt} | {ft} | {ratio} | {_n(r['robarch_cost'])} | {_n(r['fd_cost'])} | {tools} |")
 
 
 def _n(x) -> str:

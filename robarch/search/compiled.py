@@ -10,12 +10,25 @@ Code that inlines the two bit operations checks ``general`` first. For the
 delete-relaxation heuristics each conditional effect and each axiom is one
 more *relaxed operator* (``rx_*`` arrays; ``rx_owner`` names the real
 operator, -1 for an axiom, which costs nothing); a STRIPS task's relaxed
-operators are its operators.
+operators are its operators. With axioms, a fact read negated by an axiom,
+and a derived fact read negated anywhere, gets a *complement* relaxed fact
+(id ``n_facts + k``, true in a state where the fact is false): operators that
+delete a basic fact add its complement, and a derived fact's complement is
+derived by the negated rules (one fact of every rule's body false; a free
+relaxed operator when that takes more than ``NEG_RULES`` combinations), so
+the relaxation sees that a derived fact must first become false (as Fast
+Downward's translator does with its negated axioms). :meth:`relaxed_state`
+gives a state's relaxed facts.
 """
 
 from __future__ import annotations
 
+import itertools
+
 from robarch.pddl.ground import Task
+
+#: most combinations of false body facts compiled into negated rules per derived fact
+NEG_RULES = 64
 
 
 def mask(ids) -> int:
@@ -43,7 +56,7 @@ class Compiled:
         "pre_mask", "neg_mask", "add_mask", "keep_mask", "init", "goal", "goal_mask",
         "goal_neg_mask", "pre_of", "runs", "no_pre", "unit", "add_set", "delete_set",
         "general", "cond", "layers", "derived_mask",
-        "rx_pre", "rx_add", "rx_owner", "rx_pre_of", "rx_no_pre", "rx_n", "has_cond",
+        "rx_pre", "rx_add", "rx_owner", "rx_pre_of", "rx_no_pre", "rx_n", "has_cond", "rx_nf", "comp",
     )
 
     def __init__(self, task: Task, costs: list[float] | None = None):
@@ -82,22 +95,37 @@ class Compiled:
             for f in op.pre:
                 self.pre_of[f].append(o)
         self.no_pre = [o for o, op in enumerate(ops) if not op.pre]
+        #: complement relaxed fact of a fact read negated (axioms only): fact -> relaxed id
+        self.comp: dict[int, int] = {}
+        self.rx_nf = self.n_facts
         if not self.general:
             self.rx_pre, self.rx_add, self.rx_owner = self.pre, self.add, list(range(self.n_ops))
             self.rx_pre_of, self.rx_no_pre = self.pre_of, self.no_pre
         else:
-            self.rx_pre, self.rx_add, self.rx_owner = list(self.pre), list(self.add), list(range(self.n_ops))
+            comp = self.comp
+            if task.axioms:
+                self._complements(task)
+            cp = lambda neg: [comp[f] for f in neg if f in comp]  # noqa: E731
+            cd = lambda dele: [comp[f] for f in dele if f in comp]  # noqa: E731
+            self.rx_pre = [tuple(op.pre) + tuple(cp(op.pre_neg)) for op in ops]
+            self.rx_add = [tuple(op.add) + tuple(cd(op.delete)) for op in ops]
+            self.rx_owner = list(range(self.n_ops))
             for o, op in enumerate(ops):
                 for e in op.conditional:
-                    if e.add:
-                        self.rx_pre.append(tuple(sorted(set(op.pre) | set(e.pre))))
-                        self.rx_add.append(e.add)
+                    add = tuple(e.add) + tuple(cd(e.delete))
+                    if add:
+                        self.rx_pre.append(tuple(sorted(set(op.pre) | set(e.pre) | set(cp(op.pre_neg)) | set(cp(e.pre_neg)))))
+                        self.rx_add.append(add)
                         self.rx_owner.append(o)
             for a in task.axioms:
-                self.rx_pre.append(a.pre)
+                self.rx_pre.append(tuple(a.pre) + tuple(cp(a.pre_neg)))
                 self.rx_add.append((a.head,))
                 self.rx_owner.append(-1)
-            self.rx_pre_of = [[] for _ in range(self.n_facts)]
+            for pre, head in self._negated_rules(task):
+                self.rx_pre.append(pre)
+                self.rx_add.append((head,))
+                self.rx_owner.append(-1)
+            self.rx_pre_of = [[] for _ in range(self.rx_nf)]
             for k, p in enumerate(self.rx_pre):
                 for f in p:
                     self.rx_pre_of[f].append(k)
@@ -121,6 +149,65 @@ class Compiled:
         for f, g in sorted(groups.items()):
             fm = (1 << f) if f >= 0 else 0
             self.runs.append((fm, tuple(_runs(g, fm))))
+
+    def _complements(self, task: Task) -> None:
+        """Facts needing a complement: read negated by an axiom, or derived and
+        read negated anywhere, closed under the negated rules' needs."""
+        derived = {a.head for a in task.axioms}
+        need = {f for a in task.axioms for f in a.pre_neg}
+        for op in task.operators:
+            need |= {f for f in op.pre_neg if f in derived}
+            for e in op.conditional:
+                need |= {f for f in e.pre_neg if f in derived}
+        rules: dict[int, list] = {}
+        for a in task.axioms:
+            rules.setdefault(a.head, []).append(a)
+        todo = sorted(need)
+        while todo:
+            f = todo.pop()
+            for a in rules.get(f, ()):
+                for p in a.pre:
+                    if p not in need:
+                        need.add(p)
+                        todo.append(p)
+        for f in sorted(need):
+            self.comp[f] = self.n_facts + len(self.comp)
+        self.rx_nf = self.n_facts + len(self.comp)
+
+    def _negated_rules(self, task: Task):
+        """(relaxed precondition, complement) of the negated rules of each derived fact with a complement."""
+        rules: dict[int, list] = {}
+        for a in task.axioms:
+            rules.setdefault(a.head, []).append(a)
+        comp = self.comp
+        for f in sorted(comp):
+            rs = rules.get(f)
+            if not rs:
+                continue  # never derived: its complement holds in every state
+            if any(not a.pre and not a.pre_neg for a in rs):
+                continue  # always derived: its complement never holds
+            options = [[comp[p] for p in a.pre] + list(a.pre_neg) for a in rs]
+            n = 1
+            for o in options:
+                n *= len(o)
+            if n > NEG_RULES:
+                yield (), comp[f]  # too many: optimistic, as the relaxation of a negated condition was
+                continue
+            seen = set()
+            for combo in itertools.product(*options):
+                key = tuple(sorted(set(combo)))
+                if key not in seen:
+                    seen.add(key)
+                    yield key, comp[f]
+
+    def relaxed_state(self, s: int) -> int:
+        """The relaxed facts true in ``s``: its facts and the complements of those it lacks."""
+        if not self.comp:
+            return s
+        for f, k in self.comp.items():
+            if not (s >> f) & 1:
+                s |= 1 << k
+        return s
 
     def is_goal(self, s: int) -> bool:
         return s & self.goal_mask == self.goal_mask and not s & self.goal_neg_mask

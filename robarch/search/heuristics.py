@@ -55,8 +55,8 @@ class Relaxed:
         if self.int_costs:
             self.cost = [int(x) for x in self.cost]
         self.pre_count = [len(p) for p in c.rx_pre]
-        self.inf = [INF] * c.n_facts
-        self.is_goal = [False] * c.n_facts
+        self.inf = [INF] * c.rx_nf
+        self.is_goal = [False] * c.rx_nf
         for g in c.goal:
             self.is_goal[g] = True
         self.n_goals = len(c.goal)
@@ -71,7 +71,7 @@ class Relaxed:
     def explore(self, s: int):
         """Fact costs and best supporters from state ``s`` (settled goals exact)."""
         cost = self.inf[:]
-        supp = [-1] * self.c.n_facts
+        supp = [-1] * self.c.rx_nf
         unsat = self.pre_count[:]
         acc = [0] * self.c.rx_n if self.mode != "max" else None
         ocost = self.cost
@@ -80,7 +80,7 @@ class Relaxed:
         is_goal = self.is_goal
         left = self.n_goals
         heap = []
-        for f in bits(s):
+        for f in bits(self.c.relaxed_state(s) if self.c.comp else s):
             cost[f] = 0
             heap.append((0, f))
         for o in self.no_pre:
@@ -139,6 +139,8 @@ class Relaxed:
             if cost[g] == INF:
                 return INF, []
         marked = set()
+        s0 = s
+        s = self.c.relaxed_state(s) if self.c.comp else s
         todo = [g for g in goal if not (s >> g) & 1]
         seen = set(todo)
         pre = self.pre
@@ -165,6 +167,7 @@ class Relaxed:
             h = sum(self.cost[o] for o in marked)
         self.last_plan = order
         pm, nm = self.pre_mask, self.neg_mask
+        s = s0
         preferred = [o for o in marked if s & pm[o] == pm[o] and not s & nm[o]]
         preferred.sort()
         return h, preferred
@@ -179,7 +182,7 @@ class LMCut:
         self.c = c
         #: h_max stands in on tasks with conditional effects (see the module docstring)
         self.fallback = Relaxed(c, "max", unit=unit) if c.has_cond else None
-        n, m = c.n_facts, c.rx_n
+        n, m = c.rx_nf, c.rx_n
         self.T = n  # artificial fact true in every state
         self.G = n + 1  # artificial goal fact
         self.nf = n + 2
@@ -230,7 +233,7 @@ class LMCut:
         to it: disjunctive action landmarks (relaxed operator ids)."""
         if self.fallback is not None:
             return self.fallback(s)
-        s_facts = bits(s) + [self.T]
+        s_facts = bits(self.c.relaxed_state(s) if self.c.comp else s) + [self.T]
         cost = self.base_cost[:]
         h = 0.0
         G = self.G

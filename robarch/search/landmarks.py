@@ -48,13 +48,13 @@ class LandmarkGraph:
         self.parents: list[set[int]] = []
         index: dict[tuple[int, ...], int] = {}
         atoms = c.task.atoms
-        pred_of = [a[0] for a in atoms] if atoms else ["" for _ in range(c.n_facts)]
+        pred_of = ([a[0] for a in atoms] if atoms else ["" for _ in range(c.n_facts)]) + ["~"] * (c.rx_nf - c.n_facts)
         achievers: dict[int, list[int]] = {}
         for k, add in enumerate(c.rx_add):
             for f in add:
                 achievers.setdefault(f, []).append(k)
         goal = set(c.goal)
-        init = c.init
+        init = c.relaxed_state(c.init)
 
         def add(facts: tuple[int, ...], child: int | None) -> int | None:
             key = tuple(sorted(facts))
@@ -130,7 +130,7 @@ class LandmarkGraph:
         """Facts reachable in the relaxation from the initial state without
         making a fact of ``excluded`` true (a bit mask)."""
         c = self.c
-        reach = c.init & ~excluded
+        reach = c.relaxed_state(c.init) & ~excluded
         unsat = [len(p) for p in c.rx_pre]
         todo = bits(reach)
         fired = [False] * c.rx_n
@@ -167,6 +167,8 @@ class LandmarkCount:
         self.full = (1 << self.g.n) - 1
 
     def true_in(self, s: int) -> int:
+        if self.c.comp:
+            s = self.c.relaxed_state(s)
         out = 0
         for i, m in enumerate(self.masks):
             if s & m:

@@ -83,9 +83,9 @@ def test_every_landmark_is_true_somewhere_on_every_plan_found(name, task):
         assert validate_plan(task, r.plan).valid
         visited = 0
         for s in _plan_states(c, task, r.plan):
-            visited |= s
+            visited |= c.relaxed_state(s)  # complements of facts read negated (axiom tasks) too
         for lm in g.landmarks:
-            assert visited & lm.mask, (search, [task.facts[f] for f in lm.facts])
+            assert visited & lm.mask, (search, [task.facts[f] if f < len(task.facts) else f"~{f}" for f in lm.facts])
 
 
 def test_lama_is_deterministic_and_default_without_a_black_variable():

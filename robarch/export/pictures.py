@@ -76,8 +76,8 @@ def camera_for(cell) -> dict:
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     c = (lo + hi) / 2
     size = float(np.linalg.norm(hi - lo))
-    return {"target": (float(c[0]), float(c[1]), float(hi[2] * 0.6 + 600.0)), "distance": max(7000.0, 2.4 * size + 2500.0),
-            "yaw": 35.0, "pitch": -28.0}
+    return {"target": (float(c[0]), float(c[1]), float(hi[2] * 0.5 + 400.0)), "distance": max(5000.0, 1.5 * size + 2500.0),
+            "yaw": 35.0, "pitch": -25.0}
 
 
 def on_joints(replay: Replay, t: float) -> dict[str, str]:

@@ -16,17 +16,20 @@ HOSTILE = [
 ]
 
 
-def paths(doc: Any, prefix: tuple = ()) -> list[tuple]:
-    """Every path into a JSON value (the root excluded)."""
-    out = []
-    if isinstance(doc, dict):
-        for k, v in doc.items():
+def paths(doc: Any, *, max_depth: int = 80) -> list[tuple]:
+    """Every path into a JSON value (the root excluded), down to ``max_depth``; iterative, since
+    mutated values may be nested a thousand deep."""
+    out: list[tuple] = []
+    stack: list[tuple[Any, tuple]] = [(doc, ())]
+    while stack:
+        node, prefix = stack.pop()
+        if len(prefix) >= max_depth:
+            continue
+        items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+        for k, v in items:
             out.append((*prefix, k))
-            out.extend(paths(v, (*prefix, k)))
-    elif isinstance(doc, list):
-        for i, v in enumerate(doc):
-            out.append((*prefix, i))
-            out.extend(paths(v, (*prefix, i)))
+            stack.append((v, (*prefix, k)))
+    out.sort(key=lambda p: (len(p), [str(x) for x in p]))  # the same order for the same document
     return out
 
 
@@ -56,9 +59,11 @@ def mutated(draw, doc: Any, *, max_mutations: int = 3) -> Any:
         elif op == "delete":
             del parent[key]
         elif op == "duplicate" and isinstance(parent, list):
-            parent.insert(key, copy.deepcopy(parent[key]))
+            parent.insert(key, _copy(parent[key]))
         elif op == "swap":
             other = draw(st.sampled_from(ps))
+            if other[:len(path)] == path or path[:len(other)] == other:
+                continue  # an ancestor swapped with its descendant would make a cycle
             try:
                 p2, k2 = _parent(doc, other)
                 parent[key], p2[k2] = p2[k2], parent[key]
@@ -70,6 +75,24 @@ def mutated(draw, doc: Any, *, max_mutations: int = 3) -> Any:
                 v = [v]
             parent[key] = v
     return doc
+
+
+def _copy(doc: Any) -> Any:
+    """A deep copy without recursion (values may be nested a thousand deep)."""
+    root: list[Any] = [None]
+    stack: list[tuple[Any, Any, Any]] = [(doc, root, 0)]
+    while stack:
+        node, parent, key = stack.pop()
+        if isinstance(node, dict):
+            new: Any = dict.fromkeys(node)
+            stack.extend((v, new, k) for k, v in node.items())
+        elif isinstance(node, list):
+            new = [None] * len(node)
+            stack.extend((v, new, i) for i, v in enumerate(node))
+        else:
+            new = node
+        parent[key] = new
+    return root[0]
 
 
 def dumps(doc: Any) -> str:

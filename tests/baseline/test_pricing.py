@@ -1,6 +1,6 @@
 import pytest
 
-from robarch.baseline import ActionMap, Row, compare, flowchart_plan, parse_action_map, price, transfer_plan
+from robarch.baseline import Row, compare, flowchart_plan, parse_action_map, price, transfer_plan
 from robarch.baseline.durations import Durations
 from robarch.errors import InputError
 from robarch.plans import Action, Plan

@@ -418,6 +418,11 @@ def plan_cost(c: Compiled, ops: list[int]) -> float:
     return sum(c.cost[o] for o in ops)
 
 
+#: neighbourhood search: generated-but-unexpanded states whose edges the final
+#: uniform-cost search may still generate, per expanded state of the budget
+FRONTIER_EDGES = 4
+
+
 def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget: Budget, sym=None) -> list[int]:
     """Plan neighbourhood graph search (Nakhost & Müller 2010).
 
@@ -476,6 +481,7 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
     tick = 1
     goal = None
     popped = 0
+    regenerated = 0
     while heap:
         d, _, k = heapq.heappop(heap)
         if d > dist[k]:
@@ -488,6 +494,13 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
             goal = k
             break
         edges = graph.get(k) if graph is not None else None
+        if edges is None and graph is not None:
+            # generated but not expanded: its edges are generated here for at most
+            # FRONTIER_EDGES x max_states such states (without a cap the search was
+            # as slow as the neighbourhood was wide: 24 s on snacks-3)
+            if regenerated >= FRONTIER_EDGES * max_states:
+                continue
+            regenerated += 1
         if edges is None:
             edges = []
             for o in applicable(r):

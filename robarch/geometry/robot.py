@@ -172,7 +172,7 @@ def _axis_rotations(axis: np.ndarray, angle: np.ndarray, code: int | None = None
 def builtin_urdf_path(name: str) -> Path:
     if name not in BUILTIN_ROBOTS:
         raise InputError([Problem("robot.builtin", f"expected one of {sorted(BUILTIN_ROBOTS)}, found {name!r}")])
-    return Path(str(resources.files("robarch").joinpath("data", "robots", BUILTIN_ROBOTS[name])))
+    return Path(str(resources.files("robarch") / "data" / "robots" / BUILTIN_ROBOTS[name]))
 
 
 def builtin_robot(name: str = "gantry-irb4600") -> RobotModel:

@@ -395,7 +395,9 @@ def export_batch(term: Terminal, fn, kw: dict) -> int:
         inner = Terminal()
         inner.out = Console(file=io.StringIO(), soft_wrap=True, highlight=False)
         inner.err = term.err
+        # the record's design_file is the submitting machine's path (a worker may have planned from a copy)
         args = {**kw, "plan": str(Path(folder) / r["document"]), "out": str(Path(kw["out"]) / name),
+                "design": r["design_file"],
                 "render": str(Path(kw["render"]) / name) if kw.get("render") else None, "as_json": False}
         try:
             code = fn(inner, **args) or 0

@@ -130,3 +130,24 @@ def test_export_over_batch_folder(tmp_path):
         assert got == sorted(p.relative_to(single) for p in single.rglob("*") if p.is_file())
         for rel in got:
             assert (tmp_path / "programs" / f"frame3-E04-s{seed}" / rel).read_bytes() == (single / rel).read_bytes()
+
+
+def test_dry_run_lists_done_and_missing(batch_dir):
+    out, _ = batch_dir
+    proc = robarch("plan", *FRAMES, "-e", "E05", "--seeds", "0-2", "--out", out, "--dry-run", "--json", check=True)
+    rows = {r["name"]: r["cached"] for r in json.loads(proc.stdout)["runs"]}
+    assert rows == {"frame3-E05-s0": True, "frame3-E05-s1": True, "frame3-E05-s2": False,
+                    "frame8-E05-s0": True, "frame8-E05-s1": True, "frame8-E05-s2": False}
+    assert not (out / "frame3-E05-s2.json").exists()
+
+
+def test_runner_refuses_other_robarch_version(tmp_path):
+    from dataclasses import replace
+
+    from cli.batch import run_plan
+    from robarch.batch import build_specs
+
+    spec = replace(build_specs([FRAMES[0]], ["E05"], [0])[0], version="0.0.0")
+    out = run_plan(spec)
+    assert (out.exit_code, out.status, out.document) == (1, "worker_version", None)
+    assert "the batch needs 0.0.0" in out.message

@@ -420,7 +420,7 @@ def plan_cost(c: Compiled, ops: list[int]) -> float:
 
 #: neighbourhood search: generated-but-unexpanded states whose edges the final
 #: uniform-cost search may still generate, per expanded state of the budget
-FRONTIER_EDGES = 4
+FRONTIER_EDGES = 1
 
 
 def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget: Budget, sym=None) -> list[int]:

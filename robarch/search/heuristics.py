@@ -577,3 +577,109 @@ def _walk_back(back: dict, v: int, b: int) -> list[int]:
         path.append(o)
     path.reverse()
     return path
+
+
+class LayeredFF:
+    """h_FF over relaxed planning graph layers (Hoffmann & Nebel's original
+    extraction), vectorised with numpy for large tasks: each layer is one
+    product of the precondition matrix with the reached facts. Unit costs
+    (what greedy searches use); achievers are chosen by FF's difficulty (the
+    sum of their preconditions' levels), ties to the lowest operator id; the
+    preferred operators are FF's helpful actions (applicable operators adding
+    a goal of the first layer). Used by LAMA when ``rx_n * rx_nf`` is at least
+    :data:`LAYERED_MIN` (and at most :data:`LAYERED_MAX`), where the
+    generalised Dijkstra of :class:`Relaxed` costs milliseconds per state."""
+
+    name = "ff"
+
+    def __init__(self, c: Compiled):
+        import numpy as np
+
+        self.np = np
+        self.c = c
+        n, nf = c.rx_n, c.rx_nf
+        self.pre = np.zeros((n, nf), dtype=np.float32)
+        self.addm = np.zeros((n, nf), dtype=bool)
+        for k, p in enumerate(c.rx_pre):
+            self.pre[k, list(p)] = 1.0
+        for k, a in enumerate(c.rx_add):
+            self.addm[k, list(a)] = True
+        self.need = self.pre.sum(axis=1) - 0.5
+        self.goal = np.array(sorted(c.goal), dtype=np.int64)
+        self.achievers = [[] for _ in range(nf)]
+        for k, a in enumerate(c.rx_add):
+            for f in a:
+                self.achievers[f].append(k)
+        self.owner = c.rx_owner
+        self.last_plan: list[int] = []
+
+    def __call__(self, s: int):
+        np, c = self.np, self.c
+        rs = c.relaxed_state(s) if c.comp else s
+        nf = c.rx_nf
+        reached = np.zeros(nf, dtype=bool)
+        idx = bits(rs)
+        reached[idx] = True
+        flev = np.full(nf, -1, dtype=np.int64)
+        flev[idx] = 0
+        olev = np.full(c.rx_n, -1, dtype=np.int64)
+        fired = np.zeros(c.rx_n, dtype=bool)
+        layer = 0
+        goal = self.goal
+        while not reached[goal].all():
+            sat = self.pre @ reached.astype(np.float32)
+            new = (sat >= self.need) & ~fired
+            if not new.any():
+                self.last_plan = []
+                return INF, []
+            olev[new] = layer
+            fired |= new
+            newf = self.addm[new].any(axis=0) & ~reached
+            if not newf.any():
+                self.last_plan = []
+                return INF, []
+            layer += 1
+            flev[newf] = layer
+            reached |= newf
+        # extraction, from the last layer down
+        flev_l = flev.tolist()
+        olev_l = olev.tolist()
+        pre = c.rx_pre
+        goals: dict[int, set[int]] = {}
+        for g in goal.tolist():
+            if flev_l[g] > 0:
+                goals.setdefault(flev_l[g], set()).add(g)
+        true_at: dict[int, set[int]] = {}
+        chosen: list[tuple[int, int]] = []
+        for i in range(layer, 0, -1):
+            for g in sorted(goals.get(i, ())):
+                if g in true_at.get(i, ()):
+                    continue
+                best, best_key = -1, None
+                for k in self.achievers[g]:
+                    if olev_l[k] == i - 1:
+                        key = (sum(flev_l[p] for p in pre[k]), k)
+                        if best_key is None or key < best_key:
+                            best, best_key = k, key
+                chosen.append((i - 1, best))
+                for p in pre[best]:
+                    lp = flev_l[p]
+                    if lp > 0 and p not in true_at.get(i - 1, ()):
+                        goals.setdefault(lp, set()).add(p)
+                for e in c.rx_add[best]:
+                    true_at.setdefault(i, set()).add(e)
+                    true_at.setdefault(i - 1, set()).add(e)
+        chosen.sort()
+        owners = [o for o in dict.fromkeys(self.owner[k] for _, k in chosen) if o >= 0]
+        self.last_plan = owners
+        first = goals.get(1, set())
+        pm, nm = c.pre_mask, c.neg_mask
+        helpful = sorted({self.owner[k] for k in np.flatnonzero(olev == 0).tolist()
+                          if self.owner[k] >= 0 and any(e in first for e in c.rx_add[k])})
+        helpful = [o for o in helpful if s & pm[o] == pm[o] and not s & nm[o]]
+        return len(chosen) if c.general else len(owners), helpful
+
+
+#: LayeredFF is used by LAMA on tasks with at least / at most this many (relaxed operator, fact) pairs
+LAYERED_MIN = 200_000
+LAYERED_MAX = 20_000_000

@@ -5,7 +5,9 @@ by a preferred operator of either), chosen in turn by an alternation that
 favours the preferred lists ``boost`` times whenever either heuristic
 reaches a new best value. Evaluation is deferred: successors enter the
 lists with their parent's values and are evaluated when popped. Operators
-count 1 each (plan length), as in LAMA's first iteration.
+count 1 each (plan length), as in LAMA's first iteration. On large tasks
+h_FF is computed over relaxed planning graph layers with numpy
+(:class:`~robarch.search.heuristics.LayeredFF`).
 
 :class:`Lama` is the search as an object: :meth:`Lama.step` expands one
 state; :meth:`Lama.run` steps until a plan, exhaustion or the budget.
@@ -19,7 +21,7 @@ import random
 
 from robarch.search.compiled import Compiled
 from robarch.search.engine import Budget, Counters, Outcome, _successors, _trace
-from robarch.search.heuristics import Relaxed
+from robarch.search.heuristics import LAYERED_MAX, LAYERED_MIN, LayeredFF, Relaxed
 from robarch.search.landmarks import LandmarkCount
 
 INF = math.inf
@@ -35,7 +37,10 @@ class Lama:
         self.counters = counters
         self.rng = rng
         self.boost = boost
-        self.ff = ff if ff is not None else Relaxed(c, "ff", unit=True)
+        if ff is None:
+            size = c.rx_n * c.rx_nf
+            ff = LayeredFF(c) if LAYERED_MIN <= size <= LAYERED_MAX else Relaxed(c, "ff", unit=True)
+        self.ff = ff
         self.lm = lm if lm is not None else LandmarkCount(c)
         self.states = [c.init]
         self.parent = [-1]

@@ -103,3 +103,27 @@ def test_lama_is_deterministic_and_default_without_a_black_variable():
 def test_lama_exhausts_an_unsolvable_task():
     t = Task("u", ("(a)", "(b)"), (Operator("x", (), (0,), (), (0,), ()),), frozenset({0}), (1,))
     assert solve(t, search="lama").status is Status.UNSOLVABLE
+
+
+@pytest.mark.parametrize("family", ["logistics", "parking", "snacks", "grid-axioms", "elevator-ce"])
+def test_layered_ff_guides_lama_to_valid_plans(family):
+    from robarch.search.heuristics import LayeredFF, Relaxed
+
+    d = parse_domain_file(ROOT / "bench" / "domains" / family / "domain.pddl")
+    p = parse_problem(FAMILIES[family](1, random.Random(f"{family}/1/0")), domain=d)
+    t = ground(d, p)
+    c = Compiled(t)
+    ff = LayeredFF(c)
+    h0, pref = ff(c.init)
+    assert 0 < h0 < float("inf") and pref
+    assert (h0 == 0) == (Relaxed(c, "ff", unit=True)(c.init)[0] == 0)
+    out = Lama(c, budget=Budget(None, 500_000), counters=Counters(), ff=ff).run()
+    assert out.ops is not None
+    from robarch.plans import Action, Plan
+
+    plan = Plan(tuple(Action(t.operators[o].name, t.operators[o].args) for o in out.ops), None)
+    assert validate_plan((d, p), plan).valid
+    s = c.init
+    for o in out.ops:
+        s = c.apply(s, o)
+    assert ff(s)[0] == 0

@@ -343,11 +343,22 @@ def solve(
                 except Limit as exc:
                     if exc.kind != "memory" or first is budget or (max_states is not None and max_states <= cap):
                         raise
-                    from robarch.search.lama import lama
+                    out = None
+                    if anytime and lookahead:
+                        # the plain search is slow here: the lookahead one (the default's) next
+                        note(f"lazy-gbfs(rb) passed {cap} states: again with lookahead")
+                        try:
+                            out = lazy_greedy(c, h, budget=first, counters=counters, rng=rng, preferred=preferred, look=True)
+                            config += f", then with lookahead after {cap} states"
+                        except Limit as exc2:
+                            if exc2.kind != "memory":
+                                raise
+                    if out is None:
+                        from robarch.search.lama import lama
 
-                    note(f"lazy-gbfs(rb) passed {cap} states: LAMA's search takes over")
-                    out = lama(c, budget=budget, counters=counters, rng=rng)
-                    config += f", then lama(ff, lmcount, preferred) after {cap} states"
+                        note(f"lazy-gbfs(rb) passed {cap} states: LAMA's search takes over")
+                        out = lama(c, budget=budget, counters=counters, rng=rng)
+                        config += f", then lama(ff, lmcount, preferred) after {cap} states"
             elif search == "lazy-wastar":
                 out = lazy_greedy(c, h, budget=budget, counters=counters, rng=rng, preferred=preferred, weight=weight)
             elif search == "gbfs":

@@ -65,6 +65,9 @@ def command(term: Terminal, design: str, experiment: str, out: str | None, free_
                 term.json({"design": d.name, "design_out": design_out, "beams": len(d.beams), "joints": len(d.joints)})
             return 0
     wanted = EXPERIMENTS if experiment.lower() == "all" else (experiment.upper(),)
+    if experiment.lower() == "all" and d.assembly_order is None:
+        wanted = tuple(e for e in wanted if e != "E06")
+        term.warning(f"{design}: E06 skipped: the design has no assembly_order (use -e E06 --free-order)")
     if free_order and wanted != ("E06",):
         raise InputError([Problem("--free-order", "expected --experiment E06 with --free-order")])
     results = [generate(d, e, free_order=free_order) for e in wanted]

@@ -183,10 +183,12 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     elif len(inputs) == 1:
         if not experiment:
             raise InputError([Problem(inputs[0], "expected DOMAIN PROBLEM, or DESIGN with --experiment E0N; found one file and no --experiment")])
+        from robarch.deadline import Deadline
         from robarch.design import load_design
         from robarch.generate import generate
 
-        design = load_design(inputs[0])
+        # a time limit covers reading the design too (TimeLimitReached: exit 11)
+        design = load_design(inputs[0], deadline=Deadline.after(timeout))
         for w in design.warnings:
             term.warning(str(w))
         files = generate(design, experiment)

@@ -68,3 +68,18 @@ def test_json_syntax_error_located(runner, tmp_path):
 def test_help_lists_commands(runner):
     result = runner.invoke(main, ["--help"])
     assert result.exit_code == 0 and "generate" in result.output
+
+
+def test_all_skips_e06_for_a_design_without_an_order(runner, tmp_path):
+    import json as _json
+
+    from pathlib import Path
+
+    data = _json.loads((Path(__file__).parents[2] / "fixtures" / "designs" / "frame3.json").read_text())
+    data.pop("assembly_order", None)
+    design = tmp_path / "noorder.json"
+    design.write_text(_json.dumps(data))
+    r = runner.invoke(main, ["generate", str(design), "--out", str(tmp_path / "pddl")])
+    assert r.exit_code == 0, r.output
+    assert sorted(p.name for p in (tmp_path / "pddl").iterdir()) == ["E01", "E02", "E03", "E04", "E05"]
+    assert "E06 skipped: the design has no assembly_order" in r.stderr

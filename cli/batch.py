@@ -184,8 +184,8 @@ def _plan_mode(inputs: tuple[str, ...], batch: dict) -> str:
         return "single"
     if any(k == "manifest" for k in kinds.values()):
         return "batch"
-    if len(inputs) > 1 and all(k == "design" for k in kinds.values()):
-        return "batch"
+    if len(inputs) > 1 and any(k == "design" for k in kinds.values()):
+        return "batch"  # files that are not designs fail as runs, each recorded with its message
     if wanted and inputs:
         return "batch"
     return "single"

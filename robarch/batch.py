@@ -464,6 +464,8 @@ class Batch:
         if outcome.document is not None:
             write_file(self.out / doc_name, outcome.document)
             digest = hashlib.sha256(outcome.document).hexdigest()
+        elif outcome.exit_code in FINAL_CODES:
+            (self.out / doc_name).unlink(missing_ok=True)  # an older version's plan is not this run's
         spec = self._by_key[outcome.key]
         rec = {"format": RECORD_FORMAT, "key": outcome.key, "name": outcome.name, "design": spec.design,
                "design_file": spec.design_file.path, "experiment": spec.experiment, "variant": spec.variant,
@@ -565,6 +567,7 @@ class Batch:
 @dataclass(frozen=True, slots=True)
 class SummaryRow:
     name: str
+    key: str
     design: str
     experiment: str
     variant: str | None
@@ -589,7 +592,7 @@ class SummaryRow:
                 counts = doc.get("counts")
             except ValueError:
                 pass
-        return SummaryRow(spec.name, spec.design, spec.experiment, spec.variant, spec.seed,
+        return SummaryRow(spec.name, spec.key, spec.design, spec.experiment, spec.variant, spec.seed,
                           None if o is None else o.exit_code, "not_run" if o is None else o.status, steps, counts,
                           None if o is None else round(o.elapsed_s, 3), bool(o and o.cached),
                           f"{spec.name}.json" if o is not None and o.document is not None else None,
@@ -651,9 +654,16 @@ def read_batch_folder(folder: str | Path) -> list[dict]:
             continue
         if rec.get("format") == RECORD_FORMAT:
             recs.append(rec)
-    # several records may name one run (an older design version): the document on disk decides
+    # several records may name one run (an older design version): the last batch's summary
+    # says which keys are current; without one, the document on disk decides
+    try:
+        current = {r["key"] for r in json.loads((d / "summary.json").read_text(encoding="utf-8"))["rows"]}
+    except (OSError, ValueError, KeyError, TypeError):
+        current = None
     latest: dict[str, dict] = {}
     for rec in recs:
+        if current is not None and rec.get("key") not in current:
+            continue
         doc = d / f"{rec['name']}.json"
         if rec.get("document_sha256"):
             try:

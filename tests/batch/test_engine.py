@@ -236,3 +236,29 @@ def test_manifest_errors_located(designs, tmp_path, text, match):
     m.write_text(text)
     with pytest.raises(InputError, match=match):
         B.read_manifest(m, experiments=[])
+
+
+def test_folder_reader_follows_last_batch(designs, tmp_path, log):
+    out = tmp_path / "out"
+    B.Batch(B.build_specs(designs, ["E05"], [0]), out).run(Inline(), fake_runner)
+    b = B.Batch(B.build_specs(designs, ["E05"], [0]), out)
+    b.run(Inline(), fake_runner)
+    b.write_summary()
+    assert [r["name"] for r in B.read_batch_folder(out)] == ["Alpha-E05-s0", "Beta-E05-s0"]
+    # Beta changes and now fails: its old solved record is no longer the batch's
+    designs[1].write_text(json.dumps({"name": "Beta", "beams": ["changed"]}))
+    specs = B.build_specs(designs, ["E05"], [0])
+
+    def failing_beta(spec):
+        if spec.design == "Beta":
+            return B.RunOutcome(spec.key, spec.name, 10, "unsolvable_proven")
+        return fake_runner(spec)
+
+    b = B.Batch(specs, out)
+    b.run(Inline(), failing_beta)
+    b.write_summary()
+    recs = {r["name"]: r for r in B.read_batch_folder(out)}
+    assert recs["Beta-E05-s0"]["exit_code"] == 10 and recs["Alpha-E05-s0"]["exit_code"] == 0
+    assert not (out / "Beta-E05-s0.json").exists()  # the old version's plan went with its run
+    with pytest.raises(InputError, match="expected a batch folder"):
+        B.read_batch_folder(tmp_path)

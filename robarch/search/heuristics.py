@@ -202,10 +202,14 @@ class LMCut:
             for f in a:
                 self.add_of[f].append(o)
         self.pre_count = [len(p) for p in self.pre]
+        self.int_costs = all(float(x).is_integer() for x in self.base_cost)
 
     def _hmax(self, s_facts, cost):
+        """h_max from the facts ``s_facts``: fact values, each operator's
+        precondition choice (its costliest precondition) and that value."""
         hm = [INF] * self.nf
         pcf = [-1] * self.no
+        opv = [INF] * self.no
         unsat = self.pre_count[:]
         heap = [(0, f) for f in s_facts]
         for f in s_facts:
@@ -221,12 +225,50 @@ class LMCut:
                 unsat[o] -= 1
                 if unsat[o] == 0:
                     pcf[o] = f
+                    opv[o] = c
                     v = c + cost[o]
                     for e in add[o]:
                         if v < hm[e]:
                             hm[e] = v
                             push(heap, (v, e))
-        return hm, pcf
+        return hm, pcf, opv
+
+    def _decrease(self, hm, pcf, opv, cost, cut) -> None:
+        """h_max again after the costs of ``cut`` went down: values only fall,
+        so they are propagated from the cut's effects (incremental h_max, as
+        Fast Downward's LM-cut does), re-choosing the precondition of an
+        operator whose chosen one fell."""
+        heap = []
+        add, pre, pre_of = self.add, self.pre, self.pre_of
+        push, pop = heapq.heappush, heapq.heappop
+        for o in cut:
+            if pcf[o] < 0:
+                continue
+            v = opv[o] + cost[o]
+            for e in add[o]:
+                if v < hm[e]:
+                    hm[e] = v
+                    push(heap, (v, e))
+        while heap:
+            v, f = pop(heap)
+            if v > hm[f]:
+                continue
+            for o in pre_of[f]:
+                if pcf[o] != f:
+                    continue
+                best, bp = -1.0, -1
+                for p in pre[o]:
+                    x = hm[p]
+                    if x > best:
+                        best, bp = x, p
+                pcf[o] = bp
+                if best < opv[o]:
+                    opv[o] = best
+                    w = best + cost[o]
+                    for e in add[o]:
+                        if w < hm[e]:
+                            hm[e] = w
+                            push(heap, (w, e))
 
     def __call__(self, s: int, cuts: list | None = None):
         """``(h, [])``; with ``cuts`` (a list) each cut's operators are appended
@@ -237,8 +279,8 @@ class LMCut:
         cost = self.base_cost[:]
         h = 0.0
         G = self.G
+        hm, pcf, opv = self._hmax(s_facts, cost)
         while True:
-            hm, pcf = self._hmax(s_facts, cost)
             if hm[G] == INF:
                 return INF, []
             if hm[G] == 0:
@@ -253,19 +295,18 @@ class LMCut:
                     if p >= 0 and cost[o] == 0 and p not in zone:
                         zone.add(p)
                         stack.append(p)
-            # forward from the state, not entering the zone
-            by_pcf: dict[int, list[int]] = {}
-            for o in range(self.no):
-                p = pcf[o]
-                if p >= 0:
-                    by_pcf.setdefault(p, []).append(o)
+            # forward from the state along the justification graph (an operator
+            # is entered from its chosen precondition), not entering the zone
             reached = set(s_facts)
             stack = list(s_facts)
             cut = set()
+            pre_of, add = self.pre_of, self.add
             while stack:
                 f = stack.pop()
-                for o in by_pcf.get(f, ()):
-                    for e in self.add[o]:
+                for o in pre_of[f]:
+                    if pcf[o] != f:
+                        continue
+                    for e in add[o]:
                         if e in zone:
                             cut.add(o)
                         elif e not in reached:
@@ -277,7 +318,8 @@ class LMCut:
             h += m
             for o in cut:
                 cost[o] -= m
-        if all(float(x).is_integer() for x in self.base_cost):
+            self._decrease(hm, pcf, opv, cost, cut)
+        if self.int_costs:
             h = int(round(h))
         return h, []
 

@@ -63,3 +63,18 @@ def test_optimal_time_limit_keeps_the_bound():
     assert r.status is Status.MEMORY_LIMIT and r.plan is None
     assert r.statistics.lower_bound is not None and math.isfinite(r.statistics.lower_bound)
     assert r.statistics.bound_method in ("ip", "lmcut", "astar")
+
+
+@settings(max_examples=300, deadline=None)
+@given(random_tasks())
+def test_incremental_lmcut_is_admissible_and_at_least_hmax(task):
+    from robarch.search.heuristics import LMCut, Relaxed
+
+    best = _dijkstra(task)
+    c = Compiled(task)
+    lm, _ = LMCut(c)(c.init)
+    hmax, _ = Relaxed(c, "max")(c.init)
+    assert lm >= hmax - 1e-9 or (lm == math.inf and hmax == math.inf)
+    if best is None:
+        return
+    assert lm <= best + 1e-9

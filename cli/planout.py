@@ -6,7 +6,8 @@ replaces ``--out`` atomically (temporary file in the same folder, then
 writes, so the file on disk is always a whole plan. Documents written during
 the run say ``"status": "stopped_early"`` with ``"stopped": null`` (a run in
 progress, or one killed without warning); the final write gives the run's own
-status, or ``stopped_early`` with ``"stopped": "SIGINT"|"SIGTERM"|"timeout"``.
+status, or ``stopped_early`` with ``"stopped": "SIGINT"|"SIGTERM"|"timeout"``;
+a run that ends without a plan removes what it wrote.
 """
 
 from __future__ import annotations
@@ -45,9 +46,16 @@ class PlanWriter:
         STOP.check()
 
     def final(self, doc: PlanDocument) -> None:
-        """The run's last document; after it, signals no longer change the outcome."""
+        """The run's last document; after it, signals no longer change the outcome.
+
+        A run that ends without a plan although it wrote one on the way (the TAMP
+        loop's final certification rejected it) removes that file: its exit code
+        says no plan, and no file may say otherwise."""
         if doc.actions is not None:
             self.best = doc
         if self.out and doc.actions is not None:
             self._write(doc)
+        elif self.out and self.writes:
+            with STOP.deferred():
+                Path(self.out).unlink(missing_ok=True)
         STOP.commit()

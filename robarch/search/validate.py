@@ -146,9 +146,11 @@ class _World:
 
         self.type_objects: dict[str, list[str]] = {}
         self.objects = []
+        seen: set[str] = set()
         for o in tuple(domain.constants) + tuple(problem.objects):
-            if o.name in self.objects:
+            if o.name in seen:
                 continue
+            seen.add(o.name)
             self.objects.append(o.name)
             tys = set()
             for t in o.types:
@@ -162,14 +164,24 @@ class _World:
         self.derived_names = {d.name for d in domain.derived}
         self.layers = _layers(domain) if domain.derived else {}
         self.numeric = {(n.function.name, n.function.args): n.value for n in problem.numeric_init}
+        self._pools: dict[tuple[str, ...], tuple[tuple[str, ...], frozenset[str]]] = {}
 
-    def of_types(self, types):
-        out = []
-        for t in types:
-            for o in self.type_objects.get(t, []):
-                if o not in out:
-                    out.append(o)
-        return out
+    def _pool(self, types) -> tuple[tuple[str, ...], frozenset[str]]:
+        key = tuple(types)
+        got = self._pools.get(key)
+        if got is None:
+            out: dict[str, None] = {}
+            for t in key:
+                out.update(dict.fromkeys(self.type_objects.get(t, ())))
+            got = self._pools[key] = (tuple(out), frozenset(out))
+        return got
+
+    def of_types(self, types) -> tuple[str, ...]:
+        """The objects of any of ``types``, in declaration order (cached)."""
+        return self._pool(types)[0]
+
+    def is_of_types(self, obj: str, types) -> bool:
+        return obj in self._pool(types)[1]
 
     def holds(self, f, b, state) -> bool:
         if isinstance(f, Atom):
@@ -187,12 +199,68 @@ class _World:
             return any(self.holds(p, b, state) for p in f.parts)
         if isinstance(f, Imply):
             return not self.holds(f.condition, b, state) or self.holds(f.consequence, b, state)
-        if isinstance(f, (Exists, Forall)):
-            quant = all if isinstance(f, Forall) else any
-            pools = [self.of_types(v.types) for v in f.variables]
-            names = [v.name for v in f.variables]
-            return quant(self.holds(f.part, {**b, **dict(zip(names, combo))}, state) for combo in itertools.product(*pools))
+        if isinstance(f, Exists):
+            return self._exists(f.variables, _conjuncts(f.part), b, state)
+        if isinstance(f, Forall):
+            return not self._exists(f.variables, _negated_conjuncts(f.part), b, state)
         raise TypeError(f)
+
+    def _exists(self, variables, conjuncts, b, state) -> bool:
+        """Some binding of ``variables`` (over their types) makes every conjunct hold.
+
+        Where the state is a :class:`_State` and a conjunct is a positive atom over a
+        quantified variable, the bindings come from the state's atoms of that predicate
+        (each must also match the bound arguments and the variables' types), not from
+        the product of the variables' object pools: a quantifier over pairs of
+        elements costs the atoms that can satisfy it, not elements squared."""
+        names = [v.name for v in variables]
+        qset = set(names)
+        index = getattr(state, "by_predicate", None)
+        gen = None
+        if index is not None:
+            for k, c in enumerate(conjuncts):
+                if (isinstance(c, Atom) and c.predicate != "=" and c.predicate not in self.type_predicates
+                        and any(a in qset for a in c.args)):
+                    gen = k
+                    break
+        if gen is None:
+            pools = [self.of_types(v.types) for v in variables]
+            return any(all(self.holds(c, nb, state) for c in conjuncts)
+                       for nb in ({**b, **dict(zip(names, combo))} for combo in itertools.product(*pools)))
+        atom = conjuncts[gen]
+        rest = conjuncts[:gen] + conjuncts[gen + 1:]
+        types = {v.name: v.types for v in variables}
+        fixed = [(i, b.get(a, a)) for i, a in enumerate(atom.args) if a not in qset]
+        free = [(i, a) for i, a in enumerate(atom.args) if a in qset]
+        others = [v for v in variables if v.name not in {a for _, a in free}]
+        other_pools = [self.of_types(v.types) for v in others]
+        other_names = [v.name for v in others]
+        n = len(atom.args)
+        for args in index.get(atom.predicate, ()):
+            if len(args) != n or any(args[i] != v for i, v in fixed):
+                continue
+            nb = dict(b)
+            for name in qset:
+                nb.pop(name, None)
+            ok = True
+            for i, a in free:
+                v = args[i]
+                if a in nb:
+                    if nb[a] != v:
+                        ok = False
+                        break
+                elif self.is_of_types(v, types[a]):
+                    nb[a] = v
+                else:
+                    ok = False
+                    break
+            if not ok:
+                continue
+            for combo in itertools.product(*other_pools):
+                full = {**nb, **dict(zip(other_names, combo))} if other_names else nb
+                if all(self.holds(c, full, state) for c in rest):
+                    return True
+        return False
 
     def close(self, state: set) -> set:
         """``state`` with its derived atoms recomputed: each layer of rules to a fixpoint."""
@@ -236,6 +304,52 @@ class _World:
             costs.append(float(v))
 
 
+class _State:
+    """A lifted replay's state: the set of true atoms and the same atoms by predicate."""
+
+    __slots__ = ("facts", "by_predicate")
+
+    def __init__(self, facts: set):
+        self.facts = facts
+        self.by_predicate: dict[str, set[tuple]] = {}
+        for pred, args in facts:
+            self.by_predicate.setdefault(pred, set()).add(args)
+
+    def __contains__(self, atom) -> bool:
+        return atom in self.facts
+
+    def __iter__(self):
+        return iter(self.facts)
+
+    def __len__(self) -> int:
+        return len(self.facts)
+
+    def apply(self, adds: set, dels: set) -> None:
+        """``(state - dels) | adds`` in place."""
+        for atom in dels:
+            if atom in self.facts:
+                self.facts.discard(atom)
+                self.by_predicate[atom[0]].discard(atom[1])
+        for atom in adds:
+            if atom not in self.facts:
+                self.facts.add(atom)
+                self.by_predicate.setdefault(atom[0], set()).add(atom[1])
+
+
+def _negated_conjuncts(f):
+    """Conjuncts whose conjunction is ``(not f)`` (pushed through imply, or, not)."""
+    if isinstance(f, Imply):
+        return _conjuncts(f.condition) + [Not(f.consequence)]
+    if isinstance(f, Or):
+        out = []
+        for p in f.parts:
+            out.extend(_negated_conjuncts(p))
+        return out
+    if isinstance(f, Not):
+        return _conjuncts(f.part)
+    return [Not(f)]
+
+
 def _ground_text(f, b) -> str:
     from robarch.pddl.writer import write_formula  # only for messages about failures
 
@@ -259,7 +373,7 @@ def _layers(domain: Domain) -> dict[str, int]:
 
 def _validate_lifted(domain: Domain, problem: PddlProblem, plan: Plan) -> ValidationResult:
     w = _World(domain, problem)
-    state = w.close({(a.predicate, a.args) for a in problem.init})
+    state = _State(w.close({(a.predicate, a.args) for a in problem.init}))
     actions = {a.name: a for a in domain.actions}
     metric = problem.metric is not None
     total = 0.0
@@ -271,7 +385,7 @@ def _validate_lifted(domain: Domain, problem: PddlProblem, plan: Plan) -> Valida
             return ValidationResult(False, i, a, f"expected {len(act.parameters)} argument(s), found {len(a.args)}")
         b = {}
         for p, v in zip(act.parameters, a.args):
-            if v not in w.of_types(p.types):
+            if not w.is_of_types(v, p.types):
                 return ValidationResult(False, i, a, f"expected an object of type {' or '.join(p.types)} for {p.name}, found '{v}'")
             b[p.name] = v
         if not w.holds(act.precondition, b, state):
@@ -280,7 +394,10 @@ def _validate_lifted(domain: Domain, problem: PddlProblem, plan: Plan) -> Valida
                     return ValidationResult(False, i, a, f"precondition {_ground_text(c, b)} does not hold")
         adds, dels, costs = set(), set(), []
         w.effects(act.effect, b, state, adds, dels, costs)
-        state = w.close((state - dels) | adds)
+        if w.derived:
+            state = _State(w.close((state.facts - dels) | adds))
+        else:
+            state.apply(adds, dels)
         total += (sum(costs) if costs else 0.0) if metric else 1.0
     if not w.holds(problem.goal, {}, state):
         unmet = tuple(_ground_text(c, {}) for c in _conjuncts(problem.goal) if not w.holds(c, {}, state))

@@ -45,7 +45,7 @@ class Reporter:
     # -- context ------------------------------------------------------------------------------
     def __enter__(self) -> "Reporter":
         if self.live:
-            self._status = self.term.err.status(self._render(), spinner="dots")
+            self._status = self.term.err.status(_LiveText(self), spinner="dots")
             self._status.start()
         return self
 
@@ -59,8 +59,6 @@ class Reporter:
         return time.perf_counter() - self.t0
 
     def _render(self) -> str:
-        from rich.markup import escape
-
         parts = [f"{self.elapsed():5.1f} s", self.phase or self.title]
         if self.counts:
             parts.append(self.counts)
@@ -69,14 +67,13 @@ class Reporter:
         line = " · ".join(parts)
         if self.text:
             line += f" — {self.text[:100]}"
-        return escape(line)
+        return line
 
     def _line(self, text: str, *, force: bool = False) -> None:
         now = self.elapsed()
         if self.live:
             if force:
                 self.term.err.print(f"{now:6.1f} s  {text}", markup=False, highlight=False)
-            self._status.update(self._render())
             return
         if self.verbose or (now >= self.delay and (force or now - self.last_line >= PLAIN_EVERY)):
             self.last_line = now
@@ -95,8 +92,6 @@ class Reporter:
     def best(self, cost: float, steps: int) -> None:
         self.plans += 1
         self.best_text = f"best cost {cost:g} ({steps} steps, {self.plans} plan{'s' if self.plans != 1 else ''})"
-        if self.live and self._status is not None:
-            self._status.update(self._render())
 
     def tamp(self, p: Any) -> None:
         """A :class:`robarch.tamp.Progress` report."""
@@ -136,6 +131,19 @@ class Reporter:
             return
         self.phase, self.counts = what, f"{done}/{total}"
         self._line(f"{what} {done}/{total}", force=self.verbose or done in (0, total))
+
+
+class _LiveText:
+    """The spinner's text, rendered afresh at every refresh (the elapsed time keeps moving
+    while the planner is busy between reports)."""
+
+    def __init__(self, reporter: Reporter) -> None:
+        self.reporter = reporter
+
+    def __rich__(self):
+        from rich.text import Text
+
+        return Text(self.reporter._render(), no_wrap=True, overflow="ellipsis")
 
 
 def progress_for(term: Terminal, *, enabled: bool = True, delay: float = 1.0, title: str = "planning") -> Reporter:

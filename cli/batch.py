@@ -116,8 +116,9 @@ def run_plan(spec) -> Any:
             stdout, stderr = proc.communicate()
         finally:
             _CHILD.remove(proc)
-        document = out.read_bytes() if out.is_file() else None
-    code = proc.returncode
+        code = proc.returncode
+        # a plan written on the way by a run that was then killed is not its result
+        document = out.read_bytes() if code in (exitcodes.OK, exitcodes.STOPPED_EARLY) and out.is_file() else None
     status, diagnosis = _status(code, document, stdout)
     message = "" if code == 0 else "\n".join(stderr.decode("utf-8", "replace").strip().splitlines()[-20:])
     return RunOutcome(spec.key, spec.name, code, status, document, diagnosis, message,

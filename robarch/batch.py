@@ -461,12 +461,16 @@ class Batch:
         """Write the document (solved runs), then the record, each atomically."""
         doc_name = f"{outcome.name}.json"
         digest = None
+        spec = self._by_key[outcome.key]
+        self.outcomes[outcome.name] = outcome
+        self.todo = [s for s in self.todo if s is not spec]
+        if outcome.exit_code not in FINAL_CODES:  # run again next time: nothing of it is kept
+            return outcome
         if outcome.document is not None:
             write_file(self.out / doc_name, outcome.document)
             digest = hashlib.sha256(outcome.document).hexdigest()
-        elif outcome.exit_code in FINAL_CODES:
+        else:
             (self.out / doc_name).unlink(missing_ok=True)  # an older version's plan is not this run's
-        spec = self._by_key[outcome.key]
         rec = {"format": RECORD_FORMAT, "key": outcome.key, "name": outcome.name, "design": spec.design,
                "design_file": spec.design_file.path, "experiment": spec.experiment, "variant": spec.variant,
                "options": dict(spec.options), "seed": spec.seed, "version": spec.version,
@@ -474,10 +478,7 @@ class Batch:
                "document": doc_name if digest else None, "document_sha256": digest,
                "diagnosis": outcome.diagnosis, "message": outcome.message,
                "elapsed_s": round(outcome.elapsed_s, 3), "worker": outcome.worker}
-        if outcome.exit_code in FINAL_CODES:
-            write_file(self.out / RECORDS / f"{outcome.key}.json", json.dumps(rec, indent=1) + "\n")
-        self.outcomes[outcome.name] = outcome
-        self.todo = [s for s in self.todo if s is not spec]
+        write_file(self.out / RECORDS / f"{outcome.key}.json", json.dumps(rec, indent=1) + "\n")
         return outcome
 
     def run(self, backend: Any, runner: Runner, *, on_outcome: Callable[[RunOutcome], None] | None = None) -> "Summary":

@@ -3,6 +3,7 @@
 # a certified E06 plan of CantiBoxLeft with its timeline chart, the viewer page and the per-beam
 # pictures of its export, a headless-Chromium screenshot of the viewer, and the comparison timeline.
 #   bash tools/viz_pictures.sh            (needs `make setup` and the Debian package chromium)
+#   PLAN=my.E06.json bash tools/viz_pictures.sh   reuses a plan (the plan's timeline chart is then not redrawn)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RB=${RB:-.venv/bin/robarch}
@@ -10,11 +11,14 @@ OUT=${OUT:-out/viz}
 BOX=CantiBoxLeft
 IMG=docs/img
 mkdir -p "$OUT" "$IMG"
-$RB plan fixtures/designs/$BOX.json -e E06 --costs fixtures/durations/$BOX.json --out "$OUT/$BOX.E06.json" \
-    --chart "$IMG/${BOX}_timeline.png"
-$RB compare fixtures/designs/$BOX.json --plan "$OUT/$BOX.E06.json" --chart "$IMG/${BOX}_compare_timeline.png" --timeline
-$RB export "$OUT/$BOX.E06.json" --format html --out "$OUT/html" --render "$OUT/render"
-$RB export "$OUT/$BOX.E06.json" --format gltf --out "$OUT/gltf"
+if [ -z "${PLAN:-}" ]; then
+  PLAN="$OUT/$BOX.E06.json"
+  $RB plan fixtures/designs/$BOX.json -e E06 --costs fixtures/durations/$BOX.json --out "$PLAN" \
+      --chart "$IMG/${BOX}_timeline.png"
+fi
+$RB compare fixtures/designs/$BOX.json --plan "$PLAN" --chart "$IMG/${BOX}_compare_timeline.png" --timeline
+$RB export "$PLAN" --format html --out "$OUT/html" --render "$OUT/render"
+$RB export "$PLAN" --format gltf --out "$OUT/gltf"
 cp "$OUT/render/${BOX}_storyboard.png" "$OUT/render/${BOX}_b10.png" "$IMG/"
 # the viewer at step 64 (0-based 63: the placement of b10 with its clamps), camera on the structure
 chromium --headless --no-sandbox --enable-unsafe-swiftshader --use-angle=swiftshader --hide-scrollbars \

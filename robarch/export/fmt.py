@@ -43,6 +43,12 @@ class IdentifierRule:
         return None
 
 
+def code_name(name: str) -> str:
+    """A design name as the stem of controller identifiers: every character other than a letter, digit or '_'
+    becomes '_' (design names may hold '-'; RAPID, KRL and URScript names may not)."""
+    return re.sub(r"[^A-Za-z0-9_]", "_", name)
+
+
 RAPID_IDS = IdentifierRule("RAPID", 32)
 KRL_IDS = IdentifierRule("KRL", 24)
 URSCRIPT_IDS = IdentifierRule("URScript", 63)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from robarch.export.fmt import KRL_IDS, deg, euler_zyx_deg, num
+from robarch.export.fmt import KRL_IDS, code_name, deg, euler_zyx_deg, num
 from robarch.export.model import MOTION_KINDS, SPEEDS, Movement, Program, UnsupportedRobot
 from robarch.export.validate import validate
 
@@ -74,7 +74,7 @@ def _io(events) -> list[str]:
 def write_krl(program: Program, *, name: str | None = None) -> dict[str, str]:
     if len(program.gantry_joints) > MAX_EXTERNAL:
         raise UnsupportedRobot(f"KRL: robot {program.robot} has {len(program.gantry_joints)} external axes, E1-E{MAX_EXTERNAL} are available")
-    stem = name or f"robarch_{program.design}"
+    stem = name or f"robarch_{code_name(program.design)}"
     ids = [("program", stem)]
     for a, m in program.movements():
         if m.q is not None:

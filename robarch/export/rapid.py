@@ -15,7 +15,7 @@ import textwrap
 
 import numpy as np
 
-from robarch.export.fmt import RAPID_IDS, deg, num
+from robarch.export.fmt import RAPID_IDS, code_name, deg, num
 from robarch.export.model import SPEEDS, Movement, Program, UnsupportedRobot
 from robarch.export.validate import validate
 
@@ -82,9 +82,9 @@ def _held_beam(program: Program, m: Movement) -> str | None:
 
 
 def _identifiers(program: Program, split: bool) -> list[tuple[str, str]]:
-    ids = [("module", f"{program.design}_main")]
+    ids = [("module", f"{code_name(program.design)}_main")]
     if split:
-        ids += [(f"beam {b}", f"{program.design}_{b}") for b in program.beams]
+        ids += [(f"beam {b}", f"{code_name(program.design)}_{b}") for b in program.beams]
     for a, m in program.movements():
         ids.append((a.id, proc_name(a)))
         if m.q is not None:
@@ -149,7 +149,7 @@ def write_rapid(program: Program, *, name: str | None = None, split: bool | None
     n_points = sum(len(m.q) for _, m in program.movements() if m.q is not None)
     split = n_points > SPLIT_WAYPOINTS if split is None else split
     validate(program, identifiers=_identifiers(program, split), rule=RAPID_IDS)
-    main_title = f"{program.design}_main"
+    main_title = f"{code_name(program.design)}_main"
     signals = program.signals()
     common = [
         "    ! signals used (configure in EIO): " + (", ".join(signals) if signals else "none"),
@@ -180,7 +180,7 @@ def write_rapid(program: Program, *, name: str | None = None, split: bool | None
         for b in program.beams:
             if b not in groups:
                 continue
-            title = f"{program.design}_{b}"
+            title = f"{code_name(program.design)}_{b}"
             body = _header(program, title) + [f"    ! robot actions of beam {b}"]
             body += ["    " + s for s in decls[b]] + [""] + ["    " + s if s else "" for s in groups[b]]
             body.append("ENDMODULE")

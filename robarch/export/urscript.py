@@ -11,7 +11,7 @@ axes (a gantry) are refused: URScript cannot drive them.
 
 from __future__ import annotations
 
-from robarch.export.fmt import URSCRIPT_IDS, num
+from robarch.export.fmt import URSCRIPT_IDS, code_name, num
 from robarch.export.model import SPEEDS, Program, UnsupportedRobot
 from robarch.export.validate import validate
 
@@ -41,7 +41,7 @@ def check_robot(model, kin) -> None:
 
 def write_urscript(program: Program, *, name: str | None = None) -> dict[str, str]:
     check_robot(program.model, program.kin)
-    stem = name or f"robarch_{program.design}"
+    stem = name or f"robarch_{code_name(program.design)}"
     signals = program.signals()
     outs = [s for s in signals if not s.startswith("di")]
     ins = [s for s in signals if s.startswith("di")]

@@ -156,3 +156,13 @@ def test_rapid_procedure_names_fit_32_characters_and_stay_unique():
     names = [proc_name(a) for a in acts]
     assert names[0] == "A114_AssembleBeamWithScrewdriver"
     assert all(len(n) <= 32 for n in names) and len(set(names)) == 3
+
+
+def test_design_names_with_hyphens_make_valid_controller_names(mini_program):
+    import dataclasses
+
+    prog = dataclasses.replace(mini_program, design="synth-wall-5")
+    rapid = WRITERS["rapid"](prog)
+    assert "MODULE synth_wall_5_main" in next(iter(rapid.values()))
+    krl = WRITERS["krl"](prog)
+    assert any("DEF robarch_synth_wall_5()" in text for text in krl.values())

@@ -31,6 +31,7 @@ from collections import deque
 from dataclasses import dataclass, field, replace
 from typing import Iterable, Mapping
 
+from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.errors import InputError, InternalError, Problem, RobarchError
 from robarch.pddl.ast import (
     OBJECT,
@@ -354,9 +355,13 @@ class Grounder:
         return any(obj in self.type_sets.get(t, ()) for t in types)
 
     # ------------------------------------------------------------------ ground
-    def ground(self, extra_init: Iterable = ()) -> Task:
+    def ground(self, extra_init: Iterable = (), *, deadline: Deadline = NO_DEADLINE) -> Task:
         """Ground with the problem's initial state plus ``extra_init`` (atoms or
-        ``(predicate, args)`` pairs, e.g. facts certified by streams)."""
+        ``(predicate, args)`` pairs, e.g. facts certified by streams);
+        :class:`~robarch.deadline.TimeLimitReached` once ``deadline`` passes."""
+        self._deadline = deadline
+        self._ticks = 0
+        deadline.check("grounding")
         init_keys: list[_Key] = list(self.type_atoms)
         for a in self.problem.init:
             if a.predicate in self.derived_preds:
@@ -503,6 +508,7 @@ class Grounder:
                 dirty.clear()
                 continue
             k = queue.popleft()
+            self._tick()
             pred, args = k
             for si, li in triggers.get(pred, ()):
                 s = self.schemas[si]
@@ -540,11 +546,21 @@ class Grounder:
             self._guards[key] = hit  # f is kept alive with its entry, so its id stays unique
         return hit[1]
 
+    _deadline: Deadline = NO_DEADLINE
+    _ticks: int = 0
+
+    def _tick(self) -> None:
+        """Count a unit of grounding work; look at the deadline every 2,048."""
+        self._ticks += 1
+        if not self._ticks & 2047:
+            self._deadline.check("grounding")
+
     def _guarded(self, f: Forall, atom: Atom, b: dict, static_args: dict):
         """Bindings of ``f``'s variables (of their types) under which the static
         ``atom`` holds, extending ``b``, in the order of the static facts."""
         names = {v.name: v.types for v in f.variables}
         for args in static_args.get(atom.predicate, ()):
+            self._tick()
             nb = dict(b)
             for name in names:
                 nb.pop(name, None)
@@ -641,6 +657,7 @@ class Grounder:
         axioms: dict[tuple, Axiom] = {}
         for si, s in enumerate(self.schemas):
             for b in reached[si]:
+                self._tick()
                 parts = [ground_f(c, b) for c in s.join] + [ground_f(c, b) for c in s.residual]
                 if any(p is False for p in parts):
                     continue
@@ -898,6 +915,7 @@ def derived_closure(axioms, facts: set[int]) -> set[int]:
     return out
 
 
-def ground(domain: Domain, problem: PddlProblem, *, extra_init: Iterable = ()) -> Task:
-    """Ground ``problem`` of ``domain`` (plus ``extra_init`` facts) to a :class:`Task`."""
-    return Grounder(domain, problem).ground(extra_init)
+def ground(domain: Domain, problem: PddlProblem, *, extra_init: Iterable = (), deadline: Deadline = NO_DEADLINE) -> Task:
+    """Ground ``problem`` of ``domain`` (plus ``extra_init`` facts) to a :class:`Task`;
+    :class:`~robarch.deadline.TimeLimitReached` once ``deadline`` passes."""
+    return Grounder(domain, problem).ground(extra_init, deadline=deadline)

@@ -310,7 +310,12 @@ def _dry_run(term: Terminal, specs, out: str, as_json: bool) -> int:
 
 
 def _print_summary(term: Terminal, summary) -> None:
+    from rich.console import Console
     from rich.table import Table
+
+    console = term.out
+    if not console.is_terminal:  # a pipe: as wide as the table needs (like compare's tables)
+        console = Console(soft_wrap=True, highlight=False, width=10_000, no_color=True)
 
     t = Table(title=f"Batch {summary.out}")
     t.add_column("Run", no_wrap=True)
@@ -323,13 +328,13 @@ def _print_summary(term: Terminal, summary) -> None:
         t.add_row(r.name, r.status, "" if r.exit_code is None else str(r.exit_code), str(r.steps or ""),
                   str(c.get("assemble", "")), str(c.get("gripper", "")), str(c.get("clamp", "")),
                   "" if r.elapsed_s is None else f"{r.elapsed_s:.1f}", "cached" if r.cached else "")
-    term.out.print(t)
+    console.print(t)
     for r in summary.rows:
         if r.exit_code not in (0, None):
             text = (r.diagnosis.get("text") if isinstance(r.diagnosis, dict) else None) or r.message or r.status
-            term.out.print(f"{r.name}: exit {r.exit_code}: {text.strip().splitlines()[0]}", markup=False, highlight=False)
+            console.print(f"{r.name}: exit {r.exit_code}: {text.strip().splitlines()[0]}", markup=False, highlight=False)
     cached = sum(r.cached for r in summary.rows)
-    term.out.print(f"{len(summary.rows)} runs: {summary.solved} solved, {len(summary.failed)} not solved "
+    console.print(f"{len(summary.rows)} runs: {summary.solved} solved, {len(summary.failed)} not solved "
                    f"({summary.computed} planned now, {cached} from earlier batches); "
                    f"documents and summary.csv in {summary.out}", markup=False, highlight=False)
 

@@ -172,7 +172,10 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     from robarch.search import Status, solve, validate_plan
     from robarch.search.costs import load_costs
 
+    from robarch.deadline import Deadline
+
     t_start = time.perf_counter()
+    deadline = Deadline.after(timeout)  # reading, generating and grounding count against --timeout too (exit 11)
     times: dict[str, float] = {}
     design = None
     if len(inputs) == 2:
@@ -183,12 +186,11 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     elif len(inputs) == 1:
         if not experiment:
             raise InputError([Problem(inputs[0], "expected DOMAIN PROBLEM, or DESIGN with --experiment E0N; found one file and no --experiment")])
-        from robarch.deadline import Deadline
         from robarch.design import load_design
         from robarch.generate import generate
 
         # a time limit covers reading the design too (TimeLimitReached: exit 11)
-        design = load_design(inputs[0], deadline=Deadline.after(timeout))
+        design = load_design(inputs[0], deadline=deadline)
         for w in design.warnings:
             term.warning(str(w))
         files = generate(design, experiment)
@@ -203,7 +205,7 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     costs = load_costs(costs_file) if costs_file else None
     STOP.check()
     t0 = time.perf_counter()
-    task = ground(domain, problem)
+    task = ground(domain, problem, deadline=deadline)
     times["ground"] = time.perf_counter() - t0
 
     options = {"costs": costs_file, "timeout": timeout}

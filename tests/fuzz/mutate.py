@@ -41,12 +41,12 @@ def _parent(doc: Any, path: tuple) -> tuple[Any, Any]:
 
 
 @st.composite
-def mutated(draw, doc: Any, *, max_mutations: int = 3) -> Any:
+def mutated(draw, doc: Any, *, max_mutations: int = 3, max_depth: int = 80) -> Any:
     """``doc`` with 1..max_mutations edits: replace a value by a hostile one, delete a key or item,
-    duplicate an item, swap two values, or nest a value deeply."""
-    doc = copy.deepcopy(doc)
+    duplicate an item, swap two values, or nest a value deeply; at paths at most ``max_depth`` long."""
+    doc = _copy(doc)
     for _ in range(draw(st.integers(1, max_mutations))):
-        ps = paths(doc)
+        ps = paths(doc, max_depth=max_depth)
         if not ps:
             break
         path = draw(st.sampled_from(ps))

@@ -1,0 +1,98 @@
+"""Issue 14's findings, each pinned to its exit code and the place its message names.
+
+Findings 1-3 are design fixtures in fixtures/invalid/ (tests/design/test_invalid.py pins their
+messages in the library); here every fixture also goes through ``robarch generate`` and ``plan``
+in a process of its own, so a segmentation fault or an abort in native code fails the test.
+Finding 4 (export) is in test_fuzz_export.py, finding 2's PDDL nesting in test_fuzz_pddl.py,
+finding 5 (--timeout) in test_timeout.py.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import textwrap
+
+from tests.fuzz.harness import ROOT, run_cli, run_subprocess
+
+INVALID = ROOT / "fixtures" / "invalid"
+EXPECTED = json.loads((INVALID / "expected.json").read_text(encoding="utf-8"))
+
+_CHILD = textwrap.dedent("""
+    import json, sys
+    from pathlib import Path
+    from click.testing import CliRunner
+    from cli.main import main
+    out = {}
+    for name in sorted(json.loads(sys.argv[2])):
+        f = Path(sys.argv[1]) / name
+        r = CliRunner().invoke(main, [sys.argv[3], str(f), *json.loads(sys.argv[4])], env={"NO_COLOR": "1", "COLUMNS": "200"})
+        out[name] = [r.exit_code, r.output]
+        print(name, r.exit_code, file=sys.stderr, flush=True)  # the last name printed is the one that crashed
+    print(json.dumps(out))
+""")
+
+
+def _all_fixtures_in_a_child(command: str, args: list[str]) -> dict:
+    import subprocess
+
+    r = subprocess.run([sys.executable, "-c", _CHILD, str(INVALID), json.dumps(sorted(EXPECTED)), command, json.dumps(args)],
+                       capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert r.returncode == 0, f"child died ({r.returncode}) after: {r.stderr.strip().splitlines()[-3:]}"
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def test_every_invalid_design_exits_2_with_its_located_message_and_no_crash(tmp_path):
+    results = _all_fixtures_in_a_child("generate", ["--experiment", "E05", "--out", str(tmp_path / "out")])
+    for name, (code, output) in results.items():
+        want = EXPECTED[name]
+        assert code == 2, f"{name}: exit {code}\n{output}"
+        assert want["error"] in output and want["path"].split(":")[0] in output, f"{name}:\n{output}"
+    assert not (tmp_path / "out").exists()
+
+
+def test_every_invalid_design_exits_2_from_plan_e04(tmp_path):
+    """E04 used to 'certify' a plan with a gripper stored at NaN (finding 3)."""
+    results = _all_fixtures_in_a_child("plan", ["--experiment", "E04", "--timeout", "20", "--out", str(tmp_path / "p.json")])
+    assert {n: c for n, (c, _) in results.items() if c != 2} == {}
+    assert not (tmp_path / "p.json").exists()
+
+
+def test_a_nan_design_through_the_console_script_exits_2(tmp_path):
+    """Finding 1 as users met it: a segmentation fault, no message."""
+    r = run_subprocess(["generate", INVALID / "nan_beam_end.json", "--out", tmp_path / "out"])
+    assert r.returncode == 2
+    assert "beams[1].end[0]: expected a finite number, found NaN" in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_huge_json_values_in_a_plan_file_are_located(tmp_path):
+    """Finding 2 in plan files: nesting, long integers, 10**400, 1e308 (exit 1 before)."""
+    design = ROOT / "fixtures" / "designs" / "CantiBoxLeft.json"
+    durations = ROOT / "fixtures" / "durations" / "CantiBoxLeft.json"
+    cases = {
+        "deep": ('{"actions": [], "description": ' + "[" * 1500 + "]" * 1500 + "}", "deep.json:1:", "nested at most 64 deep"),
+        "digits": ('{"actions": [], "cost": ' + "9" * 5000 + "}", "cost: expected a number within", "literal of 5000 characters"),
+        "overflow": ('{"actions": [], "cost": 1' + "0" * 400 + "}", "cost: expected a number within", "literal of 401 characters"),
+        "huge": ('{"actions": [], "cost": 1e308}', "cost: expected a number within", "found 1e308"),
+    }
+    for name, (text, where, what) in cases.items():
+        plan = tmp_path / f"{name}.json"
+        plan.write_text(text)
+        r = run_cli(["compare", design, "--durations", durations, "--plan", plan])
+        assert r.code == 2, (name, r)
+        assert where in r.output and what in r.output, (name, r.output)
+
+
+def test_generate_all_without_assembly_order(tmp_path):
+    """Finding 6: the order is optional, so `generate` (default: all) must not fail without it."""
+    doc = json.loads((ROOT / "fixtures" / "designs" / "frame3.json").read_text())
+    del doc["assembly_order"]
+    f = tmp_path / "free.json"
+    f.write_text(json.dumps(doc))
+    r = run_cli(["generate", f, "--out", tmp_path / "out"])
+    assert r.code == 0
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["E01", "E02", "E03", "E04", "E05"]
+    assert "E06 skipped: the design has no assembly_order" in r.output
+    r = run_cli(["generate", f, "-e", "E06", "--out", tmp_path / "e06"], outputs=(tmp_path / "e06",))
+    assert r.code == 2 and "assembly_order" in r.output

@@ -40,7 +40,9 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
 
         STOP.check()  # a dependency's import may have swallowed the KeyboardInterrupt (trimesh does)
         t0 = time.perf_counter()
-        design = load_design(design_path)
+        from robarch.deadline import Deadline
+
+        design = load_design(design_path, deadline=Deadline.after(timeout))  # exit 11 if reading outlasts --timeout
         for w in design.warnings:
             term.warning(str(w))
         cost_map = load_costs(costs) if costs else None

@@ -8,7 +8,7 @@ DURATIONS ?= fixtures/durations/$(BOX).json
 OUT ?= out/demo
 RB := $(VENV)/bin/robarch
 
-.PHONY: demo test setup bench clean lint
+.PHONY: demo test setup bench clean lint fuzz
 
 $(PY):
 	python3 -m venv $(VENV)
@@ -36,6 +36,12 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -q
+
+# The fuzz tests of tests/fuzz/ with FUZZ_SCALE times the examples `make test` runs (fresh
+# random cases each run; docs/fuzzing.md has the figures of a run and what it found)
+FUZZ_SCALE ?= 20
+fuzz: $(STAMP)
+	ROBARCH_FUZZ=1 ROBARCH_FUZZ_SCALE=$(FUZZ_SCALE) $(PY) -m pytest tests/fuzz -q -p no:cacheprovider --durations=0
 
 # ruff (pyflakes rules) and mypy, configured in pyproject.toml; .ci/run calls it
 lint: $(STAMP)

@@ -129,19 +129,65 @@ def _schema_errors(data: Any, deadline: Deadline):
 
 
 def _schema_problems(data: Any, deadline: Deadline = NO_DEADLINE) -> list[Problem]:
+    errors = sorted(_schema_errors(data, deadline), key=lambda pe: (list(map(str, pe[0])), pe[1].message))
+    renamed = _renamed_keys(errors)
     problems = []
-    for path, err in sorted(_schema_errors(data, deadline), key=lambda pe: (list(map(str, pe[0])), pe[1].message)):
+    for path, err in errors:
         where = json_path(path)
+        if err.validator == "required" and (tuple(path), _missing_key(err)) in renamed:
+            continue  # said once, at the misspelt key
         if err.validator == "oneOf" and where.startswith("beams"):
             msg = "expected either 'start' and 'end' (optional 'up') or 'frame' and 'length'"
         elif err.validator in ("minimum", "maximum", "exclusiveMinimum"):
             msg = _range_message(err)
         elif err.validator == "additionalProperties":
+            extras = _extra_keys(err)
+            guesses = {k: _close_key(k, err) for k in extras}
+            for k in (k for k in extras if guesses[k]):
+                problems.append(Problem(json_path([*path, k]), f"unknown key; did you mean {guesses[k]}?"))
+            rest = [k for k in extras if not guesses[k]]
+            if not rest:
+                continue
             msg = err.message.replace("Additional properties are not allowed", "unknown key")
+            if len(rest) != len(extras):
+                msg = f"unknown key ({', '.join(repr(k) for k in rest)} {'was' if len(rest) == 1 else 'were'} unexpected)"
         else:
             msg = err.message
         problems.append(Problem(where, msg))
     return problems
+
+
+def _extra_keys(err) -> list[str]:
+    allowed = set(err.schema.get("properties", {}))
+    return [k for k in err.instance if k not in allowed] if isinstance(err.instance, dict) else []
+
+
+def _close_key(key: str, err) -> str | None:
+    """The schema key an unknown ``key`` is most likely a misspelling of, if any."""
+    import difflib
+
+    known = [k for k in err.schema.get("properties", {}) if k not in err.instance]
+    hit = difflib.get_close_matches(key, known, n=1, cutoff=0.75)
+    return hit[0] if hit else None
+
+
+def _missing_key(err) -> str | None:
+    import re
+
+    m = re.match(r"'(.*)' is a required property", err.message)
+    return m.group(1) if m else None
+
+
+def _renamed_keys(errors) -> set[tuple[tuple, str]]:
+    """(path, required key) pairs whose 'required' error a did-you-mean at the same path replaces."""
+    out = set()
+    for path, err in errors:
+        if err.validator == "additionalProperties":
+            for k in _extra_keys(err):
+                guess = _close_key(k, err)
+                if guess and guess in err.schema.get("required", ()):
+                    out.add((tuple(path), guess))
+    return out
 
 
 def _vec(v: list[float]) -> tuple[float, float, float]:

@@ -70,6 +70,7 @@ def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json,
     d = load_design(find_design(plan, doc, design))
     for w in d.warnings:
         term.warning(str(w))
+    table = _durations(term, d, durations) if fmt in VIEW_FORMATS or render else None  # a bad file: exit 2 before any work
     # before any motion is planned or file written: finite trajectories (exit 2), a plan that replays (exit 12)
     from robarch.errors import InputError
     from robarch.export.validate import replay_plan, trajectory_problems
@@ -90,7 +91,9 @@ def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json,
     show.note(f"{len(program.actions)} robot actions; writing {fmt}")
     replay = None
     if fmt in VIEW_FORMATS or render:
-        replay = _replay(term, program, cell, plan_input, doc, d, durations)
+        from robarch.export.views import replay_for
+
+        replay = replay_for(program, cell, plan=plan_input.plan, durations=table, certificate=doc.get("certificate"))
     files = view_files(fmt, replay, cell) if fmt in VIEW_FORMATS else WRITERS[fmt](program)
     pictures = render_pictures(replay, cell, progress=lambda k, n, name: show.step("rendering pictures", k, n)
                                ) if render else {}
@@ -111,13 +114,14 @@ def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json,
     return 0
 
 
-def _replay(term: Terminal, program, cell, plan_input, doc, design, durations):
-    """The program on the timeline: measured durations (``--durations`` or the default file), else the estimate."""
+def _durations(term: Terminal, design, durations):
+    """The timeline's measured durations: ``--durations`` or the default file beside the design, else None
+    (the speed-class estimate, with a warning)."""
     from robarch.baseline import load_durations
-    from robarch.export.views import default_durations_path, replay_for
+    from robarch.export.views import default_durations_path
 
     path = durations or default_durations_path(design.source, design.name)
-    table = load_durations(path) if path else None
-    if table is None:
+    if not path:
         term.warning("no durations file: the timeline is the speed-class estimate (--durations FILE for measured minutes)")
-    return replay_for(program, cell, plan=plan_input.plan, durations=table, certificate=doc.get("certificate"))
+        return None
+    return load_durations(path)

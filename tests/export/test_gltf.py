@@ -154,3 +154,14 @@ def test_objects_appear_move_with_the_flange_and_stay(glb):
 def test_same_plan_same_bytes(glb, tmp_path):
     out = export("gltf", tmp_path / "again")
     assert (out / "Mini.glb").read_bytes() == glb[0]
+
+
+def test_a_bad_durations_file_exits_2_before_any_work(tmp_path):
+    from tests.export.viz_support import run
+
+    bad = tmp_path / "d.json"
+    bad.write_text('{"format": "robarch.durations/1", "durations_s": {"pick_gripper_from_storage": -1}}')
+    r = run("export", mini_plan()[1], "--format", "gltf", "--out", tmp_path / "out", "--durations", bad)
+    assert r.exit_code == 2
+    assert "durations_s.pick_gripper_from_storage" in r.output and "a number of seconds >= 0" in r.output
+    assert not (tmp_path / "out").exists()

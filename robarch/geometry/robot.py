@@ -353,6 +353,7 @@ def load_robot(
         else:  # the URDF spec: a missing lower or upper limit (the other given) is 0
             f = scale if prism[i] else 1.0
             lower[k], upper[k] = (lim.lower or 0.0) * f, (lim.upper or 0.0) * f
+    problems.extend(_number_problems(path, order, origin, axis, actuated, lower, upper))
     if problems:
         raise InputError(problems, str(path))
 
@@ -523,12 +524,41 @@ def _depth(parent: np.ndarray, i: int) -> int:
 MAX_MESH_PIECES = 32
 
 
+#: the largest length a URDF may give (mm, after ``scale``), the design's coordinate range
+URDF_LIMIT_MM = 1e6
+
+
+def _number_problems(path, order, origin, axis, actuated, lower, upper) -> list[Problem]:
+    """Joint origins and axes finite and within range, limits not NaN: nothing else reaches the
+    kinematics, FCL or pybullet (a NaN origin was an OverflowError, exit 1)."""
+    out = []
+    for i, n in enumerate(order):
+        o = origin[i]
+        if not np.all(np.isfinite(o)) or np.abs(o[:3, 3]).max() > URDF_LIMIT_MM:
+            out.append(Problem(f"{path.name}: link {n}", f"expected a finite joint origin within ±{URDF_LIMIT_MM:g} mm, "
+                                                         f"found xyz ({', '.join(f'{v:g}' for v in o[:3, 3])})"))
+        if not np.all(np.isfinite(axis[i])):
+            out.append(Problem(f"{path.name}: link {n}", "expected a non-zero, finite joint axis"))
+    for k, name in enumerate(actuated):
+        if np.isnan(lower[k]) or np.isnan(upper[k]) or lower[k] > upper[k]:
+            out.append(Problem(f"{path.name}: joint {name}", f"expected limits lower <= upper, found {lower[k]} and {upper[k]}"))
+    return out
+
+
 def _shapes(link, index, collision, scale, urdf_dir, package_dirs, problems, path) -> list[LinkShape]:
     """Collision primitives of one ``<collision>`` element: a box, cylinder or sphere as it is; a mesh as the
     convex hull of each of its connected pieces (so a floor with columns is not one hull over the hall)."""
     g = collision.geometry
     local = np.array(collision.origin if collision.origin is not None else np.eye(4), dtype=float)
     local[:3, 3] *= scale
+    sizes = [g.box.size] if g.box is not None else [[g.cylinder.radius, g.cylinder.length]] if g.cylinder is not None \
+        else [[g.sphere.radius]] if g.sphere is not None else []
+    bad = [v for v in (*local.ravel(), *(float(x) * scale for s in sizes for x in np.ravel(s)))
+           if not np.isfinite(v) or abs(v) > URDF_LIMIT_MM]
+    if bad or any(float(x) < 0 for s in sizes for x in np.ravel(s)):
+        problems.append(Problem(f"{path.name}: link {link}", f"expected a collision origin and sizes finite, >= 0 and within "
+                                                             f"±{URDF_LIMIT_MM:g} mm, found {bad[0] if bad else 'a negative size'}"))
+        return []
     if g.box is not None:
         ext = np.asarray(g.box.size, dtype=float) * scale
         return [LinkShape(link, index, "box", _ro(ext), _ro(local))]

@@ -1,0 +1,60 @@
+"""A user's URDF is an input too: hostile numbers in it are located input errors, never an
+internal error or a crash in the kinematics, FCL or pybullet (found in this session: a NaN,
+Infinity or 1e308 joint origin was an OverflowError, exit 1)."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from robarch.errors import InputError
+from tests.fuzz.harness import ROOT, budget, run_cli
+
+URDF = (ROOT / "robarch" / "data" / "robots" / "gantry_irb4600.urdf").read_text(encoding="utf-8")
+NUMBER_ATTRS = [m for m in re.finditer(r'(xyz|rpy|size|radius|length|lower|upper|axis xyz)="([^"]*)"', URDF)]
+HOSTILE = ["nan", "inf", "-inf", "1e308", "-1e308", "1e400", "NaN NaN NaN", "", "x", "1 2", "0 0 0", "-1", "1e30 0 0"]
+
+
+@st.composite
+def hostile_urdf(draw):
+    text = URDF
+    for m in sorted(draw(st.lists(st.sampled_from(NUMBER_ATTRS), min_size=1, max_size=3, unique_by=lambda m: m.start())),
+                    key=lambda m: -m.start()):
+        value = draw(st.sampled_from(HOSTILE))
+        if m.group(1) in ("xyz", "rpy", "axis xyz", "size") and " " not in value and value:
+            value = f"{value} 0 0"
+        text = text[: m.start(2)] + value + text[m.end(2):]
+    return text
+
+
+@budget(40)
+@given(text=hostile_urdf())
+def test_load_robot_raises_only_input_errors(tmp_path_factory, text):
+    from robarch.geometry.robot import load_robot
+
+    f = tmp_path_factory.mktemp("urdf") / "robot.urdf"
+    f.write_text(text)
+    try:
+        model = load_robot(f)
+    except InputError as exc:
+        assert exc.problems
+        return
+    import numpy as np
+
+    assert np.all(np.isfinite(model.link_origin))
+
+
+@pytest.mark.parametrize("bad", ["nan", "inf", "1e308"])
+def test_a_hostile_urdf_origin_is_a_located_input_error(tmp_path, bad):
+    (tmp_path / "robot.urdf").write_text(re.sub(r'<origin xyz="[^ "]+', f'<origin xyz="{bad}', URDF, count=3))
+    doc = json.loads((ROOT / "fixtures" / "designs" / "frame3.json").read_text())
+    doc["robot"] = {"urdf": "robot.urdf"}
+    (tmp_path / "d.json").write_text(json.dumps(doc))
+    out = tmp_path / "p.json"
+    r = run_cli(["plan", tmp_path / "d.json", "-e", "E04", "--timeout", "30", "--out", out], outputs=(out,))
+    assert r.code == 2
+    assert "robot.urdf: link gantry_x_link: expected a finite joint origin within ±1e+06 mm" in r.output

@@ -328,7 +328,72 @@ class CollisionChecker:
         ob = fcl.CollisionObject(self._geom(b), fcl.Transform(W[b][:3, :3], W[b][:3, 3]))
         return _fcl_penetrates(oa, ob, self.tolerance if tol is None else tol)
 
-    def closest(self, q: np.ndarray, *, margin: float, self_margin: float | None = None) -> tuple[float, Hit | None]:
+    @property
+    def self_pairs(self) -> tuple[np.ndarray, np.ndarray]:
+        """The robot-box index pairs checked for self-collision (indices as in :meth:`robot_world_boxes`)."""
+        return self._self_a, self._self_b
+
+    def slack(self, Q: np.ndarray, *, clearance: float = 0.0, cap: float = 50.0, weights=None) -> np.ndarray:
+        """(N,) the clearance slack of each configuration, a lower bound by separating axes: the smallest,
+        over non-allowed pairs, of ``gap - clearance`` (robot against the scene) and ``(gap - clearance) / 2``
+        (two robot parts, both moving), capped at ``cap``; negative where a pair is closer than
+        ``clearance`` (or penetrates). Bounding boxes of non-box shapes stand in for them (a lower bound too).
+
+        ``weights`` ``(w_box (N, M), w_pair (N, P))``: each pair's slack is divided by its weight (how fast
+        it closes relative to the fastest body, :func:`~robarch.geometry.sweep.certify_path`), self pairs
+        then not halved; a pair of weight 0 (rigidly joined, or not moving) counts only when below 0."""
+        Q = np.atleast_2d(np.asarray(Q, dtype=float))
+        out = np.full(Q.shape[0], float(cap))
+        for k in range(0, Q.shape[0], CHUNK):
+            w = None if weights is None else (weights[0][k : k + CHUNK], weights[1][k : k + CHUNK])
+            out[k : k + CHUNK] = self._slack_chunk(Q[k : k + CHUNK], float(clearance), float(cap), w)
+        return out
+
+    def _slack_chunk(self, Q: np.ndarray, c: float, cap: float, w=None) -> np.ndarray:
+        W = self._robot_boxes(Q)
+        n = Q.shape[0]
+        out = np.full(n, cap)
+        cen, R = W[..., :3, 3], W[..., :3, :3]
+        ha = _aabb_half(R, self._m_half)
+        g = c + cap  # pairs farther apart than this (by bounding boxes) have slack >= cap
+        if self._s_centre.shape[0]:
+            lo, hi = cen - ha, cen + ha
+            slo, shi = self._s_centre - self._s_aabb - g, self._s_centre + self._s_aabb + g
+            cand_ns = np.zeros((n, slo.shape[0]), dtype=bool)
+            for grp in self._groups:
+                glo, ghi = lo[:, grp].min(axis=1), hi[:, grp].max(axis=1)
+                near = np.flatnonzero(_all3((glo.min(axis=0) <= shi) & (ghi.max(axis=0) >= slo)))
+                if near.size:
+                    cand_ns[:, near] |= _all3((glo[:, None] <= shi[near][None]) & (ghi[:, None] >= slo[near][None]))
+            ni, si = np.nonzero(cand_ns)
+            if ni.size:
+                ov = _all3((lo[ni] <= shi[si][:, None]) & (hi[ni] >= slo[si][:, None])) & self._env_mask.T[si]
+                k, mi = np.nonzero(ov)
+                ni, si = ni[k], si[k]
+                if ni.size:
+                    gap = -obb_penetration(cen[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si])
+                    np.minimum.at(out, ni, gap - c if w is None else _weighted(gap - c, w[0][ni, mi], cap))
+        if self._self_a.size:
+            a, b = self._self_a, self._self_b
+            gs = c + 2 * cap
+            blo, bhi = (cen - ha).min(axis=0) - gs, (cen + ha).max(axis=0)
+            near = np.flatnonzero(_all3((blo[a] <= bhi[b]) & (bhi[a] >= blo[b])))
+            a, b = a[near], b[near]
+            ni, pi = np.nonzero(_all3(np.abs(cen[:, a] - cen[:, b]) <= ha[:, a] + ha[:, b] + gs))
+            if ni.size:
+                a_, b_ = a[pi], b[pi]
+                gap = -obb_penetration(cen[ni, a_], R[ni, a_], self._m_half[a_], cen[ni, b_], R[ni, b_], self._m_half[b_])
+                np.minimum.at(out, ni, (gap - c) / 2 if w is None else _weighted(gap - c, w[1][ni, near[pi]], cap))
+        return np.minimum(out, cap)
+
+    def exact_slack(self, q: np.ndarray, *, clearance: float = 0.0, cap: float = 50.0) -> tuple[float, Hit | None]:
+        """:meth:`slack` of one configuration with FCL's exact distances (for the pairs the separating-axis
+        bound puts below ``cap``), and the pair that sets it (None when it is ``cap``)."""
+        d, hit = self.closest(q, margin=clearance + cap, self_margin=clearance + 2 * cap, halve_self=True)
+        return (min(cap, cap + d), hit if d < 0 else None)
+
+    def closest(self, q: np.ndarray, *, margin: float, self_margin: float | None = None,
+                halve_self: bool = False) -> tuple[float, Hit | None]:
         """FCL's exact distance at one configuration over the pairs closer than the margins by the
         separating-axis bound: ``(smallest distance less its margin, that pair)``; ``(inf, None)``
         when every pair keeps its margin (the same pairs :meth:`colliding` with the margins looks at).
@@ -360,6 +425,8 @@ class CollisionChecker:
                 oa = fcl.CollisionObject(self._geom(a[k]), fcl.Transform(W[a[k]][:3, :3], W[a[k]][:3, 3]))
                 ob = fcl.CollisionObject(self._geom(b[k]), fcl.Transform(W[b[k]][:3, :3], W[b[k]][:3, 3]))
                 d = _fcl_distance(oa, ob) - sm
+                if halve_self:
+                    d /= 2
                 if d < best:
                     best, hit = d, Hit(self._m_part[a[k]], self._m_part[b[k]], self._m_name[a[k]], self._m_name[b[k]], True)
         return best, hit
@@ -400,9 +467,10 @@ def _fcl_geometry(kind, extents, params, vertices, faces):
 
 
 def _fcl_distance(oa, ob) -> float:
-    """FCL's distance between two objects; 0 where they touch or overlap."""
-    if fcl.collide(oa, ob, fcl.CollisionRequest(), fcl.CollisionResult()):
-        return 0.0
+    """FCL's distance between two objects; minus the penetration depth where they overlap."""
+    res = fcl.CollisionResult()
+    if fcl.collide(oa, ob, fcl.CollisionRequest(num_max_contacts=4, enable_contact=True), res):
+        return -max((c.penetration_depth for c in res.contacts), default=0.0)
     return max(0.0, float(fcl.distance(oa, ob, fcl.DistanceRequest(), fcl.DistanceResult())))
 
 
@@ -417,6 +485,12 @@ def _fcl_penetrates(oa, ob, tol: float) -> bool:
         return True
     depth = max((c.penetration_depth for c in res.contacts), default=0.0)
     return depth > tol
+
+
+def _weighted(slack: np.ndarray, w: np.ndarray, cap: float) -> np.ndarray:
+    """``slack / w``; where ``w`` is 0 (the pair does not close), ``cap`` if the slack is not negative."""
+    moving = w > 1e-9
+    return np.where(moving, slack / np.where(moving, w, 1.0), np.where(slack >= 0, cap, slack))
 
 
 def _aabb_half(R: np.ndarray, half: np.ndarray) -> np.ndarray:

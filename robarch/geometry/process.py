@@ -38,6 +38,7 @@ from robarch.geometry.motions import (
     MotionFailure, MotionResult, assembly_approach, clamp_attach, clamp_detach, flange_for_interface, linear_motion,
     polyline_waypoints,
 )
+from robarch.geometry.sweep import SweepBound, certify_path, effective_clearance
 from robarch.geometry.transforms import frame_matrix, inverse, pose, rot_x, translation
 from robarch.geometry.transit import TransitOptions, TransitPlanner
 
@@ -67,6 +68,9 @@ class ProcessOptions:
     #: clamp detaches computed here (plans without trajectories) get the geometry's way out, as the TAMP streams'
     escape: bool = True
     transit: TransitOptions = field(default_factory=TransitOptions)
+    #: every motion the process computes keeps each non-allowed pair this far apart (mm) along the whole
+    #: motion (geometry/sweep.py); the free moves take theirs from ``transit.clearance`` (set alike by callers)
+    clearance: float = 0.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -354,13 +358,27 @@ class RobotProcess:
         blame = (self.q_traj or None) if r.at == "start" else (self.goal_traj or self.q_traj or None)
         raise self.fail(f"free move '{tag}': {r.reason.value}: {r.message}{where}{cause}", r, blame=blame)
 
-    def _computed(self, kind: str, fn):
+    def _computed(self, kind: str, fn, checker: CollisionChecker | None = None):
         """``fn()`` — a motion this process computes (a path, or None for a motion left out) — or,
-        replaying, the next recorded motion of this plan step, which must be of the same ``kind``."""
+        replaying, the next recorded motion of this plan step, which must be of the same ``kind``.
+        Computed with a ``checker``, the path is certified along its whole length at the clearance
+        (:func:`~robarch.geometry.sweep.certify_path`); free moves are certified by the transit planner."""
         rec = self._rec
         if self.recorded is None:
             out = fn()
-            self.record[rec].append({"kind": kind, "q": None if out is None else np.asarray(out, dtype=float)})
+            entry = {"kind": kind, "q": None if out is None else np.asarray(out, dtype=float)}
+            if out is not None and checker is not None and len(out) > 1:
+                pc = certify_path(checker, SweepBound(self.model, checker.attached), np.asarray(out, dtype=float),
+                                  clearance=effective_clearance(self.opt.clearance))
+                if not pc.ok:
+                    where = f"{pc.hit}, {pc.distance:.1f} mm" if pc.hit is not None and pc.distance is not None else "too many points"
+                    raise self.fail(f"{kind} motion: between waypoints {pc.index + 1} and {pc.index + 2} ({pc.t:.0%}) closer than the "
+                                    f"clearance of {self.opt.clearance:g} mm: {where}")
+                entry.update(bound=pc.bound, checked=pc.waypoints)
+            elif out is not None and kind == "free":
+                ok, bound, n = self.transit.path_check(np.asarray(out, dtype=float), self.checker())
+                entry.update(bound=bound, checked=n)
+            self.record[rec].append(entry)
             return out
         items = self.recorded[rec] if rec < len(self.recorded) else ()
         k = self._cursor.get(rec, 0)
@@ -448,6 +466,11 @@ class RobotProcess:
                         f"the plan's motion, which was checked with {released} carried, not in place, and no straight "
                         f"retract along the tool axis is free either")
 
+    def released_checker(self, released: str) -> CollisionChecker:
+        """The checker of a retract from ``released``: the tool (or the changer) may touch it, nothing else may."""
+        touching = [self.tool] if self.tool is not None else ["tool_changer", "tool_interface"]
+        return self.checker(allowed=[(t, released) for t in touching])
+
     def usable_prefix(self, path: np.ndarray | None, released: str, touching: Sequence[str]) -> tuple[np.ndarray | None, int]:
         """``(path[:k+1], k)`` for the farthest ``k`` whose waypoint is clear of everything and before which only
         ``touching`` × ``released`` contacts occur, if it is at least :data:`MIN_RETRACT` mm from the start;
@@ -503,7 +526,7 @@ class RobotProcess:
             r = storage_segment(self.cell, tool_id, self.rng, checker, n_gantry=self.opt.n_gantry)
             return self.linear(r, f"storage of {tool_id}")
 
-        return self._computed("storage", compute)
+        return self._computed("storage", compute, checker)
 
     def pick_from_storage(self, tool_id: str, kind: str) -> None:
         if self.tool is not None:
@@ -574,7 +597,8 @@ class RobotProcess:
         self.tool = None
         self.clamps[clamp] = placement
         tag = f"Linear retract after attaching {label} on structure"
-        back = self._computed("retract", lambda: self.clear_retract(path[::-1], released=clamp, what=f"'{tag}'"))
+        back = self._computed("retract", lambda: self.clear_retract(path[::-1], released=clamp, what=f"'{tag}'"),
+                              self.released_checker(clamp))
         self.run(mv, "linear", tag, back, "approach", source=self.source(traj, backwards=True))
 
     def detach_clamp(self, clamp: str, key, traj: Mapping | None) -> None:
@@ -732,7 +756,7 @@ class RobotProcess:
                 return np.asarray(known, float)
             return self.linear(pickup_segment(self.cell, beam_id, grasp, self.rng, checker, n_gantry=self.opt.n_gantry), f"pick up {beam_id}")
 
-        pick_path = self._computed("pickup", compute)
+        pick_path = self._computed("pickup", compute, checker)
         mv = self.begin("LoadBeam", f"Operator load {blabel} for pickup")
         face = grasp.face
         mv.append(self.step_mv("operator", f"Operator load {blabel} to pickup location",
@@ -796,7 +820,8 @@ class RobotProcess:
         self.assembled.append(beam_id)
         mv.append(self.step_mv("set_payload", "Set workpiece weight to zero", payload=0.0))
         tag = f"Linear retract after placing {blabel}"
-        back = self._computed("retract", lambda: self.clear_retract(path[::-1], released=beam_id, what=f"'{tag}'"))
+        back = self._computed("retract", lambda: self.clear_retract(path[::-1], released=beam_id, what=f"'{tag}'"),
+                              self.released_checker(beam_id))
         self.run(mv, "linear", tag, back, "approach", source=self.source(traj, backwards=True))
         # back up the way in where the whole approach was retracted and that way is clear with the beam in place
         if entry is not None and len(back) == len(path):

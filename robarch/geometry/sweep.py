@@ -14,15 +14,16 @@ the axis along an arc of ``r |Δq|``). :class:`SweepBound` computes ``ρ`` once 
 robot and carried objects (robot links, tool, held beam) and ``δ`` as the largest
 over all bodies.
 
-**The guarantee.** If at both ends of such a segment every non-allowed pair is at
-least ``c + δ/2`` apart (robot against the scene) and ``c + δ`` apart (two robot
-bodies: both move), then every configuration in between is within ``δ/2`` of one
-end, so the pair stays at least ``c`` apart along the whole segment.
-:func:`certify_path` checks the waypoints of a path at those margins with the
-collision kernel's lower bound of the distance (the separating-axis gap, never
-more than the true distance; FCL's exact distance where that is not enough) and
-splits every segment whose ends do not keep them, halving ``δ``, until they do or
-``δ`` is below ``min_bound`` (then the path is rejected, naming the pair).
+**The guarantee.** Let a pair be ``d0`` and ``d1`` apart at the two ends of such a
+segment (robot against the scene). At ``t`` every point is within ``δ t`` of where it
+was at the start and ``δ (1 - t)`` of where it is at the end, so the pair stays at
+least ``max(d0 - δ t, d1 - δ (1 - t)) >= (d0 + d1 - δ) / 2`` apart: at least ``c``
+when the slacks ``e = d - c`` satisfy ``e0 + e1 >= δ``. Between two robot bodies
+(both move: ``2 δ``) the slack is half the gap less ``c``. :func:`certify_path` takes
+each point's slack from the collision kernel's lower bound of the distance (the
+separating-axis gap, never more than the true distance; FCL's exact distance where
+that is not enough) and halves every interval whose ends do not satisfy it, until
+they do or ``δ`` is below ``min_bound`` (then the path is rejected, naming the pair).
 A certified path therefore means "every non-allowed pair at least ``c`` apart at
 every point of the joint-space motion", not only at the samples.
 """
@@ -35,6 +36,17 @@ import numpy as np
 
 from robarch.geometry.collision import Attached, CollisionChecker, Hit
 from robarch.geometry.robot import RobotModel
+
+
+#: the contact tolerance of the box models (mm of penetration that is not a collision; CollisionChecker's
+#: default): the clearance a request of 0 means (touching allowed, nothing deeper, anywhere along a motion)
+CONTACT_TOLERANCE = 1.0
+
+
+def effective_clearance(clearance: float) -> float:
+    """The gap (mm) certification requires for a requested clearance: the clearance itself when positive,
+    else minus the contact tolerance (pairs may touch, as the collision checker has always allowed)."""
+    return float(clearance) if clearance > 0 else -CONTACT_TOLERANCE
 
 
 class SweepBound:
@@ -68,6 +80,13 @@ class SweepBound:
                 below += off[i] + travel[i]
         self.rho = rho
 
+    def pair_rho(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """(P, dof) relative-motion radii of body pairs: only joints that move one body and not the
+        other change their distance (a joint above both moves them rigidly together)."""
+        moves = self.rho > 0
+        diff = moves[a] ^ moves[b]
+        return (self.rho[a] + self.rho[b]) * diff
+
     def delta(self, dq: np.ndarray) -> np.ndarray:
         """Largest displacement (mm) of any body point for joint changes ``dq`` (..., dof)."""
         return (np.abs(np.asarray(dq, float)) @ self.rho.T).max(axis=-1)
@@ -91,82 +110,97 @@ class PathCheck:
 
 
 def certify_path(checker: CollisionChecker, sweep: SweepBound, Q: np.ndarray, *, clearance: float = 0.0,
-                 start_bound: float = 40.0, min_bound: float = 0.5, max_waypoints: int = 200_000) -> PathCheck:
-    """Certify the joint-space path through the waypoints ``Q`` (K, dof) at ``clearance`` mm (see the
-    module docstring): True when every point of every segment keeps every non-allowed pair at least
-    ``clearance`` apart. Segments start split so that ``δ <= start_bound`` and are halved where a
-    waypoint does not keep its margin, down to ``min_bound``."""
+                 start_bound: float = 200.0, min_bound: float = 0.5, max_waypoints: int = 100_000) -> PathCheck:
+    """Certify the joint-space path through the waypoints ``Q`` (K, dof) at ``clearance`` mm: ok when every
+    point of every segment keeps every non-allowed pair at least ``clearance`` apart.
+
+    Each checked point gets its slack ``e`` (:meth:`CollisionChecker.slack`: gap less the clearance, half
+    of it between two robot parts; a lower bound). An interval between two points with swept-distance
+    bound ``δ`` is certified when ``e0 + e1 >= δ`` (along it every configuration is within ``δ t`` of one
+    end and ``δ (1 - t)`` of the other). Segments start split so that ``δ <= start_bound``; an interval
+    that is not certified is halved (its midpoint checked), down to ``min_bound``, where FCL's exact
+    distance has the last word; then the path is rejected, naming the pair."""
     Q = np.atleast_2d(np.asarray(Q, dtype=float))
     c = float(clearance)
-    if len(Q) == 1:
-        bad = checker.colliding(Q, margin=c, self_margin=c)
-        if bad[0]:
-            d, h = checker.closest(Q[0], margin=c)
-            if d < 0:
-                return PathCheck(False, c, 0.0, 1, 0, 0.0, h, c + d)
+    cap = float(start_bound)
+    if len(Q) == 1 or not np.any(np.diff(Q, axis=0)):
+        Q = Q[:1]
+        e = checker.slack(Q, clearance=c, cap=cap)[0]
+        if e < 0:
+            e, h = checker.exact_slack(Q[0], clearance=c, cap=cap)
+            if e < 0:
+                return PathCheck(False, c, 0.0, 1, 0, 0.0, h, c + e)
         return PathCheck(True, c, 0.0, 1)
     dq = np.diff(Q, axis=0)
-    full = sweep.delta(dq)  # (K-1,)
+    full = sweep.delta(dq)  # (K-1,) bound of each whole segment
     k = np.maximum(1, np.ceil(full / start_bound)).astype(int)
-    # intervals (segment, t0, t1) and their bound δ = full[segment] * (t1 - t0)
-    seg = np.repeat(np.arange(len(dq)), k)
-    t0 = np.concatenate([np.arange(n) / n for n in k])
-    t1 = np.concatenate([np.arange(1, n + 1) / n for n in k])
-    passed: dict[tuple[int, float], float] = {}  # point -> the largest (env) margin it kept
-    checked = 0
+    # points (segment, t), every segment from t = 0 to t = 1 (a waypoint between two segments appears twice)
+    seg = np.repeat(np.arange(len(dq)), k + 1)
+    t = np.concatenate([np.arange(n + 1) / n for n in k])
+    # per segment, how fast each body and each self pair closes relative to the fastest body (the bound δ):
+    # a pair's slack counts in units of δ (see CollisionChecker.slack's weights)
+    sa, sb = checker.self_pairs
+    body_rate = np.abs(dq) @ sweep.rho.T  # (K-1, M)
+    pair_rate = np.abs(dq) @ sweep.pair_rho(sa, sb).T  # (K-1, P)
+    top = np.maximum(full, 1e-12)[:, None]
+    w_body, w_pair = body_rate / top, pair_rate / top
+
+    def slack(s_, t_):
+        return checker.slack(Q[s_] + t_[:, None] * dq[s_], clearance=c, cap=cap, weights=(w_body[s_], w_pair[s_]))
+
+    # a segment's end is checked with its own weights: the next segment's start is the same point, other weights
+    e = slack(seg, t)
+    checked = len(t)
+    def violated(new: np.ndarray):
+        """A point closer than the clearance (by FCL's exact distance too): the path cannot be certified."""
+        for i in new[np.argsort(e[new])]:
+            p = Q[seg[i]] + t[i] * dq[seg[i]]
+            ex, h = checker.exact_slack(p, clearance=c, cap=cap)
+            if ex < 0:
+                return PathCheck(False, c, 0.0, checked, int(seg[i]), float(t[i]), h, c + ex)
+            e[i] = max(e[i], ex)
+            break  # one exact look per round: the others are refined as usual
+        return None
+
+    bad0 = np.flatnonzero(e < 0)
+    if bad0.size and (r := violated(bad0)) is not None:
+        return r
     while True:
-        b = full[seg] * (t1 - t0)
-        need: dict[tuple[int, float], float] = {}
-        for s_, a_, z_, bb in zip(seg.tolist(), t0.tolist(), t1.tolist(), b.tolist()):
-            for key in ((s_, a_), (s_, z_)):
-                key = _canon(key, len(dq))
-                if need.get(key, -1.0) < bb:
-                    need[key] = bb
-        todo = [(key, bb) for key, bb in need.items() if passed.get(key, -np.inf) < c + bb / 2 - 1e-9]
-        if not todo:
-            return PathCheck(True, c, float(b.max(initial=0.0)), max(checked, len(need)))
-        if len(need) > max_waypoints:
-            key, _ = todo[0]
-            return PathCheck(False, c, float(b.max()), checked, key[0], key[1], None, None)
-        failed: set[tuple[int, float]] = set()
-        # one batched check per margin level (bounds repeat: segments are split in halves)
-        levels: dict[float, list[tuple[int, float]]] = {}
-        for key, bb in todo:
-            levels.setdefault(round(bb, 9), []).append(key)
-        for bb, keys in levels.items():
-            P = np.stack([Q[s_] + t_ * dq[s_] if s_ < len(dq) else Q[-1] for s_, t_ in keys])
-            bad = checker.colliding(P, margin=c + bb / 2, self_margin=c + bb)
-            checked += len(keys)
-            for key, is_bad in zip(keys, bad.tolist()):
-                if not is_bad:
-                    passed[key] = c + bb / 2
-                    continue
-                if bb <= min_bound:  # the finest level: FCL's exact distance decides
-                    q = Q[key[0]] + key[1] * dq[key[0]] if key[0] < len(dq) else Q[-1]
-                    d, h = checker.closest(q, margin=c + bb / 2, self_margin=c + bb)
-                    if d < 0:
-                        return PathCheck(False, c, float(bb), checked, min(key[0], len(dq) - 1), key[1] if key[0] < len(dq) else 1.0,
-                                         h, c + bb / 2 + d)
-                    passed[key] = c + bb / 2
-                    continue
-                failed.add(key)
-        if not failed:
+        # intervals between consecutive points (the order is by segment, then t)
+        s0, s1 = seg[:-1], seg[1:]
+        t_end = t[1:]
+        b = np.where(s1 == s0, full[s0] * (t_end - t[:-1]), 0.0)  # no interval across two segments
+        bad = (e[:-1] + e[1:] < b - 1e-9) & (s1 == s0)
+        if not bad.any():
+            return PathCheck(True, c, float(b.max(initial=0.0)), checked)
+        fine = bad & (b <= min_bound)
+        for i in np.flatnonzero(fine):  # the finest level: FCL's exact distances at both ends decide
+            pts = (Q[seg[i]] + t[i] * dq[seg[i]], Q[s0[i]] + t_end[i] * dq[s0[i]])
+            # exact slacks are unweighted (every pair at the fastest body's rate, self pairs halved): smaller
+            (ea, ha), (eb, hb) = (checker.exact_slack(p, clearance=c, cap=cap) for p in pts)
+            e[i], e[i + 1] = max(e[i], ea), max(e[i + 1], eb)
+            if ea + eb < b[i] - 1e-9:
+                worse, h = (ea, ha) if ea <= eb else (eb, hb)
+                return PathCheck(False, c, float(b[i]), checked, int(s0[i]), float(t[i] if ea <= eb else t_end[i]),
+                                 h, c + worse)
+            bad[i] = False
+        if not bad.any():
             continue
-        # halve every interval that ends at a failed point
-        ends0 = [_canon((s_, a_), len(dq)) in failed for s_, a_ in zip(seg.tolist(), t0.tolist())]
-        ends1 = [_canon((s_, z_), len(dq)) in failed for s_, z_ in zip(seg.tolist(), t1.tolist())]
-        split = np.asarray(ends0) | np.asarray(ends1)
-        mid = (t0 + t1) / 2
-        seg = np.concatenate([seg[~split], seg[split], seg[split]])
-        t0, t1 = np.concatenate([t0[~split], t0[split], mid[split]]), np.concatenate([t1[~split], mid[split], t1[split]])
+        if checked > max_waypoints:
+            i = int(np.flatnonzero(bad)[0])
+            return PathCheck(False, c, float(b[i]), checked, int(s0[i]), float(t[i]), None, None)
+        idx = np.flatnonzero(bad)
+        ms, mt = s0[idx], (t[idx] + t_end[idx]) / 2
+        me = slack(ms, mt)
+        checked += len(idx)
+        # insert each midpoint after its interval's first point
+        seg = np.insert(seg, idx + 1, ms)
+        t = np.insert(t, idx + 1, mt)
+        e = np.insert(e, idx + 1, me)
+        new = idx + 1 + np.arange(len(idx))  # where the midpoints landed
+        neg = new[me < 0]
+        if neg.size and (r := violated(neg)) is not None:
+            return r
 
 
-def _canon(key: tuple[int, float], n: int) -> tuple[int, float]:
-    """One name per point: the end of segment ``s`` is the start of segment ``s + 1``."""
-    s_, t_ = key
-    if t_ >= 1.0 - 1e-12:
-        return (s_ + 1, 0.0) if s_ + 1 < n else (n, 0.0)
-    return (s_, round(t_, 12))
-
-
-__all__ = ["PathCheck", "SweepBound", "certify_path"]
+__all__ = ["CONTACT_TOLERANCE", "PathCheck", "SweepBound", "certify_path", "effective_clearance"]

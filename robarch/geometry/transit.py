@@ -30,6 +30,7 @@ import numpy as np
 from robarch.geometry.collision import CollisionChecker
 from robarch.geometry.kinematics import Kinematics
 from robarch.geometry.motions import FailureReason, MotionFailure, MotionResult, Trajectory, transit_motion
+from robarch.geometry.sweep import SweepBound, certify_path, effective_clearance
 
 
 @dataclass(frozen=True, slots=True)
@@ -43,9 +44,12 @@ class TransitOptions:
     lifts: tuple[float | None, ...] = (0.0, 500.0, 1000.0, None)
     #: a straight segment is checked at every ``coarse``-th point first, then at the others
     coarse: int = 8
-    #: resolution of a straight segment: mm of a prismatic joint, rad of a revolute joint between checks
+    #: resolution of RRT-Connect's extensions: mm of a prismatic joint, rad of a revolute joint between checks
     step_mm: float = 40.0
     step_rad: float = 0.05
+    #: every straight segment is certified (:func:`~robarch.geometry.sweep.certify_path`): each non-allowed
+    #: pair at least ``clearance`` mm apart along the whole joint-space segment, not only at its samples
+    clearance: float = 0.0
 
 
 class TransitPlanner:
@@ -60,6 +64,8 @@ class TransitPlanner:
         self._gantry_map = None
         self._seg_checker = None  # the checker _seg_cache holds segment results for
         self._seg_cache: dict = {}
+        self._sweep: SweepBound | None = None
+        self._seg_check: dict = {}
 
     # ------------------------------------------------------------------ the cascade
     def plan(self, checker: CollisionChecker, a: np.ndarray, b: np.ndarray, *, a_dir: np.ndarray | None = None,
@@ -88,6 +94,9 @@ class TransitPlanner:
                     found = np.concatenate([a[None], found, b[None]])
                 found[0], found[-1] = a, b
                 path = self.simplify(found, checker)
+                if not self.path_free(path, checker):  # RRT-Connect's own steps are checked at points only
+                    last = MotionFailure(FailureReason.COLLISION, "RRT-Connect's path does not keep the clearance between its points", label)
+                    continue
                 return Trajectory("transit", label, names, path, details={"planner": "rrt", "iterations": r.details.get("iterations")})
             last = r
             if r.at is not None and (x is a or x is b or y is a or y is b):
@@ -97,31 +106,40 @@ class TransitPlanner:
 
     # ------------------------------------------------------------------ segments
     def segment_free(self, a: np.ndarray, b: np.ndarray, checker: CollisionChecker) -> bool:
-        """Whether the straight joint-space segment a→b is collision-free at the planner's
-        resolution (:attr:`TransitOptions.step_mm`, :attr:`TransitOptions.step_rad`), both ends
-        included. Remembered per checker."""
+        """Whether the straight joint-space segment a→b keeps every non-allowed pair
+        :attr:`TransitOptions.clearance` apart at every point (:func:`~robarch.geometry.sweep.certify_path`:
+        the swept-distance bound between checked points, densified until it holds). Remembered per checker."""
         a, b = np.asarray(a, float), np.asarray(b, float)
         if self._seg_checker is not checker:
-            self._seg_checker, self._seg_cache = checker, {}
+            self._seg_checker, self._seg_cache, self._seg_check = checker, {}, {}
+            self._sweep = SweepBound(self.model, checker.attached)
         key = (a.tobytes(), b.tobytes())
         hit = self._seg_cache.get(key)
         if hit is not None:
             return hit
         o = self.options
+        # a coarse look first (every coarse-th point of the old resolution, at the clearance): most candidate
+        # segments of a staged free move collide, and this finds that at a fraction of the cost
         res = np.where(self.model.joint_prismatic, 1.0 / o.step_mm, 1.0 / o.step_rad)
-        k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)))))
+        k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)) / max(1, o.coarse))))
         t = np.linspace(0.0, 1.0, k + 1)[:, None]
-        Q = a[None] + t * (b - a)[None]
-        # every coarse-th point first: most candidate segments of a staged free move collide, and a
-        # coarse pass finds that at a fraction of the cost; a free segment has all its points checked
-        coarse = np.zeros(len(Q), dtype=bool)
-        coarse[:: max(1, o.coarse)] = True
-        coarse[-1] = True
-        free = not checker.colliding(Q[coarse]).any()
-        if free and not coarse.all():
-            free = not checker.colliding(Q[~coarse]).any()
+        c = effective_clearance(o.clearance)
+        free = not checker.colliding(a[None] + t * (b - a)[None], margin=c).any()
+        check = certify_path(checker, self._sweep, np.stack([a, b]), clearance=c) if free else None
+        free = check is not None and check.ok
         self._seg_cache[key] = free
+        self._seg_check[key] = check
         return free
+
+    def path_check(self, path: np.ndarray, checker: CollisionChecker) -> tuple[bool, float, int]:
+        """``(every segment certified, the largest bound between checked points, points checked)``."""
+        ok, bound, n = True, 0.0, 0
+        for a, b in zip(path[:-1], path[1:]):
+            ok = self.segment_free(a, b, checker) and ok
+            c = self._seg_check.get((np.asarray(a, float).tobytes(), np.asarray(b, float).tobytes()))
+            if c is not None:
+                bound, n = max(bound, c.bound), n + c.waypoints
+        return ok, bound, n
 
     def path_free(self, path: np.ndarray, checker: CollisionChecker) -> bool:
         return all(self.segment_free(p, q, checker) for p, q in zip(path[:-1], path[1:]))

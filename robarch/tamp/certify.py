@@ -25,9 +25,15 @@ import numpy as np
 
 from robarch.geometry import Attached, CollisionChecker, Scene
 from robarch.geometry.collision import allowed_mask, obb_penetration
+from robarch.geometry.sweep import SweepBound, certify_path, effective_clearance
 from robarch.pddl.ast import Domain
 from robarch.plans import Plan
 from robarch.tamp.streams import GeometryStreams, Motion
+
+
+#: the default clearance (mm) every non-allowed pair keeps along every certified motion (``--clearance``);
+#: see docs/geometry.md for why
+CLEARANCE_MM = 0.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -64,15 +70,28 @@ class Certificate:
     process: tuple[tuple[dict, ...], ...] = ()
     process_motions: int = 0
     process_waypoints: int = 0
+    #: the clearance every non-allowed pair keeps along every motion (asked for; mm), and the largest
+    #: swept-distance bound between consecutive checked points (mm) of the task motions and of the process
+    clearance_mm: float = 0.0
+    bound_mm: float = 0.0
+    process_bound_mm: float = 0.0
 
     def to_dict(self) -> dict:
         out = {
             "pairs": [p.to_dict() for p in self.pairs],
             "min_clearance_mm": None if self.min_clearance_mm is None else round(self.min_clearance_mm, 1),
             "waypoints_checked": self.waypoints_checked,
+            "guarantee": {
+                "clearance_mm": self.clearance_mm,
+                "bound_mm": round(self.bound_mm, 2),
+                "meaning": "every non-allowed pair is at least clearance_mm apart at every point of every motion, "
+                           "interpolated in joint space between its waypoints (checked points at most bound_mm of "
+                           "swept displacement apart, densified until the slack covers it)",
+            },
         }
         if self.process:
-            out["process"] = {"certified": True, "motions": self.process_motions, "waypoints": self.process_waypoints}
+            out["process"] = {"certified": True, "motions": self.process_motions, "waypoints": self.process_waypoints,
+                              "bound_mm": round(self.process_bound_mm, 2)}
         return out
 
     def robot_motions(self) -> tuple[list[dict], ...]:
@@ -299,15 +318,17 @@ def plan_trajectories(geo: GeometryStreams, domain: Domain, plan: Plan) -> list[
     return out
 
 
-def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: int = 0):
+def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: int = 0, clearance_mm: float = 0.0):
     """The robot process of ``plan`` (:func:`robarch.geometry.process.run_process`: pick-ups, tool storage,
     retracts and free moves, each checked in its step's scene), from the plan's trajectories as the plan
     document stores them; the :class:`~robarch.geometry.process.RobotProcess`, or a :class:`Collision`
     (phase "process") naming the step and what was not found."""
     from robarch.geometry.process import ProcessError, ProcessOptions, run_process
+    from robarch.geometry.transit import TransitOptions
 
     try:
-        return run_process(geo.cell, plan.actions, plan_trajectories(geo, domain, plan), options=ProcessOptions(seed=seed),
+        opt = ProcessOptions(seed=seed, clearance=clearance_mm, transit=TransitOptions(clearance=clearance_mm))
+        return run_process(geo.cell, plan.actions, plan_trajectories(geo, domain, plan), options=opt,
                            pickups=geo.pickups, storage=geo.storage)
     except ProcessError as exc:
         f = exc.failure
@@ -319,7 +340,7 @@ def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: i
 
 
 def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5, clearance: bool = True,
-            process: bool | None = None) -> Certificate | Collision:
+            process: bool | None = None, clearance_mm: float | None = None) -> Certificate | Collision:
     """Replay ``plan`` on the geometry; a :class:`Certificate`, or the first :class:`Collision`.
 
     ``clearance=False`` decides collision only (the same dense check) and leaves the
@@ -330,32 +351,42 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
     """
     if process is None:
         process = clearance
+    c_mm = getattr(geo, "clearance", CLEARANCE_MM) if clearance_mm is None else float(clearance_mm)
+    bound = 0.0
     cell = geo.cell
     pairs: list[CheckedPair] = []
     waypoints = 0
     min_clear: float | None = None
     for st in replay(geo, domain, plan):
         m = st.motion
-        Q = densify(m.trajectory.q, density)
-        waypoints += len(Q)
-        # the same motion in the same scene (same objects in the same states) was found free before
-        key = (m.name, density, tuple(a.id for a in st.attached), tuple(sorted(o.id for o in st.scene.objects)))
+        Q = m.trajectory.q
+        # the same motion in the same scene (same objects in the same states) was certified before
+        key = (m.name, c_mm, tuple(a.id for a in st.attached), tuple(sorted(o.id for o in st.scene.objects)))
         hits: tuple = ()
+        failed = False
         if key in geo.dense_free:
-            c = np.zeros(len(Q), bool)
+            n_checked, b_max = geo.dense_free[key]
         else:
+            # every point of the joint-space motion, not only its waypoints (geometry/sweep.py): each
+            # non-allowed pair at least c_mm apart, the bound between checked points below the slack
             checker = CollisionChecker(cell.model, st.scene, attached=st.attached, allowed=st.allowed)
-            geo.counters.waypoint_checks += len(Q)
-            c = checker.colliding(Q)
-            if c.any():
-                hits = checker.check(Q[int(np.flatnonzero(c)[0])])
+            pc = certify_path(checker, SweepBound(cell.model, st.attached), Q, clearance=effective_clearance(c_mm))
+            n_checked, b_max = pc.waypoints, pc.bound
+            geo.counters.waypoint_checks += pc.waypoints
+            if not pc.ok:
+                failed = True
+                hits = (pc.hit,) if pc.hit is not None else ()
             elif st.allowed:  # the waypoint where the free move joins: no contact allowed
                 geo.counters.waypoint_checks += 1
-                hits = CollisionChecker(cell.model, st.scene, attached=st.attached).check(m.free_end_q)
-                c = np.array([bool(hits)])
-            if not c.any():
-                geo.dense_free.add(key)
-        if c.any():
+                strict = CollisionChecker(cell.model, st.scene, attached=st.attached)
+                ce = effective_clearance(c_mm)
+                e, h = strict.exact_slack(m.free_end_q, clearance=ce, cap=1.0) if strict.slack(
+                    m.free_end_q[None], clearance=ce, cap=1.0)[0] < 0 else (1.0, None)
+                if e < 0:
+                    failed, hits = True, (h,) if h is not None else ()
+            if not failed:
+                geo.dense_free[key] = (n_checked, b_max)
+        if failed:
             h = hits[0] if hits else None
             key: tuple[str, ...] | None = None
             if h is not None and not h.self_collision:
@@ -364,6 +395,8 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
                 else:
                     key = next((j for j in st.clamps if geo.clamp_obstacle_id(j) == h.obstacle), None)
             return Collision(st.index, m.name, h.obstacle if h else "?", h.robot if h else "?", key)
+        waypoints += n_checked
+        bound = max(bound, b_max)
         if not clearance:
             continue
         clear = _clearance(cell.model, st.attached, m.trajectory.q, st.scene, st.allowed)
@@ -376,10 +409,12 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
             if o.id not in allowed_objs:  # contacts a motion may make are listed, not counted
                 min_clear = clear[o.id] if min_clear is None else min(min_clear, clear[o.id])
     if not process:
-        return Certificate(tuple(pairs), min_clear, waypoints, density)
-    proc = certify_process(geo, domain, plan)
+        return Certificate(tuple(pairs), min_clear, waypoints, density, clearance_mm=c_mm, bound_mm=bound)
+    proc = certify_process(geo, domain, plan, clearance_mm=c_mm)
     if isinstance(proc, Collision):
         return proc
     record = tuple(tuple(step) for step in proc.record)
     motions = [m for step in record for m in step if m.get("q") is not None]
-    return Certificate(tuple(pairs), min_clear, waypoints, density, record, len(motions), sum(len(m["q"]) for m in motions))
+    return Certificate(tuple(pairs), min_clear, waypoints, density, record, len(motions),
+                       sum(int(m.get("checked", len(m["q"]))) for m in motions), c_mm, bound,
+                       max((float(m.get("bound", 0.0)) for m in motions), default=0.0))

@@ -233,7 +233,10 @@ class GeometryStreams:
         grasp_offsets: tuple[float, ...] = (0.0, 250.0, -250.0, 500.0, -500.0),
         required: Mapping[str, frozenset[str]] | None = None,
         escape: bool = True,
+        clearance: float = 0.0,
     ) -> None:
+        #: mm every non-allowed pair keeps along every certified motion (the certificate's; tamp/certify.py)
+        self.clearance = float(clearance)
         self.grasp_offsets = grasp_offsets
         #: a clamp detach carries its way out, an approach its way in: the geometry's escape (the gantry
         #: alone, sideways if needed, up to safe height above the structure) after the retreat / before the approach,
@@ -266,8 +269,9 @@ class GeometryStreams:
         self._next = itertools.count(1)
         #: (joint, detach) -> the prepared sampler and the motion the placement probe found with it
         self._probed: dict[tuple[tuple[str, str], bool], tuple[_SamplerPrep, Trajectory]] = {}
-        #: (motion, density, carried ids, scene object ids) found free by a dense check (certify)
-        self.dense_free: set[tuple] = set()
+        #: (motion, clearance, carried ids, scene object ids) certified by a dense check (certify) ->
+        #: (points checked, largest bound between them)
+        self.dense_free: dict[tuple, tuple[int, float]] = {}
         #: the robot process's station segments (plan and export take these): pick-up by (beam, grasp),
         #: storage by tool; found once each in the static cell (the certificate re-checks them in each step's scene)
         self.pickups: dict[tuple[str, str], np.ndarray] = {}

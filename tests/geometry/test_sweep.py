@@ -64,7 +64,7 @@ def test_a_clear_motion_is_certified_with_its_bound_and_clearance():
     checker = CollisionChecker(m, far)
     for c in (0.0, 10.0):
         r = certify_path(checker, SweepBound(m), np.stack([a, b]), clearance=c)
-        assert r.ok and r.clearance == c and 0 < r.bound <= 40.0 and r.waypoints >= 2
+        assert r.ok and r.clearance == c and 0 < r.bound <= 200.0 and r.waypoints >= 2
 
 
 @pytest.mark.parametrize("gap", [5.0, 15.0])

@@ -37,11 +37,14 @@ FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf", "html")
 @click.option("--durations", "durations", type=click.Path(dir_okay=False), metavar="FILE",
               help="gltf/html/--render: measured durations for the timeline [default: <design folder>/../durations/<name>.json "
                    "where it exists, else the speed-class estimate].")
+@click.option("--clearance", "clearance", type=click.FloatRange(min=0.0), default=0.0, metavar="MM",
+              help="Every movement keeps non-allowed pairs this many mm apart, between waypoints included, as interpolated by "
+                   "its instruction [default: 0: touching within the 1 mm box tolerance]. A plan certified at less is re-planned.")
 @click.option("--json", "as_json", is_flag=True, help="Print the files written and the counts as JSON.")
 @verbosity_options
 @guarded
 @batch_hook("export")
-def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durations=None) -> int:
+def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durations=None, clearance=0.0) -> int:
     """Write robot programs (JSON, ABB RAPID, URScript, KUKA KRL) or a report from a plan."""
     from cli.outputs import check_dir
 
@@ -87,7 +90,10 @@ def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json,
 
         check_robot(cell.model, cell.kin)
     show.note(f"expanding {len(plan_input.plan)} plan steps into robot actions and movements")
-    program = expand(cell, plan_input, options=ExpandOptions(seed=seed))
+    # the plan's certified robot motions are formatted as they are when certified at the clearance asked for
+    certified = ((doc.get("certificate") or {}).get("guarantee") or {}).get("clearance_mm", 0.0) if isinstance(doc, dict) else 0.0
+    replay = isinstance(certified, (int, float)) and certified >= clearance
+    program = expand(cell, plan_input, options=ExpandOptions(seed=seed, clearance=clearance, replay=replay))
     show.note(f"{len(program.actions)} robot actions; writing {fmt}")
     replay = None
     if fmt in VIEW_FORMATS or render:

@@ -66,6 +66,8 @@ SEED_HELP = ("Symbolic runs: tie-breaking (0 keeps operator order, others shuffl
                    "(robarch.plan/1), anything else sas_plan text (a batch: the folder).")
 @click.option("--json", "as_json", is_flag=True, help="Print the plan document as JSON on stdout.")
 @click.option("--free-order", is_flag=True, help="E06: drop the design's fixed assembly order.")
+@click.option("--clearance", "clearance", type=click.FloatRange(min=0.0), default=0.0, metavar="MM",
+              help="E04/E06: every pair that may not touch (robot links, tools, held beam, clamps, placed beams, cell) keeps this many mm apart along every motion, between waypoints included [default: 0: touching allowed, within the box models' 1 mm tolerance, nothing deeper]. See docs/geometry.md.")
 @click.option("--render", "render_dir", type=click.Path(file_okay=False), help="E04/E06: write a scene per plan step here.")
 @click.option("--chart", "chart", type=click.Path(dir_okay=False), metavar="FILE.png|svg",
               help="With --out: also draw the plan's timeline (Gantt chart, minutes from --costs durations).")
@@ -73,7 +75,7 @@ SEED_HELP = ("Symbolic runs: tie-breaking (0 keeps operator order, others shuffl
 @guarded
 @batch_hook("plan")
 def command(term: Terminal, inputs, experiment, search, heuristic, weight, optimal, anytime, costs_file, timeout, seed, out,
-            as_json, free_order, render_dir, chart=None) -> int:
+            as_json, free_order, render_dir, chart=None, clearance=0.0) -> int:
     """Plan with the built-in heuristic search planner or the TAMP loop.
 
     DOMAIN PROBLEM are PDDL files; a single DESIGN (JSON) needs --experiment:
@@ -110,7 +112,8 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
         if chart:
             _check_chart(chart, out)
         code = run_tamp(term, inputs[0], experiment=exp, free_order=free_order, costs=costs_file, timeout=timeout,
-                        seed=seed, out=out, as_json=as_json, render_dir=render_dir, search=search, heuristic=heuristic)
+                        seed=seed, out=out, as_json=as_json, render_dir=render_dir, search=search, heuristic=heuristic,
+                        clearance=clearance)
         return _chart(term, code, chart, out, costs_file, inputs) if chart else code
     if anytime and timeout is None:
         raise InputError([Problem("--anytime", "expected --timeout S with --anytime, found none")])

@@ -21,7 +21,8 @@ from cli.terminal import Terminal
 
 def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: bool = False, costs: str | None = None,
              timeout: float | None = None, seed: int = 0, out: str | None = None, as_json: bool = False,
-             render_dir: str | None = None, search: str = "lazy-gbfs", heuristic: str | None = None) -> int:
+             render_dir: str | None = None, search: str = "lazy-gbfs", heuristic: str | None = None,
+             clearance: float = 0.0) -> int:
     """Plan ``experiment`` for the design at ``design_path`` with the TAMP loop; returns the exit code."""
     from cli.planout import PlanWriter
     from cli.progress import progress_for
@@ -59,7 +60,7 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
         try:
             result = plan_tamp(design, experiment, rng=np.random.default_rng(seed), free_order=free_order, costs=cost_map,
                                timeout=timeout, search=search, heuristic=heuristic, search_seed=0, progress=show.tamp,
-                               on_plan=on_plan)
+                               on_plan=on_plan, stream_options={"clearance": clearance} if clearance else None)
         except KeyboardInterrupt:
             if writer.best is None:
                 raise

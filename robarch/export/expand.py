@@ -40,6 +40,8 @@ class ExpandOptions:
     escape: bool = True
     #: replay the plan's recorded robot motions (``robot_motions``) where it has them
     replay: bool = True
+    #: mm every motion computed here keeps between non-allowed pairs, along the whole motion (docs/geometry.md)
+    clearance: float = 0.0
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -112,7 +114,9 @@ def expand(cell, plan_input: PlanInput, *, options: ExpandOptions | None = None)
 
     opt = options or ExpandOptions()
     popt = ProcessOptions(seed=opt.seed, n_gantry=opt.n_gantry, return_home=opt.return_home, escape=opt.escape,
-                          transit=TransitOptions(iterations=opt.transit_iterations, retries=opt.transit_retries))
+                          clearance=opt.clearance,
+                          transit=TransitOptions(iterations=opt.transit_iterations, retries=opt.transit_retries,
+                                                 clearance=opt.clearance))
     plan = plan_input.plan
     recorded = None
     if opt.replay and plan_input.robot_motions:

@@ -61,6 +61,7 @@ def test_a_station_out_of_reach_never_plans(where):
     from tests.tamp.conftest import blocked_approach_dict
 
     d = blocked_approach_dict()  # plans as it is (tests/tamp)
+    d["assembly_order"] = ["b0", "b1", "under", "top"]
     if where == "pickup":
         d["pickup_station"] = {"origin": [30000.0, 3000.0, 900.0], "xaxis": [0, 1, 0], "yaxis": [1, 0, 0]}
     else:

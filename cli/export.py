@@ -55,10 +55,10 @@ def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durat
 
     show = progress_for(term, enabled=not as_json, delay=0.0, title="export")
     with show:
-        return _export(term, show, plan, fmt, out, design, seed, render, as_json, durations)
+        return _export(term, show, plan, fmt, out, design, seed, render, as_json, durations, clearance)
 
 
-def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json, durations) -> int:
+def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json, durations, clearance: float = 0.0) -> int:
     show.note("reading the plan and the design")
     from robarch.design import load_design
     from robarch.export import ExpandOptions, expand

@@ -96,3 +96,18 @@ def test_generate_all_without_assembly_order(tmp_path):
     assert "E06 skipped: the design has no assembly_order" in r.output
     r = run_cli(["generate", f, "-e", "E06", "--out", tmp_path / "e06"], outputs=(tmp_path / "e06",))
     assert r.code == 2 and "assembly_order" in r.output
+
+
+def test_the_joint_cycle_search_has_no_recursion_limit():
+    """A chain of joints 5,000 long (the search recursed once per beam: RecursionError at ~1,000)."""
+    from types import SimpleNamespace as NS
+
+    from robarch.design.validate import _cycle_problems
+
+    n = 5000
+    beams = [NS(id=f"b{i}") for i in range(n)]
+    chain = [NS(earlier=f"b{i}", later=f"b{i + 1}") for i in range(n - 1)]
+    assert _cycle_problems(NS(beams=beams, joints=chain)) == []
+    (p,) = _cycle_problems(NS(beams=beams, joints=[*chain, NS(earlier=f"b{n - 1}", later="b2")]))
+    assert p.where == "joints" and p.message.startswith("joint order has a cycle: b2 -> b3 -> ")
+    assert p.message.endswith(f"b{n - 1} -> b2")

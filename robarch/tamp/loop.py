@@ -320,6 +320,10 @@ class _OutOfTime(Exception):
     pass
 
 
+class _NoRepair(Exception):
+    """The robot process failed where no trajectory or collision fact would help (args[0]: the Collision)."""
+
+
 class TampLoop:
     """One TAMP run of ``experiment`` (E04 or E06) on ``design``; :meth:`run` returns a :class:`TampResult`.
 
@@ -762,14 +766,19 @@ class TampLoop:
         return new
 
     # ------------------------------------------------------------------ 7. the final certificate
-    def certify(self, task: Task, plan: Plan) -> Certificate:
-        """The dense check once more, with clearances, and validation on the grounded task and on the
-        unstripped lifted domain with every certified and collision fact."""
+    def certify(self, task: Task, plan: Plan) -> Certificate | Collision:
+        """The dense check once more, with clearances and the robot process (pick-ups, tool storage, retracts,
+        free moves: :func:`robarch.tamp.certify.certify_process`), and validation on the grounded task and on
+        the unstripped lifted domain with every certified and collision fact. A process that cannot be
+        completed is returned as its :class:`Collision` (phase "process"; see :meth:`reject_process`)."""
         st = self.state
         ts = time.perf_counter()
         outcome = certify(self.geo, self.domain, plan, density=self.options.density)
         self.lap("certify", ts)
-        if isinstance(outcome, Collision):  # it passed moments ago: a bug
+        if isinstance(outcome, Collision):
+            if outcome.phase == "process":
+                return outcome
+            # the plan's own trajectories passed the same dense check moments ago: a bug
             raise InternalError(f"internal error: the certified plan failed its final check: {outcome}")
         ts = time.perf_counter()
         check = validate_plan(task, plan)
@@ -778,6 +787,23 @@ class TampLoop:
         if not (check.valid and full.valid):  # a bug, never bad input
             raise InternalError(f"internal error: the TAMP plan failed validation: {check if not check.valid else full}")
         return outcome
+
+    def reject_process(self, outcome: Collision) -> None:
+        """The robot process of the plan found no motion somewhere (a pick-up, a tool storage move, a free
+        move): a movable object in the way becomes a collision fact, else the trajectory the process could not
+        reach is dropped (its sampler gives another at the next level); the search starts again."""
+        st = self.state
+        self.report("certify", f"rejected: {outcome.message or outcome.obstacle}")
+        st.best, st.best_cost = None, None  # the plans published so far ran through the same process
+        if outcome.key is not None and outcome.trajectory is not None:
+            pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"
+            self.add_collision(pred, (outcome.trajectory, *(self.geo.pddl(x) for x in outcome.key)), outcome.robot_part)
+        elif outcome.trajectory is not None and outcome.trajectory in st.certified:
+            st.dropped += 1
+            st.certified.pop(outcome.trajectory)
+            self.regrounding()
+        else:
+            raise _NoRepair(outcome)
 
     # ------------------------------------------------------------------ the run
     def run(self) -> TampResult:
@@ -814,29 +840,39 @@ class TampLoop:
                     continue  # no plan can exist yet: sample more
                 if new == 0 and st.level > 1:
                     continue  # the same task as the level before
-                found = self.search_level()
-                if st.proofs:
-                    return self.finish(TampStatus.UNSOLVABLE_PROVEN)
-                if found is None:
-                    continue
-                task, plan, cert = found
-                if self.first_problem is not self.problem:  # warm start: improve over free orders
-                    task = self.ground(self.problem)
-                self.publish(plan, cert, task)
-                task, plan, cert = self.improve(task, plan, cert)
-                rounds = self.options.steer_rounds
-                for _ in range(rounds if rounds is not None else (2 if self.experiment == "E04" else 0)):
-                    if self.out_of_time() or not self.steer():
+                while True:
+                    found = self.search_level()
+                    if st.proofs:
+                        return self.finish(TampStatus.UNSOLVABLE_PROVEN)
+                    if found is None:
                         break
-                    task = self.ground(st.grounded_problem)
+                    task, plan, cert = found
+                    if self.first_problem is not self.problem:  # warm start: improve over free orders
+                        task = self.ground(self.problem)
+                    self.publish(plan, cert, task)
                     task, plan, cert = self.improve(task, plan, cert)
-                cert = self.certify(task, plan)
-                return self.finish(TampStatus.SOLVED, plan, cert)
+                    rounds = self.options.steer_rounds
+                    for _ in range(rounds if rounds is not None else (2 if self.experiment == "E04" else 0)):
+                        if self.out_of_time() or not self.steer():
+                            break
+                        task = self.ground(st.grounded_problem)
+                        task, plan, cert = self.improve(task, plan, cert)
+                    final = self.certify(task, plan)
+                    if isinstance(final, Certificate):
+                        return self.finish(TampStatus.SOLVED, plan, final)
+                    self.reject_process(final)
         except _OutOfTime:
             best = st.best
             if best is not None:  # the improvement ran out of time after a certified plan: keep it
-                return self.finish(TampStatus.SOLVED, best.plan, self.certify(st.last_task, best.plan))
+                final = self.certify(st.last_task, best.plan)
+                if isinstance(final, Certificate):
+                    return self.finish(TampStatus.SOLVED, best.plan, final)
+                st.best = None
             return self.finish(TampStatus.TIME_LIMIT)
+        except _NoRepair as exc:
+            st.best = None
+            self.report("certify", f"the robot process has no motion: {exc.args[0].message}")
+            return self.finish(TampStatus.UNSOLVABLE_INCOMPLETE)
 
 
 class _LoopIncumbent:
@@ -860,7 +896,6 @@ class _LoopIncumbent:
         return View(cache["c"], cache["ops"], cache["var"], cache["sym"])
 
     def offer(self, cand: list[int], what: str) -> Verdict:
-        loop = self.loop
         ts = time.perf_counter()
         try:
             return self._offer(cand, what)

@@ -15,8 +15,9 @@ an order first and improves the certified plan over free orders:
    beams every plan builds before it (the joints' partial order), then
    tested against every other beam of the finished structure. A beam whose
    motion hits beam ``x`` goes in before ``x``; joints put the earlier beam
-   first; a topological order of these constraints (ties: the design's beam
-   order) is the warm start. Each beam takes the one of its (up to
+   first; a topological order of these constraints is the warm start (among
+   the beams ready, one of the last beam's gripper type first — fewer tool
+   changes — then the design's beam order). Each beam takes the one of its (up to
    :data:`ORDER_MOTIONS`) motions with the fewest blockers; where the
    constraints form a cycle, the blocking constraints of the cycle's beam
    with the most blockers are dropped (the loop's lazy checks still decide);
@@ -25,7 +26,6 @@ an order first and improves the certified plan over free orders:
 
 from __future__ import annotations
 
-import heapq
 import time
 from collections.abc import Callable
 from dataclasses import replace
@@ -74,11 +74,33 @@ def blocking_graph(design: Design, cell: Workcell, rng: np.random.Generator, *, 
     return out
 
 
-def geometric_order(design: Design, cell: Workcell, rng: np.random.Generator, *, stream_options=None) -> tuple[str, ...]:
-    """A beam order from the blocking graph (see the module docstring)."""
+def symbolic_rank(design: Design, *, costs=None, timeout: float | None = None) -> dict[str, int] | None:
+    """Beam id -> its position in a symbolic E05 plan (free order, tools and clamps, no geometry; with
+    ``costs``), a good order for the tools; None when there is none within ``timeout``."""
+    from robarch.generate import generate
+    from robarch.pddl import Grounder, parse_domain, parse_problem
+    from robarch.search import solve
+
+    files = generate(design, "E05")
+    domain = parse_domain(files.domain, f"{design.name}-E05-domain.pddl")
+    task = Grounder(domain, parse_problem(files.problem, f"{design.name}-E05-problem.pddl", domain=domain)).ground()
+    res = solve(task, costs=costs, timeout=timeout)
+    if res.plan is None:
+        return None
+    ids = {b.id.lower(): b.id for b in design.beams}
+    order = [ids[a.args[0]] for a in res.plan.actions if a.name.startswith("assemble") and a.args and a.args[0] in ids]
+    if sorted(order) != sorted(ids.values()):
+        return None
+    return {b: i for i, b in enumerate(order)}
+
+
+def geometric_order(design: Design, cell: Workcell, rng: np.random.Generator, *, stream_options=None,
+                    rank: dict[str, int] | None = None) -> tuple[str, ...]:
+    """A beam order from the blocking graph (see the module docstring); ``rank`` breaks ties (default: the
+    design's beam order)."""
     graph = blocking_graph(design, cell, rng, stream_options=stream_options)
     ids = [b.id for b in design.beams]
-    rank = {b: i for i, b in enumerate(ids)}
+    rank = rank or {b: i for i, b in enumerate(ids)}
     # each beam's motion with the fewest blockers
     block = {b: min(graph.get(b) or [frozenset()], key=len) for b in ids}
     dropped: set[str] = set()
@@ -90,7 +112,7 @@ def geometric_order(design: Design, cell: Workcell, rng: np.random.Generator, *,
             if b not in dropped:
                 for x in block[b]:
                     before[x].add(b)
-        order, cycle = _topological(ids, before, rank)
+        order, cycle = _topological(ids, before, rank, {b.id: b.gripper_type for b in design.beams})
         if order is not None:
             return tuple(order)
         # a cycle: drop the blocking constraints of its beam with the most blockers
@@ -100,22 +122,27 @@ def geometric_order(design: Design, cell: Workcell, rng: np.random.Generator, *,
         dropped.add(worst)
 
 
-def _topological(ids, before: dict[str, set[str]], rank) -> tuple[list[str] | None, set[str]]:
+def _topological(ids, before: dict[str, set[str]], rank, kind=None) -> tuple[list[str] | None, set[str]]:
+    """Kahn's order of ``ids`` under ``before``; among the beams ready, one of the same ``kind`` (gripper type)
+    as the last beam first (fewer tool changes), then by ``rank``. (None, the beams left) on a cycle."""
+    kind = kind or {}
     indeg = {b: len(before[b]) for b in ids}
     after: dict[str, list[str]] = {b: [] for b in ids}
     for b, bs in before.items():
         for e in bs:
             after[e].append(b)
-    heap = [(rank[b], b) for b in ids if indeg[b] == 0]
-    heapq.heapify(heap)
-    out = []
-    while heap:
-        _, b = heapq.heappop(heap)
+    ready = {b for b in ids if indeg[b] == 0}
+    out: list[str] = []
+    last = None
+    while ready:
+        b = min(ready, key=lambda x: (kind.get(x) != last, rank[x]))
+        ready.discard(b)
         out.append(b)
+        last = kind.get(b)
         for x in after[b]:
             indeg[x] -= 1
             if indeg[x] == 0:
-                heapq.heappush(heap, (rank[x], x))
+                ready.add(x)
     if len(out) == len(ids):
         return out, set()
     return None, {b for b in ids if indeg[b] > 0}

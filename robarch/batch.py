@@ -174,8 +174,10 @@ def read_input(path: str | Path, role: str, where: str | None = None) -> InputFi
 def design_name(f: InputFile) -> str:
     """The design's ``name`` (top-level JSON key), else the file stem."""
     try:
-        name = json.loads(f.data).get("name")
-    except (ValueError, AttributeError, UnicodeDecodeError):
+        from robarch.io import parse_json
+
+        name = parse_json(f.data.decode("utf-8") if isinstance(f.data, bytes) else f.data, f.path).get("name")
+    except (InputError, ValueError, AttributeError, UnicodeDecodeError):
         name = None
     if isinstance(name, str) and re.fullmatch(r"[A-Za-z0-9_.+-]{1,100}", name):
         return name
@@ -245,9 +247,16 @@ def read_manifest(path: str | Path, *, experiments: Iterable[str]) -> tuple[list
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError([Problem(src, f"expected a readable manifest, found {getattr(exc, 'strerror', None) or exc}")]) from None
     try:
-        data = tomllib.loads(text) if p.suffix.lower() == ".toml" else json.loads(text)
+        if p.suffix.lower() == ".toml":
+            data = tomllib.loads(text)
+        else:
+            from robarch.io import parse_json
+
+            data = parse_json(text, src)  # depth, size and number limits, located (docs/fuzzing.md)
     except tomllib.TOMLDecodeError as exc:
         raise InputError([Problem(src, f"expected TOML, found a syntax error: {exc}")]) from None
+    except RecursionError:  # tomllib recurses once per nested array or inline table
+        raise InputError([Problem(src, "expected TOML nested at most a few hundred deep, found deeper nesting")]) from None
     except ValueError as exc:
         raise InputError([Problem(f"{src}:{getattr(exc, 'lineno', '?')}:{getattr(exc, 'colno', '?')}",
                                   f"expected JSON, found a syntax error: {getattr(exc, 'msg', exc)}")]) from None

@@ -111,3 +111,21 @@ def test_the_joint_cycle_search_has_no_recursion_limit():
     (p,) = _cycle_problems(NS(beams=beams, joints=[*chain, NS(earlier=f"b{n - 1}", later="b2")]))
     assert p.where == "joints" and p.message.startswith("joint order has a cycle: b2 -> b3 -> ")
     assert p.message.endswith(f"b{n - 1} -> b2")
+
+
+def test_batch_manifests_nested_deep_are_located(tmp_path):
+    """Found in this session: a batch manifest (JSON or TOML) nested thousands deep was a RecursionError."""
+    from robarch.batch import read_manifest
+    from robarch.errors import InputError
+
+    toml = tmp_path / "deep.toml"
+    toml.write_text('format = "robarch.batch/1"\ndesigns = ' + "[" * 5000 + "1" + "]" * 5000 + "\n")
+    js = tmp_path / "deep.json"
+    js.write_text('{"designs": ' + "[" * 3000 + "]" * 3000 + "}")
+    for f, where, what in ((toml, str(toml), "nested at most"), (js, f"{js}:1:", "expected JSON nested at most 64 deep")):
+        try:
+            read_manifest(f, experiments=["E05"])
+        except InputError as exc:
+            assert any(p.where.startswith(where) and what in p.message for p in exc.problems), exc
+        else:
+            raise AssertionError("a manifest nested thousands deep was accepted")

@@ -129,3 +129,23 @@ def test_batch_manifests_nested_deep_are_located(tmp_path):
             assert any(p.where.startswith(where) and what in p.message for p in exc.problems), exc
         else:
             raise AssertionError("a manifest nested thousands deep was accepted")
+
+
+def test_non_finite_numbers_in_durations_costs_and_action_maps_are_located(tmp_path):
+    design = ROOT / "fixtures" / "designs" / "CantiBoxLeft.json"
+    durations = ROOT / "fixtures" / "durations" / "CantiBoxLeft.json"
+    plan = ROOT / "fixtures" / "plans" / "CantiBoxLeft.E06.plan"
+    text = durations.read_text().replace("465.811229", "NaN", 1)
+    bad_d = tmp_path / "durations.json"
+    bad_d.write_text(text)
+    r = run_cli(["compare", design, "--durations", bad_d, "--plan", plan])
+    assert r.code == 2 and f"{bad_d}: durations_s.assemble_beam_by_clamping_method: expected a finite number, found NaN" in r.output
+    costs = tmp_path / "costs.json"
+    costs.write_text('{"pick_gripper_from_storage": Infinity}')
+    out = tmp_path / "out.plan"
+    r = run_cli(["plan", ROOT / "fixtures" / "designs" / "frame3.json", "-e", "E05", "--costs", costs, "--out", out], outputs=(out,))
+    assert r.code == 2 and f"{costs}: pick_gripper_from_storage: expected a finite number, found Infinity" in r.output
+    amap = tmp_path / "map.json"
+    amap.write_text('{"format": "robarch.action-map/1", "actions": {"x": [-Infinity]}}')
+    r = run_cli(["compare", design, "--durations", durations, "--plan", plan, "--action-map", amap])
+    assert r.code == 2 and f"{amap}: actions.x[0]: expected a finite number, found -Infinity" in r.output

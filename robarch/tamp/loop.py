@@ -309,6 +309,8 @@ class LoopState:
     last_task: Task | None = None
     times: dict[str, float] = field(default_factory=dict)
     proofs: list[Proof] = field(default_factory=list)
+    #: messages of the robot processes that failed the final certificate (see TampLoop.reject_process)
+    process_failures: list = field(default_factory=list)
     #: (stream, inputs, beam) already sampled with that beam in the sampler's scene (see TampLoop.steer)
     steered: set = field(default_factory=set)
     #: the best certified result so far
@@ -395,6 +397,13 @@ class TampLoop:
             diag = diagnose(self.geo, [(i.stream, i.inputs, sum(1 for n in i.outputs if n in st.certified), i.exhausted)
                                        for i in self.insts], st.blocked, status.value, level=st.level, searches=st.searches,
                             proofs=st.proofs if status.proven else ())
+            if st.process_failures and not status.proven:
+                from collections import Counter
+
+                seen = Counter(st.process_failures)
+                extra = "; ".join(f"{m}" + (f" ({n} plans)" if n > 1 else "") for m, n in seen.items())
+                diag = replace(diag, text=f"{diag.text} The robot process (pick-ups, tool storage, free moves) of "
+                                          f"{len(st.process_failures)} certified plan(s) failed: {extra}.")
         used = {}
         if plan is not None:
             for a in plan.actions:
@@ -794,6 +803,7 @@ class TampLoop:
         reach is dropped (its sampler gives another at the next level); the search starts again."""
         st = self.state
         self.report("certify", f"rejected: {outcome.message or outcome.obstacle}")
+        st.process_failures.append(outcome.message or f"{outcome.robot_part} hits {outcome.obstacle} at step {outcome.step + 1}")
         st.best, st.best_cost = None, None  # the plans published so far ran through the same process
         if outcome.key is not None and outcome.trajectory is not None:
             pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"

@@ -332,7 +332,7 @@ class RobotProcess:
         if self.q is None:
             self.home = self.transit.home_for(q_goal, checker)
             self.q = self.home
-        path = self._computed("free", lambda: self._plan_free(checker, q_goal, tag, goal_dir))
+        path = self._computed("free", lambda: self._plan_free(checker, q_goal, tag, goal_dir), checker)
         if np.max(np.abs(path[0] - self.q)) > 1e-5 or np.max(np.abs(path[-1] - q_goal)) > 1e-5:
             raise self.fail(f"free move '{tag}': expected the recorded free move to run from the end of {self.q_from or 'home'} "
                             f"to the start of {self.goal_from or 'the next motion'}, found other ends")
@@ -367,7 +367,10 @@ class RobotProcess:
         if self.recorded is None:
             out = fn()
             entry = {"kind": kind, "q": None if out is None else np.asarray(out, dtype=float)}
-            if out is not None and checker is not None and len(out) > 1:
+            if out is not None and kind == "free" and checker is not None:  # certified by the transit planner
+                ok, bound, n = self.transit.path_check(np.asarray(out, dtype=float), checker)
+                entry.update(bound=bound, checked=n)
+            elif out is not None and checker is not None and len(out) > 1:
                 pc = certify_path(checker, SweepBound(self.model, checker.attached), np.asarray(out, dtype=float),
                                   clearance=effective_clearance(self.opt.clearance))
                 if not pc.ok:
@@ -375,9 +378,6 @@ class RobotProcess:
                     raise self.fail(f"{kind} motion: between waypoints {pc.index + 1} and {pc.index + 2} ({pc.t:.0%}) closer than the "
                                     f"clearance of {self.opt.clearance:g} mm: {where}")
                 entry.update(bound=pc.bound, checked=pc.waypoints)
-            elif out is not None and kind == "free":
-                ok, bound, n = self.transit.path_check(np.asarray(out, dtype=float), self.checker())
-                entry.update(bound=bound, checked=n)
             self.record[rec].append(entry)
             return out
         items = self.recorded[rec] if rec < len(self.recorded) else ()
@@ -826,7 +826,7 @@ class RobotProcess:
         # back up the way in where the whole approach was retracted and that way is clear with the beam in place
         if entry is not None and len(back) == len(path):
             checker = self.checker()
-            up = self._computed("up", lambda: entry[::-1] if self.transit.path_free(entry[::-1], checker) else None)
+            up = self._computed("up", lambda: entry[::-1] if self.transit.path_certified(entry[::-1], checker) else None)
             if up is not None:
                 self.run(mv, "linear", f"Linear retract to safe height after placing {blabel}", up, "transit",
                          source=self.source(traj, backwards=True))

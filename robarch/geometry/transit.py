@@ -68,10 +68,30 @@ class TransitPlanner:
         self._seg_check: dict = {}
 
     # ------------------------------------------------------------------ the cascade
+    #: a found free move whose segment fails certification is planned again without that segment, this often
+    CERTIFY_ROUNDS = 6
+
     def plan(self, checker: CollisionChecker, a: np.ndarray, b: np.ndarray, *, a_dir: np.ndarray | None = None,
              b_dir: np.ndarray | None = None, label: str = "free move") -> MotionResult:
-        """A free move from ``a`` to ``b`` (both included), or why none was found."""
-        a, b = np.asarray(a, float), np.asarray(b, float)
+        """A free move from ``a`` to ``b`` (both included), certified along its whole length
+        (:meth:`certify_segment`), or why none was found. The stages propose paths with the quick
+        check (:meth:`segment_free`); a proposal with a segment that fails certification is planned again
+        with that segment ruled out."""
+        r: MotionResult | None = None
+        for _ in range(self.CERTIFY_ROUNDS):
+            r = self._cascade(checker, np.asarray(a, float), np.asarray(b, float), a_dir, b_dir, label)
+            if not r.ok:
+                return r
+            bad = [k for k in range(len(r.q) - 1) if not self.certify_segment(r.q[k], r.q[k + 1], checker)]
+            if not bad:
+                return r
+        c = self._seg_check.get((np.asarray(r.q[bad[0]], float).tobytes(), np.asarray(r.q[bad[0] + 1], float).tobytes()))
+        h = c.hit if c is not None else None
+        return MotionFailure(FailureReason.COLLISION, f"no free move keeps the clearance between its points ({h})" if h else
+                             "no free move keeps the clearance between its points", label, h.robot if h else None,
+                             h.obstacle if h else None)
+
+    def _cascade(self, checker, a, b, a_dir, b_dir, label) -> MotionResult:
         names = self.model.joint_names
         if np.max(np.abs(b - a)) < 1e-9 or self.segment_free(a, b, checker):
             return Trajectory("transit", label, names, np.stack([a, b]), details={"planner": "straight"})
@@ -94,9 +114,6 @@ class TransitPlanner:
                     found = np.concatenate([a[None], found, b[None]])
                 found[0], found[-1] = a, b
                 path = self.simplify(found, checker)
-                if not self.path_free(path, checker):  # RRT-Connect's own steps are checked at points only
-                    last = MotionFailure(FailureReason.COLLISION, "RRT-Connect's path does not keep the clearance between its points", label)
-                    continue
                 return Trajectory("transit", label, names, path, details={"planner": "rrt", "iterations": r.details.get("iterations")})
             last = r
             if r.at is not None and (x is a or x is b or y is a or y is b):
@@ -105,40 +122,60 @@ class TransitPlanner:
         return MotionFailure(last.reason, last.message, label, last.robot_part, last.obstacle, last.attempts, last.at)
 
     # ------------------------------------------------------------------ segments
-    def segment_free(self, a: np.ndarray, b: np.ndarray, checker: CollisionChecker) -> bool:
-        """Whether the straight joint-space segment a→b keeps every non-allowed pair
-        :attr:`TransitOptions.clearance` apart at every point (:func:`~robarch.geometry.sweep.certify_path`:
-        the swept-distance bound between checked points, densified until it holds). Remembered per checker."""
-        a, b = np.asarray(a, float), np.asarray(b, float)
+    def _memo(self, checker: CollisionChecker) -> None:
         if self._seg_checker is not checker:
             self._seg_checker, self._seg_cache, self._seg_check = checker, {}, {}
             self._sweep = SweepBound(self.model, checker.attached)
+
+    def segment_free(self, a: np.ndarray, b: np.ndarray, checker: CollisionChecker) -> bool:
+        """The quick check of the straight joint-space segment a→b: free at the clearance at points
+        :attr:`TransitOptions.step_mm` / :attr:`TransitOptions.step_rad` apart (every ``coarse``-th first),
+        and not ruled out by a failed certification. Remembered per checker."""
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        self._memo(checker)
         key = (a.tobytes(), b.tobytes())
         hit = self._seg_cache.get(key)
         if hit is not None:
             return hit
         o = self.options
-        # a coarse look first (every coarse-th point of the old resolution, at the clearance): most candidate
-        # segments of a staged free move collide, and this finds that at a fraction of the cost
-        res = np.where(self.model.joint_prismatic, 1.0 / o.step_mm, 1.0 / o.step_rad)
-        k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)) / max(1, o.coarse))))
-        t = np.linspace(0.0, 1.0, k + 1)[:, None]
         c = effective_clearance(o.clearance)
-        free = not checker.colliding(a[None] + t * (b - a)[None], margin=c).any()
-        check = certify_path(checker, self._sweep, np.stack([a, b]), clearance=c) if free else None
-        free = check is not None and check.ok
+        res = np.where(self.model.joint_prismatic, 1.0 / o.step_mm, 1.0 / o.step_rad)
+        k = max(1, int(np.ceil(np.max(np.abs((b - a) * res)))))
+        Q = a[None] + np.linspace(0.0, 1.0, k + 1)[:, None] * (b - a)[None]
+        # every coarse-th point first: most candidate segments of a staged free move collide, and a
+        # coarse pass finds that at a fraction of the cost
+        coarse = np.zeros(len(Q), dtype=bool)
+        coarse[:: max(1, o.coarse)] = True
+        coarse[-1] = True
+        free = not checker.colliding(Q[coarse], margin=c).any()
+        if free and not coarse.all():
+            free = not checker.colliding(Q[~coarse], margin=c).any()
         self._seg_cache[key] = free
-        self._seg_check[key] = check
         return free
+
+    def certify_segment(self, a: np.ndarray, b: np.ndarray, checker: CollisionChecker) -> bool:
+        """Whether the segment a→b keeps every non-allowed pair :attr:`TransitOptions.clearance` apart at every
+        point (:func:`~robarch.geometry.sweep.certify_path`); a segment that does not is ruled out."""
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        self._memo(checker)
+        key = (a.tobytes(), b.tobytes())
+        if key not in self._seg_check:
+            self._seg_check[key] = certify_path(checker, self._sweep, np.stack([a, b]),
+                                                clearance=effective_clearance(self.options.clearance))
+            if not self._seg_check[key].ok:
+                self._seg_cache[key] = False
+        return self._seg_check[key].ok
+
+    def path_certified(self, path: np.ndarray, checker: CollisionChecker) -> bool:
+        return all(self.segment_free(p, q, checker) and self.certify_segment(p, q, checker) for p, q in zip(path[:-1], path[1:]))
 
     def path_check(self, path: np.ndarray, checker: CollisionChecker) -> tuple[bool, float, int]:
         """``(every segment certified, the largest bound between checked points, points checked)``."""
         ok, bound, n = True, 0.0, 0
         for a, b in zip(path[:-1], path[1:]):
-            ok = self.segment_free(a, b, checker) and ok
-            c = self._seg_check.get((np.asarray(a, float).tobytes(), np.asarray(b, float).tobytes()))
-            if c is not None:
-                bound, n = max(bound, c.bound), n + c.waypoints
+            ok = self.certify_segment(a, b, checker) and ok
+            c = self._seg_check[(np.asarray(a, float).tobytes(), np.asarray(b, float).tobytes())]
+            bound, n = max(bound, c.bound), n + c.waypoints
         return ok, bound, n
 
     def path_free(self, path: np.ndarray, checker: CollisionChecker) -> bool:

@@ -136,3 +136,45 @@ def test_plan_exit_0_means_export_exit_0(name, tmp_path):
     doc = tmp_path / f"{name}.plan.json"
     doc.write_text(json.dumps(plan_document(r, seed=0, design_file=str(design_path))))
     _export_all(doc, design_path)
+
+
+@pytest.mark.slow
+def test_exported_free_moves_are_clear_when_checked_densely(tmp_path):
+    """The issue's A151_M0: an exported free move (MoveAbsJ / PTP: joint interpolation) that passed its
+    checks at 0.05 rad steps cut through a beam between them. Every free move of the exported CantiBoxLeft
+    program, checked at points at most 10 mm of swept displacement apart (independently of the certificate's
+    adaptive densification), in the scene of its plan step, is clear."""
+    from robarch.design import load_design
+    from robarch.export.planfile import read_plan_input
+    from robarch.geometry.process import RobotProcess
+    from robarch.geometry.sweep import SweepBound
+    from robarch.tamp.document import plan_document
+
+    design_path = FIXTURES / "CantiBoxLeft.json"
+    design = load_design(design_path)
+    r = _plan(design, timeout=120.0)
+    assert r.status.solved
+    doc = tmp_path / "left.plan.json"
+    doc.write_text(json.dumps(plan_document(r, seed=0, design_file=str(design_path))))
+    plan_input, _ = read_plan_input(doc)
+    free = []
+
+    class Recheck(RobotProcess):  # the movements export formats, with the scene each runs in
+        def motion(self, kind, tag, q, speed, **kw):
+            if kind == "free":
+                free.append((tag, np.asarray(q, float), self.checker()))
+            return super().motion(kind, tag, q, speed, **kw)
+
+    cell = Workcell.from_design(design)
+    Recheck(cell, plan_input.plan.actions, plan_input.trajectories, recorded=plan_input.robot_motions).run_plan()
+    assert len(free) > 50
+    points = 0
+    for tag, q, checker in free:
+        sweep = SweepBound(cell.model, checker.attached)
+        for a, b in zip(q[:-1], q[1:]):
+            n = max(1, int(np.ceil(float(sweep.delta(b - a)) / 10.0)))
+            P = a[None] + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a)[None]
+            points += len(P)
+            bad = checker.colliding(P)
+            assert not bad.any(), f"{tag}: {checker.check(P[int(np.flatnonzero(bad)[0])])}"
+    assert points > 10 * len(free)

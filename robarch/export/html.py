@@ -16,7 +16,7 @@ minutes, certified clearance) that jumps to the step's focus (the moment its
 beam or tool changes hands), camera presets. The current step's beams and
 tools are highlighted. The page writes its state (step, minute, highlighted
 objects, errors) into ``<pre id="state">`` and the title, and opens at
-``#step=K`` (0-based) and with camera ``cam=NAME`` (``#step=4&cam=structure``) when the address says so — what the browser test reads.
+``#step=K`` (0-based) and with camera ``cam=NAME`` (``#step=4&cam=structure``), ``speed=S`` (robot minutes per second) and ``play`` when the address says so — what the browser test reads.
 """
 
 from __future__ import annotations
@@ -457,5 +457,8 @@ _SCRIPT = r"""
   if (cam && CAMS[cam[1]]) Plotly.relayout(gd, {"scene.camera": CAMS[cam[1]]});
   const m = /step=(\d+)/.exec(location.hash);
   if (m && Number(m[1]) < byStep.length) jump(Number(m[1])); else show(0);
+  const sp = /speed=([\d.]+)/.exec(location.hash);
+  if (sp) { const o = document.createElement("option"); o.value = sp[1]; o.textContent = sp[1] + " min/s"; const sel = document.getElementById("speed"); sel.appendChild(o); sel.value = sp[1]; }
+  if (/\bplay\b/.test(location.hash)) document.getElementById("play").click();
 })();
 """

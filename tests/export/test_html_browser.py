@@ -70,3 +70,11 @@ def test_the_canvas_is_drawn(page, tmp_path):
     yellow = lit & (g / r > 0.7) & (b / r < 0.25)  # the highlighted beam, shaded
     assert int(orange.sum()) > 50, "no robot drawn"
     assert int(yellow.sum()) > 50, "no highlighted beam drawn"
+
+
+def test_playing_advances_the_plan(page):
+    replay, *_ = mini_replay()
+    start = replay.steps[1]
+    state, stderr = page_state(f"{page.as_uri()}#step={start.index}&speed=0.5&play")
+    assert state["errors"] == [] and console_errors(stderr) == []
+    assert state["time"] > start.t1 and state["step"] > start.index

@@ -151,7 +151,29 @@ def reach_proofs(cell: Workcell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -5
                 out.append(Proof("out of reach", f"{j.earlier}-{j.later}", f"the clamp on joint {j.earlier}-{j.later} is out "
                                  f"of reach in both placements (wrist centre {min(gaps):.0f} mm beyond the arm's stretch)",
                                  f"clamp {j.earlier}-{j.later}"))
+    return out + station_proofs(cell, grasp_offsets=grasp_offsets, clamps=clamps)
+
+
+def station_proofs(cell: Workcell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -500.0), clamps: bool = True) -> list[Proof]:
+    """(B, geometry-cert) Beams that cannot be picked up at the pickup station in any grasp, and tool types a
+    plan needs (a beam's gripper type, a clamped joint's clamp type) none of whose tools' storage is within
+    reach (:func:`robarch.geometry.reach.station_proofs`)."""
+    from robarch.geometry.reach import station_proofs as unreachable
+
+    design = cell.design
+    found = unreachable(cell, grasp_offsets=grasp_offsets)
+    beams = {b.id for b in design.beams}
+    out = [Proof("out of reach", e, m, f"pick up {e}") for e, m in found if e in beams]
+    far = {e: m for e, m in found if e not in beams}
+    needed = {b.gripper_type for b in design.beams}
+    if clamps:
+        needed |= {j.clamp_type for j in design.clamped_joints()}
+    for ttype in sorted(needed):
+        tids = cell.tools_of_type(ttype)
+        if tids and all(t in far for t in tids):
+            out.append(Proof("out of reach", tids[0], "; ".join(far[t] for t in tids) + f" (every {ttype} a plan could use)",
+                             f"storage of {tids[0]}"))
     return out
 
 
-__all__ = ["PENETRATION_MM", "Proof", "REACH_MARGIN_MM", "clamp_placement_proofs", "reach_proofs"]
+__all__ = ["PENETRATION_MM", "Proof", "REACH_MARGIN_MM", "clamp_placement_proofs", "reach_proofs", "station_proofs"]

@@ -70,6 +70,7 @@ def test_a_station_out_of_reach_never_plans(where):
                 t["storage"]["origin"] = [3000.0, -9000.0, 900.0]
     r = _plan(build_design(d, f"{where}.json"), timeout=20.0)
     assert not r.status.solved and r.plan is None
+    assert r.status.proven  # analytically: the wrist centre is beyond the arm's stretch from every gantry position
     text = json.dumps(r.diagnosis.to_dict()) if r.diagnosis else ""
     assert ("pick up" in text or "pickup station" in text) if where == "pickup" else "storage" in text
 

@@ -167,6 +167,10 @@ def _chart(term: Terminal, code: int, chart: str, out: str, costs_file: str | No
 
 def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heuristic, weight, optimal, anytime,
                   costs_file, timeout, seed, out, as_json) -> int:
+    from robarch.deadline import Deadline
+
+    # reading, generating and grounding count against --timeout (exit 11), from the process start
+    deadline = Deadline.for_command(timeout)
     from cli.planout import PlanWriter
     from cli.progress import progress_for
     from robarch.errors import InputError, Problem
@@ -175,10 +179,7 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     from robarch.search import Status, solve, validate_plan
     from robarch.search.costs import load_costs
 
-    from robarch.deadline import Deadline
-
     t_start = time.perf_counter()
-    deadline = Deadline.after(timeout)  # reading, generating and grounding count against --timeout too (exit 11)
     times: dict[str, float] = {}
     design = None
     if len(inputs) == 2:
@@ -232,7 +233,7 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     with show:
         try:
             result = solve(task, search=search, heuristic=heuristic, weight=weight, optimal=optimal, anytime=anytime,
-                           timeout=None if timeout is None else max(1e-3, timeout - (time.perf_counter() - t_start)),
+                           timeout=None if timeout is None else max(1e-3, deadline.remaining()),
                            seed=seed, costs=costs, progress=show.message, on_plan=on_plan)
         except KeyboardInterrupt:
             if writer.best is None:

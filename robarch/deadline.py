@@ -39,6 +39,17 @@ class Deadline:
         return cls(time.monotonic() + float(seconds), float(seconds))
 
     @classmethod
+    def for_command(cls, seconds: float | None) -> Deadline:
+        """A command-line ``--timeout``: counted from the start of the process (interpreter start-up
+        and imports included, as ``time`` measures the command) when the process is young, else
+        from now (the command runs inside a longer-lived process: tests, a batch worker)."""
+        if seconds is None:
+            return cls()
+        age = _process_age()
+        lead = age if age is not None and age < YOUNG_PROCESS_S else 0.0
+        return cls(time.monotonic() - lead + float(seconds), float(seconds))
+
+    @classmethod
     def none(cls) -> Deadline:
         return cls()
 
@@ -56,3 +67,21 @@ class Deadline:
 
 
 NO_DEADLINE = Deadline()
+
+#: a process younger than this (s) when a command starts is that command's own process
+YOUNG_PROCESS_S = 5.0
+
+
+def _process_age() -> float | None:
+    """Seconds since this process started (Linux /proc), else None."""
+    import os
+
+    try:
+        with open("/proc/self/stat", encoding="ascii") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        start = int(fields[19]) / os.sysconf("SC_CLK_TCK")  # field 22: start time, ticks since boot
+        with open("/proc/uptime", encoding="ascii") as f:
+            up = float(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
+    return max(0.0, up - start)

@@ -80,3 +80,11 @@ def test_an_expired_deadline_stops_a_small_design_at_once(tmp_path):
         load_design(f, deadline=Deadline.after(0.0))
     r = run_cli(["plan", f, "-e", "E05", "--timeout", "30"])
     assert r.code == 0
+
+
+def test_a_command_deadline_counts_from_a_young_process_start_only():
+    """In a long-lived process (this test run) --timeout counts from now; the console script's own
+    process counts its start-up too (tested through the subprocess above)."""
+    d = Deadline.for_command(10.0)
+    assert d.seconds == 10.0 and 9.0 < d.remaining() <= 10.0
+    assert Deadline.for_command(None).remaining() is None and not Deadline.for_command(None).expired()

@@ -330,8 +330,9 @@ def load_robot(
         o[:3, 3] *= scale
         origin[i] = o
         if j.name in parked:  # another arm's joint: fixed where it is parked
-            a = np.array(j.axis if j.axis is not None else (1.0, 0.0, 0.0), dtype=float)
-            origin[i] = o @ _joint_motion(a / np.linalg.norm(a), parked[j.name], j.type == "prismatic", scale)
+            a = _unit_axis(j, path, problems)
+            if a is not None:
+                origin[i] = o @ _joint_motion(a, parked[j.name], j.type == "prismatic", scale)
             continue
         if j.type == "fixed":
             continue
@@ -343,8 +344,8 @@ def load_robot(
             continue
         k = actuated.index(j.name)
         ljoint[i] = k
-        a = np.array(j.axis if j.axis is not None else (1.0, 0.0, 0.0), dtype=float)
-        axis[i] = a / np.linalg.norm(a)
+        a = _unit_axis(j, path, problems)
+        axis[i] = a if a is not None else (1.0, 0.0, 0.0)
         prism[i] = j.type == "prismatic"
         jpris[k] = prism[i]
         lim = j.limit
@@ -526,6 +527,18 @@ MAX_MESH_PIECES = 32
 
 #: the largest length a URDF may give (mm, after ``scale``), the design's coordinate range
 URDF_LIMIT_MM = 1e6
+
+
+def _unit_axis(j, path, problems) -> np.ndarray | None:
+    """The joint's axis as a unit vector (URDF default x), or None with a problem for an axis that
+    is not three finite numbers of non-zero length."""
+    a = np.array(j.axis if j.axis is not None else (1.0, 0.0, 0.0), dtype=float).ravel()
+    n = float(np.linalg.norm(a)) if a.shape == (3,) and np.all(np.isfinite(a)) else 0.0
+    if n < 1e-12 or n > URDF_LIMIT_MM:
+        problems.append(Problem(f"{path.name}: joint {j.name}", f"expected an axis of three finite numbers, not all 0, "
+                                                               f"found ({', '.join(f'{v:g}' for v in a)})"))
+        return None
+    return a / n
 
 
 def _number_problems(path, order, origin, axis, actuated, lower, upper) -> list[Problem]:

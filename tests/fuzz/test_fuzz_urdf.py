@@ -58,3 +58,15 @@ def test_a_hostile_urdf_origin_is_a_located_input_error(tmp_path, bad):
     r = run_cli(["plan", tmp_path / "d.json", "-e", "E04", "--timeout", "30", "--out", out], outputs=(out,))
     assert r.code == 2
     assert "robot.urdf: link gantry_x_link: expected a finite joint origin within ±1e+06 mm" in r.output
+
+
+@pytest.mark.parametrize("axis", ["", "0 0 0", "nan 0 0", "1 0", "1 0 0 0"])
+def test_a_bad_joint_axis_is_a_located_input_error(tmp_path, axis):
+    """Found by make fuzz: <axis xyz=""/> was a ValueError (numpy broadcast), exit 1."""
+    from robarch.geometry.robot import load_robot
+
+    f = tmp_path / "robot.urdf"
+    f.write_text(URDF.replace('<axis xyz="1 0 0"/>', f'<axis xyz="{axis}"/>', 1))
+    with pytest.raises(InputError) as info:
+        load_robot(f)
+    assert any(p.where.startswith("robot.urdf: joint ") for p in info.value.problems), info.value

@@ -91,7 +91,13 @@ def _validate(rows, designs, experiment: str, domains: tuple[str, ...], problems
             raise InputError([Problem("--domain/--problem", f"expected one --domain (or one per design) and one "
                                                             f"--problem per design ({n}), found {len(domains)} "
                                                             f"and {len(problems)}")])
-        texts = {p: Path(p).read_text(encoding="utf-8") for p in (*domains, *problems) if Path(p).is_file()}
+        texts = {}
+        for p in (*domains, *problems):
+            if Path(p).is_file():
+                try:
+                    texts[p] = Path(p).read_text(encoding="utf-8")
+                except (OSError, UnicodeDecodeError) as exc:
+                    raise InputError([Problem(p, f"expected a readable UTF-8 PDDL file, found: {exc}")]) from None
         for p in (*domains, *problems):
             if p not in texts:
                 raise InputError([Problem(p, "expected a PDDL file, found no such file")])

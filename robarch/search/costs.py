@@ -38,4 +38,7 @@ def load_costs(path) -> dict[str, float]:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
         raise InputError([Problem(str(path), f"expected a readable costs file, found {exc.strerror or exc}")], str(path)) from None
+    except UnicodeDecodeError as exc:
+        raise InputError([Problem(str(path), f"expected a UTF-8 costs file, found byte {exc.object[exc.start]:#04x} "
+                                             f"at offset {exc.start}")], str(path)) from None
     return parse_costs(text, str(path))

@@ -149,3 +149,38 @@ def test_non_finite_numbers_in_durations_costs_and_action_maps_are_located(tmp_p
     amap.write_text('{"format": "robarch.action-map/1", "actions": {"x": [-Infinity]}}')
     r = run_cli(["compare", design, "--durations", durations, "--plan", plan, "--action-map", amap])
     assert r.code == 2 and f"{amap}: actions.x[0]: expected a finite number, found -Infinity" in r.output
+
+
+def _binary_cases():
+    d = ROOT / "fixtures" / "designs" / "CantiBoxLeft.json"
+    du = ROOT / "fixtures" / "durations" / "CantiBoxLeft.json"
+    p = ROOT / "fixtures" / "plans" / "CantiBoxLeft.E06.plan"
+    f3 = ROOT / "fixtures" / "designs" / "frame3.json"
+    return {
+        "plan pddl": ["plan", "BIN", "BIN"],
+        "generate": ["generate", "BIN", "--out", "OUT"],
+        "plan design": ["plan", "BIN", "-e", "E05"],
+        "plan costs": ["plan", f3, "-e", "E05", "--costs", "BIN"],
+        "compare durations": ["compare", d, "--durations", "BIN", "--plan", p],
+        "compare plan": ["compare", d, "--durations", du, "--plan", "BIN"],
+        "compare domain": ["compare", d, "--durations", du, "--plan", p, "--domain", "BIN", "--problem", "BIN"],
+        "compare action map": ["compare", d, "--durations", du, "--plan", p, "--action-map", "BIN"],
+        "export plan": ["export", "BIN", "--design", d, "--format", "json", "--out", "OUT"],
+        "export design": ["export", p, "--design", "BIN", "--format", "json", "--out", "OUT"],
+    }
+
+
+import pytest  # noqa: E402
+
+
+@pytest.mark.parametrize("case", sorted(_binary_cases()))
+def test_a_file_that_is_not_utf8_is_bad_input_in_every_slot(tmp_path, case):
+    """Found in this session: --costs and compare --domain/--problem read non-UTF-8 files with a
+    UnicodeDecodeError (exit 1)."""
+    binary = tmp_path / "bin.json"
+    binary.write_bytes(b"\xff\xfe\x00bad")
+    out = tmp_path / "out"
+    args = [str(binary) if a == "BIN" else str(out) if a == "OUT" else a for a in _binary_cases()[case]]
+    r = run_cli(args, outputs=(out,))
+    assert r.code == 2, r
+    assert str(binary) in r.output or "bin.json" in r.output, r.output

@@ -173,14 +173,24 @@ def _binary_cases():
 import pytest  # noqa: E402
 
 
+@pytest.mark.parametrize("kind", ["binary", "folder", "missing", "empty"])
 @pytest.mark.parametrize("case", sorted(_binary_cases()))
-def test_a_file_that_is_not_utf8_is_bad_input_in_every_slot(tmp_path, case):
+def test_a_file_that_is_not_utf8_is_bad_input_in_every_slot(tmp_path, case, kind):
     """Found in this session: --costs and compare --domain/--problem read non-UTF-8 files with a
-    UnicodeDecodeError (exit 1)."""
+    UnicodeDecodeError (exit 1). Also a folder, a missing file and an empty file in each slot."""
     binary = tmp_path / "bin.json"
-    binary.write_bytes(b"\xff\xfe\x00bad")
+    if kind == "binary":
+        binary.write_bytes(b"\xff\xfe\x00bad")
+    elif kind == "folder":
+        binary.mkdir()
+    elif kind == "empty":
+        binary.write_bytes(b"")
     out = tmp_path / "out"
     args = [str(binary) if a == "BIN" else str(out) if a == "OUT" else a for a in _binary_cases()[case]]
     r = run_cli(args, outputs=(out,))
+    if kind == "empty" and case in ("compare plan", "export plan"):
+        assert r.code == 12, r  # an empty plan is a plan of no steps: it does not reach the goal
+        return
     assert r.code == 2, r
-    assert str(binary) in r.output or "bin.json" in r.output, r.output
+    if kind in ("binary", "missing"):
+        assert str(binary) in r.output or "bin.json" in r.output, r.output

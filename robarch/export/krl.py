@@ -85,7 +85,7 @@ def write_krl(program: Program, *, name: str | None = None) -> dict[str, str]:
     src = ["&ACCESS RVP", "&REL 1", f"DEF {stem}()", f"; robarch export: design {program.design}, robot {program.robot}",
            "; E1-E3: gantry " + ", ".join(program.model.joint_names[j] for j in program.gantry_joints) + " (mm)"]
     src += [f"SIGNAL {s} {kind}[{n}]" for s, (kind, n) in table.items()]
-    src += ["INI_ROBARCH()", f"PTP XHOME"]
+    src += ["INI_ROBARCH()", "PTP XHOME"]
     dat = ["&ACCESS RVP", "&REL 1", f"DEFDAT {stem}", f"DECL E6AXIS XHOME={_axis(program, program.home)}"]
     for a in program.actions:
         src += ["", f";FOLD {a.id} {a.name}: {a.tag}", f"; plan step {a.plan_index + 1}: {a.plan_action}"]

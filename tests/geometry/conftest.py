@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -17,6 +18,15 @@ TOOL_TYPES = {
     "CL3M": {"kind": "clamp", "angle_range_deg": [90, 155]},
     "SL1": {"kind": "screwdriver"},
 }
+
+
+def compas_fab_urdf(name: str) -> Path:
+    """A URDF of compas_fab's robot library (``abb_irb4600_40_255``, ``rfl``, …); skips without compas_fab."""
+    fab = pytest.importorskip("compas_fab", reason="compas_fab is a test extra (its robot library ships the URDFs)")
+    path = Path(fab.__file__).parent / "data" / "robot_library" / name / "urdf" / "robot_description.urdf"
+    if not path.is_file():
+        pytest.skip(f"compas_fab has no {name} model")
+    return path
 
 
 def rack(types: list[tuple[str, str]]) -> list[dict]:

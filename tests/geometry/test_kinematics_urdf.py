@@ -10,18 +10,11 @@ import numpy as np
 import pytest
 
 from robarch.errors import InputError
+from tests.geometry.conftest import compas_fab_urdf
 from robarch.geometry.kinematics import Kinematics
 from robarch.geometry.robot import builtin_urdf_path, load_robot
 
 ARM = [f"joint_{k}" for k in range(1, 7)]
-
-
-def _compas_fab_urdf(name: str) -> Path:
-    fab = pytest.importorskip("compas_fab", reason="compas_fab is a test extra (its robot library ships the URDFs)")
-    path = Path(fab.__file__).parent / "data" / "robot_library" / name / "urdf" / "robot_description.urdf"
-    if not path.is_file():
-        pytest.skip(f"compas_fab has no {name} model")
-    return path
 
 
 # ----------------------------------------------------------------------------- URDFs re-expressed in other frames
@@ -159,7 +152,7 @@ def test_a_tilted_wrist_axis_is_refused_naming_the_joint(tmp_path):
 
 def test_compas_fab_irb4600_urdf_solves_to_the_urdf_fk():
     """The ROS-Industrial IRB 4600-40/2.55 model compas_fab ships: J6 about its own z with pi/2 rounded to 1.57076."""
-    path = _compas_fab_urdf("abb_irb4600_40_255")
+    path = compas_fab_urdf("abb_irb4600_40_255")
     model = load_robot(path)
     kin = Kinematics.from_model(model)
     assert not kin.exact  # within tolerance of the layout: closed form, then polished
@@ -169,7 +162,7 @@ def test_compas_fab_irb4600_urdf_solves_to_the_urdf_fk():
 
 def test_robarch_fk_agrees_with_yourdfpy_on_the_compas_fab_model():
     yourdfpy = pytest.importorskip("yourdfpy")
-    path = _compas_fab_urdf("abb_irb4600_40_255")
+    path = compas_fab_urdf("abb_irb4600_40_255")
     model = load_robot(path)
     urdf = yourdfpy.URDF.load(str(path), load_meshes=False, build_collision_scene_graph=False)
     rng = np.random.default_rng(3)
@@ -183,7 +176,7 @@ def test_robarch_fk_agrees_with_yourdfpy_on_the_compas_fab_model():
 
 @pytest.mark.slow
 def test_compas_fab_irb4600_ten_thousand_poses():
-    path = _compas_fab_urdf("abb_irb4600_40_255")
+    path = compas_fab_urdf("abb_irb4600_40_255")
     model = load_robot(path)
     kin = Kinematics.from_model(model)
     worst, found = _check_ik(model, kin, 10_000, np.random.default_rng(11))

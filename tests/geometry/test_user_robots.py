@@ -10,18 +10,11 @@ import pytest
 
 from robarch.design import build_design
 from robarch.errors import InputError
+from tests.geometry.conftest import compas_fab_urdf
 from robarch.geometry.kinematics import Kinematics
 from robarch.geometry.robot import arm_on_gantry, builtin_robot, load_robot, robot_for_design
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "designs"
-
-
-def _library(name: str) -> Path:
-    fab = pytest.importorskip("compas_fab", reason="compas_fab is a test extra (its robot library ships the URDFs)")
-    path = Path(fab.__file__).parent / "data" / "robot_library" / name / "urdf" / "robot_description.urdf"
-    if not path.is_file():
-        pytest.skip(f"compas_fab has no {name} model")
-    return path
 
 
 def _yourdfpy_fk(text_or_path, cfg: dict, link: str, base: str | None = None) -> np.ndarray:
@@ -38,7 +31,7 @@ def _yourdfpy_fk(text_or_path, cfg: dict, link: str, base: str | None = None) ->
 
 
 def test_an_arm_urdf_hangs_under_the_builtin_gantry():
-    arm = _library("abb_irb4600_40_255")
+    arm = compas_fab_urdf("abb_irb4600_40_255")
     text = arm_on_gantry(arm)
     model = load_robot(arm, text=text)
     builtin = builtin_robot()
@@ -62,7 +55,7 @@ def test_an_arm_urdf_hangs_under_the_builtin_gantry():
 
 
 def test_mesh_links_take_the_srdf_disabled_pairs():
-    arm = _library("abb_irb4600_40_255")
+    arm = compas_fab_urdf("abb_irb4600_40_255")
     model = load_robot(arm)
     pairs = {frozenset((model.shapes[a].link, model.shapes[b].link)) for a, b in model.self_pairs}
     # the ROS-Industrial SRDF disables link_4-link_6 (their convex hulls overlap at the wrist by design)
@@ -72,7 +65,7 @@ def test_mesh_links_take_the_srdf_disabled_pairs():
 
 
 def test_one_arm_of_a_multi_arm_cell():
-    rfl = _library("rfl")
+    rfl = compas_fab_urdf("rfl")
     model = load_robot(rfl, arm="robot11")
     assert model.joint_names == ("bridge1_joint_EA_X", "robot11_joint_EA_Y", "robot11_joint_EA_Z",
                                  *(f"robot11_joint_{k}" for k in range(1, 7)))
@@ -96,7 +89,7 @@ def test_one_arm_of_a_multi_arm_cell():
 
 
 def test_parked_arms_follow_their_parking_values_in_yourdfpy():
-    rfl = _library("rfl")
+    rfl = compas_fab_urdf("rfl")
     model = load_robot(rfl, arm="robot11")
     q = np.zeros(model.dof)
     q[:3] = [5000.0, -3000.0, -2000.0]
@@ -121,7 +114,7 @@ def test_parked_arms_follow_their_parking_values_in_yourdfpy():
 
 
 def test_a_missing_arm_is_named_with_the_arms_there_are():
-    rfl = _library("rfl")
+    rfl = compas_fab_urdf("rfl")
     with pytest.raises(InputError, match=r"robot\.arm: expected the arm's flange link 'robot99_tool0'.*robot11, robot12"):
         load_robot(rfl, arm="robot99")
 
@@ -158,7 +151,7 @@ def test_design_robot_fields_are_checked():
 
 
 def test_a_design_names_an_arm_on_the_gantry(tmp_path):
-    arm = _library("abb_irb4600_40_255")
+    arm = compas_fab_urdf("abb_irb4600_40_255")
     d = build_design(_design({"urdf": str(arm), "mount": "gantry-irb4600"}), str(tmp_path / "d.json"))
     model = robot_for_design(d)
     assert model.dof == 9 and "link_6" in model.link_names
@@ -170,7 +163,7 @@ def test_cantibox_left_plans_and_exports_with_the_compas_fab_arm_on_the_gantry(t
 
     from cli.main import main
 
-    arm = _library("abb_irb4600_40_255")
+    arm = compas_fab_urdf("abb_irb4600_40_255")
     doc = json.loads((FIXTURES / "CantiBoxLeft.json").read_text())
     doc["robot"] = {"urdf": str(arm), "mount": "gantry-irb4600"}
     design = tmp_path / "CantiBoxLeft_irb4600.json"

@@ -133,6 +133,9 @@ def certify_path(checker: CollisionChecker, sweep: SweepBound, Q: np.ndarray, *,
         return PathCheck(True, c, 0.0, 1)
     dq = np.diff(Q, axis=0)
     full = sweep.delta(dq)  # (K-1,) bound of each whole segment
+    # short segments (a linear motion's 25 mm steps, near the structure) start at their own length: the slack cap
+    # sets the broad phase's reach, and a small one is cheaper per point where points are close anyway
+    cap = start_bound = float(min(start_bound, max(min_bound * 50, float(np.max(full, initial=0.0)))))
     k = np.maximum(1, np.ceil(full / start_bound)).astype(int)
     # points (segment, t), every segment from t = 0 to t = 1 (a waypoint between two segments appears twice)
     seg = np.repeat(np.arange(len(dq)), k + 1)

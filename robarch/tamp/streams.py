@@ -49,6 +49,7 @@ from robarch.geometry.motions import (
 )
 from robarch.geometry.process import pickup_segment, storage_segment
 from robarch.geometry.scene import ClampPlacement, beam_box, beam_pose
+from robarch.geometry.sweep import SweepBound, certify_path, effective_clearance
 from robarch.geometry.transforms import inverse, translation
 from robarch.pddl.ast import And, Atom, StreamDef, StreamFile
 
@@ -424,7 +425,7 @@ class GeometryStreams:
                 if hits:
                     h = hits[0]
                     return MotionFailure(FailureReason.COLLISION, f"start of the {distance:g} mm approach still in collision: {h}", label, h.robot, h.obstacle)
-            return r
+            return self._between(r, checker, att, label)
 
         return _SamplerPrep(label, "assemble", tuple(allowed), attached, attempt, beam_id, None, extra, req, 0)
 
@@ -447,15 +448,36 @@ class GeometryStreams:
         escape = self.escape and detach
         prefer = [b.id for b in cell.design.beams] if escape else None
 
+        between = None  # the sampler's scene, for the check between waypoints (built on the first try)
+
         def attempt(v: int, rng: np.random.Generator, n: int) -> MotionResult:
+            nonlocal between
             station = self.storage_motion(joint.clamp_type)
             if station is not None:
                 return station
-            return fn(cell, key, rng, clamp_id=cid, placement=pl, assembled=assembled, other_clamps={},
-                      distance=distance, step=step, n_gantry=n, extra_gantry=0, escape=escape, escape_prefer=prefer)
+            if between is None:
+                between = CollisionChecker(cell.model, cell.scene(assembled=assembled, clamps={}, on_robot=[cid]), attached=att)
+            return self._between(fn(cell, key, rng, clamp_id=cid, placement=pl, assembled=assembled, other_clamps={},
+                      distance=distance, step=step, n_gantry=n, extra_gantry=0, escape=escape, escape_prefer=prefer),
+                                 between, att, label)
 
         return _SamplerPrep(label, verb, (), [att], attempt, None, joint.key,
                             [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}], req, -1 if detach else 0)
+
+    def _between(self, r: MotionResult, checker: CollisionChecker, attached, label: str) -> MotionResult:
+        """``r`` if it keeps the clearance between its waypoints too (geometry/sweep.py, in the sampler's scene),
+        else why not: the certificate checks every point of a motion, so a sampler yields no motion it would reject."""
+        if not r.ok:
+            return r
+        pc = certify_path(checker, SweepBound(self.cell.model, attached), np.asarray(r.q, float),
+                          clearance=effective_clearance(self.clearance))
+        self.counters.waypoint_checks += pc.waypoints
+        if pc.ok:
+            return r
+        h = pc.hit
+        what = f"{h}, {pc.distance:.1f} mm" if h is not None and pc.distance is not None else "too many points"
+        return MotionFailure(FailureReason.COLLISION, f"between waypoints {pc.index + 1} and {pc.index + 2}: {what}", label,
+                             h.robot if h else None, h.obstacle if h else None)
 
     # -- the stations (tool storage, beam pick-up), as the robot process runs them
     #: tries (gantry samples each) for a station segment before it counts as not found

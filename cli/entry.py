@@ -9,11 +9,17 @@ from __future__ import annotations
 
 import sys
 
+#: True once :func:`run` started: the command has a process of its own (the console script,
+#: ``python -m cli.main``), so ``--timeout`` may count from the process start
+OWN_PROCESS = False
+
 
 def run(argv: list[str] | None = None) -> None:
+    global OWN_PROCESS
     from cli.interrupt import STOP
 
     STOP.install()
+    OWN_PROCESS = True
     try:
         import click
 

@@ -170,7 +170,10 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     from robarch.deadline import Deadline
 
     # reading, generating and grounding count against --timeout (exit 11), from the process start
-    deadline = Deadline.for_command(timeout)
+    from cli import entry
+
+    # in-process callers (click's test runner, an embedding program) count from now
+    deadline = Deadline.for_command(timeout) if entry.OWN_PROCESS else Deadline.after(timeout)
     from cli.planout import PlanWriter
     from cli.progress import progress_for
     from robarch.errors import InputError, Problem
@@ -247,10 +250,15 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     times.update(dict(result.statistics.times))
     plan = result.plan
     status = status_of(result.status, has_plan=plan is not None)
+    timed_out = None
+    if status == "solved" and not anytime and timeout is not None and deadline.expired():
+        # the deadline cut the plan's improvement short: the plan is not the run's full answer
+        status, timed_out = "stopped_early", "timeout"
     config = replace(config, description=result.configuration, heuristic=_used_heuristic(result.configuration, heuristic))
     statistics = {**result.statistics.as_dict(), "facts": len(task.facts), "operators": len(task.operators)}
     if plan is not None:
-        doc = PlanDocument.of_plan(plan, status=status, configuration=config, statistics=statistics, **fixed)
+        doc = PlanDocument.of_plan(plan, status=status, configuration=config, statistics=statistics, stopped=timed_out,
+                                   **fixed)
     else:
         doc = PlanDocument(status=status, configuration=config, statistics=statistics, **fixed)
     doc = _with_times(doc, times, t_start)

@@ -125,3 +125,23 @@ def test_help_says_what_the_seed_means_and_shows_examples(runner):
     text = " ".join(r.output.split())
     assert "Symbolic runs: tie-breaking" in text and "E04/E06: seeds the motion samplers" in text
     assert "Examples:" in r.output and "[default: lazy-gbfs]" in text
+
+
+def test_a_deadline_that_cut_the_improvement_is_stopped_early(runner, monkeypatch, tmp_path):
+    import time as _time
+
+    import robarch.search as search
+
+    real = search.solve
+
+    def slow_solve(*args, **kw):
+        result = real(*args, **kw)
+        _time.sleep(kw["timeout"] + 0.05)  # as if the improvement had run into the deadline
+        return result
+
+    monkeypatch.setattr(search, "solve", slow_solve)
+    out = tmp_path / "p.json"
+    r = runner.invoke(main, ["plan", str(DESIGN), "-e", "E05", "--timeout", "6", "--out", str(out)])
+    assert r.exit_code == 3, r.output
+    doc = json.loads(out.read_text())
+    assert doc["status"] == "stopped_early" and doc["stopped"] == "timeout" and doc["counts"]["assemble"] == 20

@@ -212,3 +212,34 @@ def test_a_checker_takes_the_scene_boxes_of_world_boxes(small_cell):
     np.testing.assert_array_equal(ch._s_half, [e / 2 for _, _, e, _ in wb])
     again = CollisionChecker(small_cell.model, scene, attached=ch.attached)  # the cached arrays
     np.testing.assert_array_equal(again._s_centre, ch._s_centre)
+
+
+def _plain_slack(ch: CollisionChecker, q, c: float, cap: float) -> float:
+    """Every non-allowed pair, no bounding-box pruning: min(gap - c) against the scene, (gap - c) / 2 between parts."""
+    from robarch.geometry.collision import obb_penetration
+
+    W = ch._robot_boxes(np.asarray(q, float)[None])[0]
+    best = cap
+    for m in range(len(ch._m_part)):
+        for s in range(ch._s_centre.shape[0]):
+            if not ch._env_mask[m, s]:
+                continue
+            gap = -obb_penetration(W[m][None, :3, 3], W[m][None, :3, :3], ch._m_half[m][None], ch._s_centre[s][None],
+                                   ch._s_rot[s][None], ch._s_half[s][None])[0]
+            best = min(best, gap - c)
+    for a, b in zip(*ch.self_pairs):
+        gap = -obb_penetration(W[a][None, :3, 3], W[a][None, :3, :3], ch._m_half[a][None], W[b][None, :3, 3],
+                               W[b][None, :3, :3], ch._m_half[b][None])[0]
+        best = min(best, (gap - c) / 2)
+    return best
+
+
+@pytest.mark.parametrize("c", [-1.0, 5.0])
+def test_batched_slack_is_the_slack_of_every_pair(small_cell, c):
+    rng = np.random.default_rng(11)
+    _, ch, _ = _scene_and_checker(small_cell, rng)
+    Q = _configs(small_cell, rng, 60)
+    fast = ch.slack(Q, clearance=c, cap=80.0)
+    plain = np.array([_plain_slack(ch, q, c, 80.0) for q in Q])
+    assert np.allclose(fast, plain, atol=1e-9)
+    assert (fast > 0).any() and (fast < 0).any()  # clear and too-close configurations both occur

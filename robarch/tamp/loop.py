@@ -369,6 +369,8 @@ class TampLoop:
         return None if self.deadline is None else max(1e-3, self.deadline - time.perf_counter())
 
     def count(self, name: str) -> int:
+        if not self._ready:  # interrupted during setup: nothing counted yet
+            return 0
         return getattr(self.geo.counters, name) - getattr(self._base, name)
 
     def report(self, phase: str, message: str = "") -> None:

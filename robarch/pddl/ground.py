@@ -52,7 +52,7 @@ from robarch.pddl.ast import (
     TypedName,
     When,
 )
-from robarch.pddl.normalize import conjuncts, lift_exists, nnf
+from robarch.pddl.normalize import lift_exists, nnf
 
 #: names of artificial operators (goal disjunctions); never shown in plans
 GOAL_OPERATOR = "__reach_goal"

@@ -14,7 +14,6 @@ from pathlib import Path
 
 from robarch.errors import InputError, Problem
 from robarch.pddl.ast import (
-    FALSE,
     OBJECT,
     TRUE,
     ActionDef,

@@ -559,7 +559,6 @@ def relocate_blocks(c: Compiled, ops: list[int], var, *, budget: Budget, max_rou
     bpost = {o: t for o, _, t in var.transitions}
     values = set(var.facts)
     cost = c.cost
-    keep, addm = c.keep_mask, c.add_mask
     ops = list(ops)
     for _ in range(max_rounds):
         budget.check(0)

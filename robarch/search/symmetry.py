@@ -23,7 +23,7 @@ import itertools
 from dataclasses import dataclass
 
 from robarch.pddl.ground import Task
-from robarch.search.compiled import Compiled, bits
+from robarch.search.compiled import Compiled
 
 
 @dataclass(frozen=True, slots=True)

@@ -58,6 +58,7 @@ import re
 from collections.abc import Mapping
 from typing import Any
 
+from robarch.design.model import ToolType, cross, derive_clamp_type, dot, joint_angle_deg, norm, sub, unit
 from robarch.errors import InputError, Problem
 
 MODEL_DTYPE = "compas_timber.model/TimberModel"
@@ -107,30 +108,6 @@ def is_model(data: Any) -> bool:
     return isinstance(data, dict) and data.get("dtype") == MODEL_DTYPE
 
 
-# ----------------------------------------------------------------------------- small vector helpers
-
-
-def _sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def _dot(a, b) -> float:
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def _norm(a) -> float:
-    return math.sqrt(_dot(a, a))
-
-
-def _unit(a):
-    n = _norm(a)
-    return (a[0] / n, a[1] / n, a[2] / n)
-
-
 class _Beam:
     __slots__ = ("guid", "id", "label", "origin", "xaxis", "yaxis", "length", "width", "height", "where")
 
@@ -141,7 +118,7 @@ class _Beam:
 
     @property
     def axis(self):
-        return _unit(self.xaxis)
+        return unit(self.xaxis)
 
     @property
     def center(self):
@@ -210,7 +187,7 @@ def _beams(elements: Any, problems: list[Problem]) -> list[_Beam]:
         height = _positive(d.get("height"), f"{where}.data.height", problems)
         if None in (origin, xaxis, yaxis, length, width, height):
             continue
-        if _norm(xaxis) < 1e-9 or _norm(yaxis) < 1e-9 or _norm(_cross(_unit(xaxis), _unit(yaxis))) < 1e-6:
+        if norm(xaxis) < 1e-9 or norm(yaxis) < 1e-9 or norm(cross(unit(xaxis), unit(yaxis))) < 1e-6:
             problems.append(Problem(f"{where}.data.frame", f"{label}: expected non-zero, non-parallel frame axes"))
             continue
         bid = name if name and _ID.match(name) and name not in taken else f"b{k}"
@@ -275,20 +252,20 @@ def _earlier_first(kind: str, a: _Beam, b: _Beam, rank: Mapping[str, int]) -> tu
 
 def _direction(kind: str, earlier: _Beam, later: _Beam):
     """Unit vector the later beam moves along into this joint."""
-    to_earlier = _sub(earlier.center, later.center)
+    to_earlier = sub(earlier.center, later.center)
     if kind in _LAP_LIKE:
-        n = _cross(earlier.axis, later.axis)
-        if _norm(n) > 1e-6:
-            n = _unit(n)
-            s = _dot(n, to_earlier)
+        n = cross(earlier.axis, later.axis)
+        if norm(n) > 1e-6:
+            n = unit(n)
+            s = dot(n, to_earlier)
             if abs(s) > _Z_TOL:
                 return n if s > 0 else (-n[0], -n[1], -n[2])
             return n if n[2] < 0 else (-n[0], -n[1], -n[2])  # centres level: come down
     # towards the earlier beam's axis, across it
     a = earlier.axis
-    off = _sub(to_earlier, tuple(_dot(to_earlier, a) * c for c in a))
-    if _norm(off) > _Z_TOL:
-        return _unit(off)
+    off = sub(to_earlier, tuple(dot(to_earlier, a) * c for c in a))
+    if norm(off) > _Z_TOL:
+        return unit(off)
     return _DOWN
 
 
@@ -353,16 +330,13 @@ def _rack(counts: list[tuple[str, int]]) -> list[dict]:
     return tools
 
 
-def _angle(a: _Beam, b: _Beam) -> float:
-    c = max(-1.0, min(1.0, _dot(a.axis, b.axis)))
-    return math.degrees(math.acos(c))
+#: the clamp types of the generated cell (the case study's), as the design declares them
+_CLAMPS = tuple(ToolType(id=t, kind="clamp", angle_range_deg=(float(lo), float(hi))) for t, (lo, hi) in _CLAMP_TYPES.items())
 
 
-def _clamp_type(angle: float) -> str | None:
-    for t, (lo, hi) in _CLAMP_TYPES.items():
-        if lo <= angle <= hi:
-            return t
-    return None
+def _clamp_type(earlier: _Beam, later: _Beam) -> str | None:
+    """The clamp type the design loader will derive for this joint (None: no clamp covers the angle)."""
+    return derive_clamp_type(joint_angle_deg(earlier, later), _CLAMPS)  # type: ignore[arg-type]
 
 
 def to_design(model: Mapping[str, Any], *, source: str = "<model>", mapping: Mapping[str, Any] | None = None,
@@ -399,7 +373,7 @@ def to_design(model: Mapping[str, Any], *, source: str = "<model>", mapping: Map
         kinds = [methods[k] for k, _ in into[b.guid]]
         if not kinds:
             method[b.guid] = "ground_connection"
-        elif all(k == "clamped" for k in kinds) and all(_clamp_type(_angle(e, b)) for _, e in into[b.guid]):
+        elif all(k == "clamped" for k in kinds) and all(_clamp_type(e, b) for _, e in into[b.guid]):
             method[b.guid] = "clamped"
         else:
             method[b.guid] = "screwed"
@@ -409,7 +383,7 @@ def to_design(model: Mapping[str, Any], *, source: str = "<model>", mapping: Map
         dirs = [_direction(k, e, b) for k, e in into[b.guid]]
         if dirs:
             s = tuple(sum(d[i] for d in dirs) for i in range(3))
-            direction = _unit(s) if _norm(s) > 0.5 * len(dirs) else _DOWN
+            direction = unit(s) if norm(s) > 0.5 * len(dirs) else _DOWN
         else:
             direction = _DOWN
         doc_beams.append({
@@ -431,7 +405,7 @@ def to_design(model: Mapping[str, Any], *, source: str = "<model>", mapping: Map
         if method[b.guid] == "clamped":
             need: dict[str, int] = {}
             for _, e in into[b.guid]:
-                t = _clamp_type(_angle(e, b))
+                t = _clamp_type(e, b)
                 need[t] = need.get(t, 0) + 1
             for t, n in need.items():
                 clamps_at_once[t] = max(clamps_at_once.get(t, 0), n)

@@ -16,20 +16,20 @@ METHODS = ("ground_connection", "clamped", "screwed")
 TOOL_KINDS = ("gripper", "clamp", "screwdriver")
 
 
-def _sub(a: Vec3, b: Vec3) -> Vec3:
+def sub(a: Vec3, b: Vec3) -> Vec3:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-def _dot(a: Vec3, b: Vec3) -> float:
+def dot(a: Vec3, b: Vec3) -> float:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def _cross(a: Vec3, b: Vec3) -> Vec3:
+def cross(a: Vec3, b: Vec3) -> Vec3:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 def norm(a: Vec3) -> float:
-    return math.sqrt(_dot(a, a))
+    return math.sqrt(dot(a, a))
 
 
 def unit(a: Vec3) -> Vec3:
@@ -47,7 +47,7 @@ class Frame:
 
     @property
     def zaxis(self) -> Vec3:
-        return _cross(self.xaxis, self.yaxis)
+        return cross(self.xaxis, self.yaxis)
 
     def matrix(self) -> list[list[float]]:
         """4×4 homogeneous transform (row-major lists) from local to world."""
@@ -63,7 +63,7 @@ class Frame:
     def from_axes(origin: Vec3, xaxis: Vec3, yhint: Vec3) -> "Frame":
         """Orthonormalise: x kept, y made orthogonal to x in the plane of ``yhint``."""
         x = unit(xaxis)
-        d = _dot(yhint, x)
+        d = dot(yhint, x)
         y = unit((yhint[0] - d * x[0], yhint[1] - d * x[1], yhint[2] - d * x[2]))
         return Frame(tuple(float(v) for v in origin), x, y)
 
@@ -198,7 +198,7 @@ class Design:
 
 def joint_angle_deg(a: Beam, b: Beam) -> float:
     """Angle between the beams' axis vectors (start→end), in degrees, 0..180."""
-    c = max(-1.0, min(1.0, _dot(a.axis, b.axis)))
+    c = max(-1.0, min(1.0, dot(a.axis, b.axis)))
     return math.degrees(math.acos(c))
 
 

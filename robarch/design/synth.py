@@ -62,7 +62,7 @@ from importlib import resources
 import numpy as np
 
 from robarch.design.contacts import TOUCH_TOLERANCE, pair_contact
-from robarch.design.model import Beam, Frame, unit
+from robarch.design.model import Beam, Frame, ToolType, derive_clamp_type, joint_angle_deg, unit
 
 KINDS = ("wall", "portal", "tower", "cell", "frame")
 MIN_SIZE, MAX_SIZE = 5, 400
@@ -236,7 +236,7 @@ class _Builder:
             for other in e.on:
                 joints.append({"earlier": other, "later": e.id})
                 if e.method == "clamped":
-                    ct = _clamp_type(_angle(self.by_id[other].value, e.value))
+                    ct = _clamp_type(self.by_id[other].value, e.value)
                     need[ct] = need.get(ct, 0) + 1
             for ct, n in need.items():
                 clamp_need[ct] = max(clamp_need.get(ct, 0), n)
@@ -287,13 +287,18 @@ def _gripper_for(length: float) -> str:
     return "PG500" if length <= 1200.0 else ("PG1000" if length <= 2500.0 else "PG1500")
 
 
-def _angle(a: Beam, b: Beam) -> float:
-    c = max(-1.0, min(1.0, sum(p * q for p, q in zip(a.axis, b.axis))))
-    return math.degrees(math.acos(c))
+#: the clamp types above as the design model reads them (derived clamp types come from their ranges)
+_CLAMPS = tuple(ToolType(id=k, kind="clamp", angle_range_deg=tuple(float(a) for a in v["angle_range_deg"]))
+                for k, v in TOOL_TYPES.items() if v["kind"] == "clamp")
 
 
-def _clamp_type(angle: float) -> str:
-    return "CL3" if angle <= 90.0 + 1e-9 else "CL3M"
+def _clamp_type(a: Beam, b: Beam) -> str:
+    """The clamp type the loader derives for the joint of ``a`` (earlier) and ``b`` (a clamped beam is only made
+    where one covers the angle)."""
+    ct = derive_clamp_type(joint_angle_deg(a, b), _CLAMPS)
+    if ct is None:
+        raise ValueError(f"no clamp type covers the joint {a.id}-{b.id}")
+    return ct
 
 
 def gantry_urdf(x_upper_mm: float, y_upper_mm: float) -> str:

@@ -202,6 +202,10 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
         r += 1
 
 
+#: the most seconds the operator-counting bound may take (less when the run's --timeout leaves less)
+BOUND_TIME_LIMIT = 30.0
+
+
 def solve(
     task: Task,
     *,
@@ -292,7 +296,9 @@ def solve(
             value, _ = LMCut(c)(c.init)
             bound_method = "lmcut" if not c.has_cond else "hmax"
             return value
-        b = operator_counting_bound(c, integer=method == "ip")
+        # HiGHS stops at its node limit, or at the run's deadline when that comes first
+        left = BOUND_TIME_LIMIT if deadline is None else max(0.05, min(BOUND_TIME_LIMIT, deadline - time.perf_counter()))
+        b = operator_counting_bound(c, integer=method == "ip", time_limit=left)
         bound_method = b.method if not c.has_cond else "hmax"
         return b.value
 

@@ -17,8 +17,9 @@ with ``integer=True`` the counts are integers (a mixed-integer program,
 stronger). The solver is HiGHS (``highspy``, an optional dependency:
 ``pip install robarch[bounds]``); without it, or on tasks with conditional
 effects or axioms, the bound is LM-cut's value. The program is solved with
-a node limit, not a time limit, so the same task gives the same bound; a
-search that stops at the limit reports its proven dual bound.
+a node limit, so the same task gives the same bound unless the run's
+deadline (``time_limit``, what ``--timeout`` leaves) stops the solver first;
+a solver that stops at either limit reports its proven dual bound.
 """
 
 from __future__ import annotations

@@ -3,17 +3,14 @@
 Both take the same inputs — a :class:`~robarch.geometry.scene.Scene` and,
 optionally, a :class:`~robarch.geometry.collision.CollisionChecker` with a
 configuration to draw the robot (links and attached objects) — and return
-bytes; :func:`write_atomic` stores them without leaving a half-written file.
+bytes (callers write them with :func:`robarch.io.write_tree`).
 Lengths are converted from millimetres to metres for both formats.
 """
 
 from __future__ import annotations
 
-import os
 import struct
-import tempfile
 import zlib
-from pathlib import Path
 
 import numpy as np
 
@@ -32,16 +29,6 @@ COLOURS = {
     "attached_tool": (0.25, 0.65, 0.35, 1.0),
     "attached_beam": (0.95, 0.85, 0.45, 1.0),
 }
-
-
-def _boxes(scene: Scene, checker: CollisionChecker | None, q) -> list[tuple[np.ndarray, np.ndarray, tuple]]:
-    """(extents m, pose with metres, rgba) of everything to draw."""
-    res = []
-    for ext, T, col, _ in _named_boxes(scene, checker, q):
-        Tm = T.copy()
-        Tm[:3, 3] = Tm[:3, 3] / 1000.0
-        res.append((np.asarray(ext) / 1000.0, Tm, col))
-    return res
 
 
 def _boxes_mm(scene: Scene, checker: CollisionChecker | None, q) -> list[tuple[np.ndarray, np.ndarray, tuple]]:
@@ -168,17 +155,3 @@ def scene_glb(scene: Scene, *, checker: CollisionChecker | None = None, q: np.nd
         mesh = meshes[0] if len(meshes) == 1 else trimesh.util.concatenate(meshes)
         ts.add_geometry(mesh, node_name=name, geom_name=name)
     return ts.export(file_type="glb")
-
-
-def write_atomic(path: str | Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise

@@ -4,7 +4,8 @@ import numpy as np
 import trimesh
 
 from robarch.geometry import CollisionChecker, attach_tool
-from robarch.geometry.render import encode_png, render_png, scene_glb, write_atomic
+from robarch.geometry.render import encode_png, render_png, scene_glb
+from robarch.io import write_tree
 
 
 def _png_size(data: bytes):
@@ -21,9 +22,9 @@ def test_png_of_scene_with_robot(small_cell, tmp_path):
     assert _png_size(data) == (160, 120)
     empty = render_png(scene.without(*scene.ids), width=160, height=120)
     assert data != empty  # something was drawn
-    write_atomic(tmp_path / "s.png", data)
-    assert (tmp_path / "s.png").read_bytes() == data
-    assert [p.name for p in tmp_path.iterdir()] == ["s.png"]
+    write_tree(tmp_path / "out", {"s.png": data})
+    assert (tmp_path / "out" / "s.png").read_bytes() == data
+    assert [p.name for p in (tmp_path / "out").iterdir()] == ["s.png"]
 
 
 def test_encode_png_round_trip():

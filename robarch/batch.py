@@ -34,7 +34,6 @@ import glob
 import hashlib
 import io
 import json
-import os
 import re
 import tomllib
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence

@@ -125,6 +125,13 @@ def diagnose(geo: GeometryStreams, insts: Sequence[tuple[str, tuple[str, ...], i
         items = [f"{motion} blocked by {obs}" + (f" ({n} motions)" if n > 1 else "") for (motion, obs), n in sorted(c.items())]
         parts.append(f"{searches} searches tried other orders; collisions found: " + "; ".join(items) + ".")
     if not parts:
-        parts.append(f"every element has motions and no collision was found, but no plan exists with the motions sampled up to level {level}.")
+        done = sum(1 for _, _, n_out, _ in insts if n_out)
+        if done < len(insts) or searches == 0:
+            # nothing failed: the run stopped (time limit, interrupt) before sampling or searching was through
+            parts.append(f"stopped after {searches} searches with {done} of {len(insts)} samplers' motions found "
+                         f"(level {level}); nothing failed yet — a longer --timeout may plan.")
+        else:
+            parts.append(f"every element has motions and no collision was found, but no plan exists with the motions "
+                         f"sampled up to level {level}.")
     text = f"No plan ({status}, level {level}, {searches} searches). " + " ".join(parts)
     return Diagnosis(status, tuple(missing), tuple(blk), level, searches, text)

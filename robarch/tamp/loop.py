@@ -999,19 +999,22 @@ def required_before(design: Design, *, fixed_order: bool) -> dict[str, frozenset
     for j in design.joints:
         earlier[j.later].add(j.earlier)
     out: dict[str, frozenset[str]] = {}
-
-    def closure(b: str, stack: tuple[str, ...] = ()) -> frozenset[str]:
-        if b in out:
-            return out[b]
-        acc: set[str] = set()
-        for e in earlier[b]:
-            if e not in stack:
-                acc |= {e} | closure(e, stack + (b,))
-        out[b] = frozenset(acc)
-        return out[b]
-
-    for b in earlier:
-        closure(b)
+    # iterative depth-first closure (a long chain of joints must not hit Python's recursion limit); the joint
+    # order is acyclic (the design loader checks it), so every beam is finished once its earlier beams are
+    for root in earlier:
+        stack = [(root, False)]
+        while stack:
+            b, ready = stack.pop()
+            if b in out:
+                continue
+            if ready:
+                acc: set[str] = set()
+                for e in earlier[b]:
+                    acc |= {e} | out[e]
+                out[b] = frozenset(acc)
+                continue
+            stack.append((b, True))
+            stack.extend((e, False) for e in earlier[b] if e not in out)
     if fixed_order and design.assembly_order:
         order = list(design.assembly_order)
         for i, b in enumerate(order):

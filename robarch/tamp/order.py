@@ -177,7 +177,8 @@ def plan_free_order(design: Design, experiment: str, *, rng: np.random.Generator
         if ends(last):
             return last
     if left() is not None and left() <= 1e-3:
-        return last
+        # out of time before (or after) the design's order: the run's own time-limit result, never None
+        return last if last is not None else attempt(None, final=True)
     ts = time.perf_counter()
     derived = geometric_order(design, cell, np.random.default_rng(rng.integers(0, 2**63)), stream_options=options.stream_options)
     if progress is not None:

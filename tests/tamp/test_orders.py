@@ -96,3 +96,15 @@ def test_cantibox_right_e04_needs_only_one_period_per_gripper():
     off = plan_tamp(design, "E04", rng=np.random.default_rng(0), steer_rounds=0)
     assert off.plan.counts()["gripper"] == 8
     assert validate_plan(_task_for(res), res.plan).valid
+
+
+def test_required_before_a_5000_beam_chain_needs_no_recursion():
+    from types import SimpleNamespace
+
+    from robarch.tamp.loop import required_before
+
+    n = 5000
+    beams = [SimpleNamespace(id=f"b{k}") for k in range(n)]
+    joints = [SimpleNamespace(earlier=f"b{k}", later=f"b{k + 1}") for k in range(n - 1)]
+    out = required_before(SimpleNamespace(beams=beams, joints=joints, assembly_order=None), fixed_order=False)
+    assert len(out[f"b{n - 1}"]) == n - 1 and out["b0"] == frozenset()

@@ -14,7 +14,7 @@ from __future__ import annotations
 import click
 
 from cli.batch import batch_hook
-from cli.terminal import Terminal, examples, guarded, verbosity_options
+from cli.terminal import FiniteFloat, Terminal, examples, guarded, verbosity_options
 
 #: robarch.export.writers.WRITERS then robarch.export.views.VIEW_FORMATS (importing them costs ~0.5 s,
 #: so the names are listed here; tests/cli/test_registries.py checks they agree)
@@ -37,7 +37,7 @@ FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf", "html")
 @click.option("--durations", "durations", type=click.Path(dir_okay=False), metavar="FILE",
               help="gltf/html/--render: measured durations for the timeline [default: <design folder>/../durations/<name>.json "
                    "where it exists, else the speed-class estimate].")
-@click.option("--clearance", "clearance", type=click.FloatRange(min=0.0), default=0.0, metavar="MM",
+@click.option("--clearance", "clearance", type=FiniteFloat(min=0.0), default=0.0, metavar="MM",
               help="Every movement keeps non-allowed pairs this many mm apart, between waypoints included, as interpolated by "
                    "its instruction [default: 0: touching within the 1 mm box tolerance]. A plan certified at less is re-planned.")
 @click.option("--json", "as_json", is_flag=True, help="Print the files written and the counts as JSON.")

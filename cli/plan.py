@@ -19,7 +19,7 @@ import click
 from cli import exitcodes
 from cli.batch import batch_hook
 from cli.interrupt import STOP
-from cli.terminal import Terminal, examples, guarded, verbosity_options
+from cli.terminal import FiniteFloat, Terminal, examples, guarded, verbosity_options
 from robarch.generate.domains import EXPERIMENTS, STREAM_EXPERIMENTS
 from robarch.search import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
 
@@ -51,14 +51,14 @@ SEED_HELP = ("Symbolic runs: tie-breaking (0 keeps operator order, others shuffl
 @click.option("--heuristic", type=click.Choice(tuple(HEURISTICS)), default=None,
               help=f"Heuristic [default: {DEFAULT_HEURISTIC} (red-black relaxed plans; h_FF when the task has no "
                    "multi-valued invariant); lmcut with --optimal].")
-@click.option("--weight", type=click.FloatRange(min=1.0), default=None, help="Weight of weighted A* [default: 2].")
+@click.option("--weight", type=FiniteFloat(min=1.0), default=None, help="Weight of weighted A* [default: 2].")
 @click.option("--optimal", is_flag=True, help="A* with an admissible heuristic: a cost-optimal plan (symbolic only).")
 @click.option("--anytime", is_flag=True,
               help="Keep improving the plan until --timeout, writing each better plan to --out (symbolic only; "
                    "E04/E06 always improve their plan).")
 @click.option("--costs", "costs_file", type=click.Path(dir_okay=False),
               help="JSON mapping action names to costs (e.g. durations in seconds), flat or under 'durations_s'.")
-@click.option("--timeout", type=click.FloatRange(min=0.0, min_open=True), default=None,
+@click.option("--timeout", type=FiniteFloat(min=0.0, min_open=True), default=None,
               help="Seconds before giving up (anytime: the budget). With a plan in hand the plan is kept (exit 3).")
 @click.option("--seed", type=int, default=0, show_default=True, help=SEED_HELP)
 @click.option("--out", "-o", "out", type=click.Path(),
@@ -66,7 +66,7 @@ SEED_HELP = ("Symbolic runs: tie-breaking (0 keeps operator order, others shuffl
                    "(robarch.plan/1), anything else sas_plan text (a batch: the folder).")
 @click.option("--json", "as_json", is_flag=True, help="Print the plan document as JSON on stdout.")
 @click.option("--free-order", is_flag=True, help="E06: drop the design's fixed assembly order.")
-@click.option("--clearance", "clearance", type=click.FloatRange(min=0.0), default=0.0, metavar="MM",
+@click.option("--clearance", "clearance", type=FiniteFloat(min=0.0), default=0.0, metavar="MM",
               help="E04/E06: every pair that may not touch (robot links, tools, held beam, clamps, placed beams, cell) keeps this many mm apart along every motion, between waypoints included [default: 0: touching allowed, within the box models' 1 mm tolerance, nothing deeper]. See docs/geometry.md.")
 @click.option("--render", "render_dir", type=click.Path(file_okay=False), help="E04/E06: write a scene per plan step here.")
 @click.option("--chart", "chart", type=click.Path(dir_okay=False), metavar="FILE.png|svg",

@@ -41,9 +41,12 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
 
         STOP.check()  # a dependency's import may have swallowed the KeyboardInterrupt (trimesh does)
         t0 = time.perf_counter()
+        from cli import entry
         from robarch.deadline import Deadline
 
-        design = load_design(design_path, deadline=Deadline.after(timeout))  # exit 11 if reading outlasts --timeout
+        # one --timeout for the whole command, as for symbolic runs: reading the design, then the loop gets what is left
+        deadline = Deadline.for_command(timeout) if entry.OWN_PROCESS else Deadline.after(timeout)
+        design = load_design(design_path, deadline=deadline)  # exit 11 if reading outlasts --timeout
         for w in design.warnings:
             term.warning(str(w))
         cost_map = load_costs(costs) if costs else None
@@ -59,7 +62,8 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
         stopped = None
         try:
             result = plan_tamp(design, experiment, rng=np.random.default_rng(seed), free_order=free_order, costs=cost_map,
-                               timeout=timeout, search=search, heuristic=heuristic, search_seed=0, progress=show.tamp,
+                               timeout=None if timeout is None else max(1e-3, deadline.remaining()),
+                               search=search, heuristic=heuristic, search_seed=0, progress=show.tamp,
                                on_plan=on_plan, stream_options={"clearance": clearance} if clearance else None)
         except KeyboardInterrupt:
             if writer.best is None:

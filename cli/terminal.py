@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import os
 import sys
 from typing import Any, Callable
@@ -61,6 +62,19 @@ class Terminal:
             self.err.print(message, markup=False, highlight=False)
 
 
+class FiniteFloat(click.FloatRange):
+    """A float option within a range that refuses ``nan`` and ``inf`` (``float()`` reads both; click's
+    FloatRange lets them through: ``--timeout nan`` would otherwise be a time limit, ``--weight nan`` a weight)."""
+
+    name = "finite float"
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        rv = super().convert(value, param, ctx)
+        if rv is not None and not math.isfinite(rv):
+            self.fail(f"expected a finite number, found {value!r}", param, ctx)
+        return rv
+
+
 def verbosity_options(fn: Callable[..., Any]) -> Callable[..., Any]:
     """``-q/--quiet`` and ``-v/--verbose`` for a command (read by :func:`guarded`)."""
     fn = click.option("--verbose", "-v", count=True, show_default=False,
@@ -93,8 +107,10 @@ def guarded(fn: Callable[..., int | None]) -> Callable[..., None]:
     popped here) and returns an exit code (or None for 0). Errors with located
     problems print one line per problem; every error's code comes from
     :func:`cli.exitcodes.code_for_error`. ``KeyboardInterrupt`` that reaches
-    here means nothing was written: exit 130 (143 for SIGTERM). Anything else
-    is a bug: exit 1 with a short note.
+    here means nothing was written: exit 130 (143 for SIGTERM), and so does any
+    other exception raised after a signal arrived (the interrupt surfacing as
+    an ImportError in an extension's import). Anything else is a bug: exit 1
+    with a short note.
     """
 
     @functools.wraps(fn)
@@ -122,6 +138,11 @@ def guarded(fn: Callable[..., int | None]) -> Callable[..., None]:
             term.error(f"interrupted ({STOP.name}); nothing written")
             sys.exit(STOP.nothing_written_code())
         except Exception as exc:  # a bug: say so briefly; ROBARCH_DEBUG=1 shows the traceback
+            if STOP.requested:
+                # a signal arrived and its KeyboardInterrupt surfaced as another error: an extension module's
+                # import interrupted half-way raises ImportError (numpy's "multiarray failed to import")
+                term.error(f"interrupted ({STOP.name}); nothing written")
+                sys.exit(STOP.nothing_written_code())
             if os.environ.get("ROBARCH_DEBUG"):
                 raise
             term.error(f"internal error ({type(exc).__name__}: {exc}); please report it "

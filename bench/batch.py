@@ -92,7 +92,7 @@ class Serial:
 def bare_pool(specs, runner, workers=2) -> float:
     t0 = time.perf_counter()
     with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as ex:
-        outs = list(ex.map(runner, specs))
+        list(ex.map(runner, specs))
     return time.perf_counter() - t0
 
 

@@ -35,11 +35,17 @@ import hashlib
 import io
 import json
 import re
-import tomllib
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10: JSON manifests only
+    tomllib = None  # type: ignore[assignment]
+_TOMLDecodeError = tomllib.TOMLDecodeError if tomllib is not None else type("_NoToml", (Exception,), {})
 
 from robarch import __version__
 from robarch.errors import InputError, Problem
@@ -245,6 +251,9 @@ def read_manifest(path: str | Path, *, experiments: Iterable[str]) -> tuple[list
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError([Problem(src, f"expected a readable manifest, found {getattr(exc, 'strerror', None) or exc}")]) from None
+    if p.suffix.lower() == ".toml" and tomllib is None:
+        raise InputError([Problem(src, "expected a JSON manifest on Python 3.10 (TOML manifests need Python "
+                                       "3.11 or later)")])
     try:
         if p.suffix.lower() == ".toml":
             data = tomllib.loads(text)
@@ -252,7 +261,7 @@ def read_manifest(path: str | Path, *, experiments: Iterable[str]) -> tuple[list
             from robarch.io import parse_json
 
             data = parse_json(text, src)  # depth, size and number limits, located (docs/fuzzing.md)
-    except tomllib.TOMLDecodeError as exc:
+    except _TOMLDecodeError as exc:
         raise InputError([Problem(src, f"expected TOML, found a syntax error: {exc}")]) from None
     except RecursionError:  # tomllib recurses once per nested array or inline table
         raise InputError([Problem(src, "expected TOML nested at most a few hundred deep, found deeper nesting")]) from None

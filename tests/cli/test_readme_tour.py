@@ -4,7 +4,7 @@ and every plan it writes accepted by compare and export without --no-validate
 impossible and say which, exit 12).
 
 Two budgets are cut so the test stays short: the anytime run gets --timeout 8
-instead of 30, and the free-order run --timeout 60 (with a plan in hand it then
+instead of 30, and the free-order run --timeout 60 instead of 120 (with a plan in hand it then
 ends 'stopped early', exit 3, which is still a plan document the tour must accept).
 """
 
@@ -40,7 +40,7 @@ def _run(args: list[str], out: Path) -> subprocess.CompletedProcess:
     if "--anytime" in args:
         args[args.index("--timeout") + 1] = "8"
     elif "--free-order" in args and "plan" == args[1]:
-        args += ["--timeout", "60"]
+        args[args.index("--timeout") + 1] = "60"
     script = Path(sys.executable).parent / "robarch"
     cmd = [str(script)] if script.exists() else [sys.executable, "-m", "cli.main"]
     return subprocess.run([*cmd, *args[1:]], capture_output=True, text=True, cwd=ROOT, timeout=600,

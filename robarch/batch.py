@@ -559,11 +559,8 @@ class Batch:
 
     def _cached(self, spec: RunSpec) -> RunOutcome | None:
         path = self.out / RECORDS / f"{spec.key}.json"
-        try:
-            rec = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
-            return None
-        if rec.get("format") != RECORD_FORMAT or rec.get("key") != spec.key:
+        rec = _read_record(path)
+        if rec is None or rec.get("key") != spec.key:
             return None
         code = rec.get("exit_code")
         if code != 0 and self.retry_failed:
@@ -657,6 +654,19 @@ class Summary:
         return buf.getvalue()
 
 
+def _read_record(path: Path) -> dict | None:
+    """A run record, or None when the file is unreadable, not JSON, or not a record (damaged or foreign files in
+    the records folder are skipped: the run is planned again)."""
+    try:
+        rec = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError):
+        return None
+    if (not isinstance(rec, dict) or rec.get("format") != RECORD_FORMAT or not isinstance(rec.get("key"), str)
+            or not isinstance(rec.get("name"), str)):
+        return None
+    return rec
+
+
 def read_batch_folder(folder: str | Path) -> list[dict]:
     """The run records of a batch folder (as written by :meth:`Batch.record`), sorted by run name."""
     d = Path(folder)
@@ -666,11 +676,8 @@ def read_batch_folder(folder: str | Path) -> list[dict]:
                                           "found a folder without one")])
     recs = []
     for p in sorted(recs_dir.glob("*.json")):
-        try:
-            rec = json.loads(p.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
-            continue
-        if rec.get("format") == RECORD_FORMAT:
+        rec = _read_record(p)
+        if rec is not None:
             recs.append(rec)
     # several records may name one run (an older design version): the last batch's summary
     # says which keys are current; without one, the document on disk decides

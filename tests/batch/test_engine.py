@@ -262,3 +262,15 @@ def test_folder_reader_follows_last_batch(designs, tmp_path, log):
     assert not (out / "Beta-E05-s0.json").exists()  # the old version's plan went with its run
     with pytest.raises(InputError, match="expected a batch folder"):
         B.read_batch_folder(tmp_path)
+
+
+def test_damaged_run_records_are_skipped_not_fatal(tmp_path):
+    from robarch.batch import RECORDS, read_batch_folder
+
+    recs = tmp_path / RECORDS
+    recs.mkdir()
+    (recs / "a.json").write_text("[1, 2]")  # JSON, not an object
+    (recs / "b.json").write_text('{"format": "robarch.batch-run/1"}')  # no key or name
+    (recs / "c.json").write_text("{" * 5000)  # deep
+    (recs / "d.json").write_bytes(b"\xff\xfe")
+    assert read_batch_folder(tmp_path) == []

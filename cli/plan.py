@@ -136,7 +136,7 @@ def _check_chart(chart: str, out: str | None) -> None:
 
 
 def _chart(term: Terminal, code: int, chart: str, out: str, costs_file: str | None, inputs) -> int:
-    """``--chart``: the timeline of the plan written to ``--out`` (issue 16, engineer G)."""
+    """``--chart``: the timeline of the plan written to ``--out``."""
     if code not in (exitcodes.OK, exitcodes.STOPPED_EARLY) or not Path(out).is_file():
         return code
     from robarch.baseline.gantt import plan_chart
@@ -305,7 +305,7 @@ def _report_symbolic(term: Terminal, doc, writer, as_json: bool, out: str | None
             else doc.status.replace("_", " "))
     bound = doc.statistics.get("lower_bound")
     gap = doc.statistics.get("gap_percent")
-    # F: the admissible lower bound solve() proved and the plan's gap to it
+    # the admissible lower bound solve() proved and the plan's gap to it
     proof = f", lower bound {bound:g}, gap {gap:.1f} %" if bound is not None and gap is not None else ""
     summary = (f"{what}: {len(plan)} steps, cost {cost:g}{proof} "
                f"(assemble {counts['assemble']}, gripper {counts['gripper']}, clamp {counts['clamp']}"

@@ -10,7 +10,7 @@
    machine is shared (load averages before and after each run are printed). The two
    batches' documents are compared apart from times.
 2. The same runs through a bare ``concurrent.futures.ProcessPoolExecutor`` with 2
-   workers calling the same runner (``cli.batch.run_plan``) and writing nothing: the
+   workers calling the same runner (``robarch_cli.batch.run_plan``) and writing nothing: the
    engine's cost per real run (hashing, records, atomic documents).
 3. Scheduler overhead per task on a no-op runner (``--overhead-tasks`` tasks): the
    engine on the local pool vs the bare pool; the engine on a dask LocalCluster (2
@@ -35,7 +35,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from cli.batch import _robarch_argv, run_plan  # noqa: E402
+from robarch_cli.batch import _robarch_argv, run_plan  # noqa: E402
 from robarch.batch import Batch, DaskBackend, LocalBackend, RunOutcome, build_specs  # noqa: E402
 
 

@@ -43,7 +43,7 @@ from robarch.design.synth import KINDS, synthesize  # noqa: E402
 def robarch_command() -> list[str]:
     """The ``robarch`` entry point of this interpreter's environment (as users run it)."""
     exe = Path(sys.executable).with_name("robarch")
-    return [str(exe)] if exe.exists() else [sys.executable, "-m", "cli.main"]
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "robarch_cli.main"]
 
 
 def run_child(cmd: list[str], timeout: float) -> dict:

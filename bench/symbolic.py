@@ -127,7 +127,7 @@ def run(cmd: list[str], timeout: float, cwd: Path) -> tuple[float, int | None]:
 def robarch(d: Path, p: Path, work: Path, extra: list[str], timeout: float) -> tuple[float, str | None]:
     out = work / "robarch.plan"
     out.unlink(missing_ok=True)
-    wall, rc = run([PY, "-c", "from cli.main import main; main()", "plan", str(d), str(p), "--out", str(out), *extra], timeout, ROOT)
+    wall, rc = run([PY, "-c", "from robarch_cli.main import main; main()", "plan", str(d), str(p), "--out", str(out), *extra], timeout, ROOT)
     return wall, (out.read_text() if rc == 0 and out.exists() else None)
 
 

@@ -34,8 +34,8 @@ from typing import Any
 
 import click
 
-from cli import exitcodes
-from cli.terminal import Terminal
+from robarch_cli import exitcodes
+from robarch_cli.terminal import Terminal
 
 BACKENDS = ("local", "dask")
 #: plan options a batch passes through: click parameter name -> robarch.batch option name
@@ -54,7 +54,7 @@ def _robarch_argv() -> list[str]:
     from importlib.metadata import entry_points
 
     eps = entry_points(group="console_scripts", name="robarch")
-    value = next(iter(eps)).value if eps else "cli.main:main"
+    value = next(iter(eps)).value if eps else "robarch_cli.main:main"
     module, _, attr = value.partition(":")
     return [sys.executable, "-c", f"import sys; sys.argv[0] = 'robarch'; from {module} import {attr} as f; sys.exit(f())"]
 
@@ -219,7 +219,7 @@ def _cpus() -> int:
 
 def plan_batch(term: Terminal, kw: dict, batch: dict) -> int:
     """``robarch plan`` over many designs/seeds; returns the exit code."""
-    from cli.outputs import check_dir
+    from robarch_cli.outputs import check_dir
     from robarch.batch import Batch, build_specs, parse_seeds, read_manifest
     from robarch.errors import InputError, Problem
 

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import click
 
-from cli import exitcodes
-from cli.batch import batch_hook
-from cli.terminal import Terminal, examples, guarded, verbosity_options
+from robarch_cli import exitcodes
+from robarch_cli.batch import batch_hook
+from robarch_cli.terminal import Terminal, examples, guarded, verbosity_options
 
 from robarch.generate.domains import EXPERIMENTS  # the registry of experiments
 from robarch.plans import GROUPS  # the registry of action groups
@@ -239,7 +239,7 @@ def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], du
         fmt = Path(chart).suffix.lower().lstrip(".")
         if fmt not in ("png", "svg"):
             raise InputError([Problem("--chart", f"expected a .png or .svg file name, found '{chart}'")])
-        from cli.outputs import check_file
+        from robarch_cli.outputs import check_file
 
         check_file("--chart", chart)
     loaded = [load_design(p) for p in designs]
@@ -260,7 +260,7 @@ def command(term: Terminal, designs: tuple[str, ...], plans: tuple[str, ...], du
         term.warning("plans priced without replaying them (--no-validate)")
     result = compare(loaded, tables, rows, action_map=amap, experiment=experiment)
     if chart is not None:
-        from cli.interrupt import STOP
+        from robarch_cli.interrupt import STOP
 
         if timeline:
             from robarch.baseline.gantt import comparison_timeline

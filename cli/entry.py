@@ -1,6 +1,6 @@
 """The ``robarch`` console script: signal handlers first, then everything else.
 
-This module imports only the standard library's ``sys`` and :mod:`cli.interrupt`
+This module imports only the standard library's ``sys`` and :mod:`robarch_cli.interrupt`
 before installing the SIGINT/SIGTERM handler, so a Ctrl-C at start-up ends
 with ``error: interrupted`` and exit 130, never a traceback.
 """
@@ -16,14 +16,14 @@ OWN_PROCESS = False
 
 def run(argv: list[str] | None = None) -> None:
     global OWN_PROCESS
-    from cli.interrupt import STOP
+    from robarch_cli.interrupt import STOP
 
     STOP.install()
     OWN_PROCESS = True
     try:
         import click
 
-        from cli.main import main
+        from robarch_cli.main import main
 
         STOP.check()
         try:

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import click
 
-from cli.batch import batch_hook
-from cli.terminal import FiniteFloat, Terminal, examples, guarded, verbosity_options
+from robarch_cli.batch import batch_hook
+from robarch_cli.terminal import FiniteFloat, Terminal, examples, guarded, verbosity_options
 
 #: robarch.export.writers.WRITERS then robarch.export.views.VIEW_FORMATS (importing them costs ~0.5 s,
 #: so the names are listed here; tests/cli/test_registries.py checks they agree)
@@ -46,12 +46,12 @@ FORMATS = ("json", "rapid", "urscript", "krl", "report", "gltf", "html")
 @batch_hook("export")
 def command(term: Terminal, plan, fmt, out, design, seed, render, as_json, durations=None, clearance=0.0) -> int:
     """Write robot programs (JSON, ABB RAPID, URScript, KUKA KRL) or a report from a plan."""
-    from cli.outputs import check_dir
+    from robarch_cli.outputs import check_dir
 
     check_dir("--out", out)
     if render:
         check_dir("--render", render)
-    from cli.progress import progress_for
+    from robarch_cli.progress import progress_for
 
     show = progress_for(term, enabled=not as_json, delay=0.0, title="export")
     with show:
@@ -103,7 +103,7 @@ def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json,
     files = view_files(fmt, replay, cell) if fmt in VIEW_FORMATS else WRITERS[fmt](program)
     pictures = render_pictures(replay, cell, progress=lambda k, n, name: show.step("rendering pictures", k, n)
                                ) if render else {}
-    from cli.interrupt import STOP
+    from robarch_cli.interrupt import STOP
 
     STOP.check()
     STOP.commit()  # from here a signal no longer changes the outcome: every folder is written whole

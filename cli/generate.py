@@ -6,7 +6,7 @@ import json
 
 import click
 
-from cli.terminal import Terminal, examples, guarded, verbosity_options
+from robarch_cli.terminal import Terminal, examples, guarded, verbosity_options
 
 from robarch.generate.domains import EXPERIMENTS  # the registry of experiments
 
@@ -36,7 +36,7 @@ def command(term: Terminal, design: str, experiment: str, out: str | None, free_
     DESIGN is a robarch.design/1 file or a compas_timber model saved with
     compas.json_dump; --design-out writes the design robarch read from it.
     """
-    from cli.outputs import check_dir, check_file
+    from robarch_cli.outputs import check_dir, check_file
     from robarch.errors import InputError, Problem
 
     if out is None and design_out is None:
@@ -81,7 +81,7 @@ def command(term: Terminal, design: str, experiment: str, out: str | None, free_
             click.echo(f";; ==> {name} <==")
             click.echo(text, nl=False)
         return 0
-    from cli.interrupt import STOP
+    from robarch_cli.interrupt import STOP
 
     STOP.check()
     STOP.commit()  # from here a signal no longer changes the outcome: the folder is written whole

@@ -1,6 +1,6 @@
 """SIGINT and SIGTERM, from the first instruction of ``robarch`` to the last.
 
-:func:`cli.entry.run` installs :data:`STOP`'s handler before anything heavy is
+:func:`robarch_cli.entry.run` installs :data:`STOP`'s handler before anything heavy is
 imported. The handler records the signal and raises ``KeyboardInterrupt``;
 because some dependencies swallow it (trimesh wraps its optional imports in
 ``except BaseException``), the record stays and :meth:`Stop.check` raises
@@ -61,7 +61,7 @@ class Stop:
         return "SIGTERM" if self.signum == signal.SIGTERM else "SIGINT"
 
     def nothing_written_code(self) -> int:
-        from cli import exitcodes
+        from robarch_cli import exitcodes
 
         return exitcodes.TERMINATED if self.signum == signal.SIGTERM else exitcodes.INTERRUPTED
 

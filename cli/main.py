@@ -13,10 +13,10 @@ from robarch import __version__
 
 #: subcommand name -> module under ``cli`` defining ``command``
 COMMANDS = {
-    "generate": "cli.generate",
-    "plan": "cli.plan",
-    "compare": "cli.compare",
-    "export": "cli.export",
+    "generate": "robarch_cli.generate",
+    "plan": "robarch_cli.plan",
+    "compare": "robarch_cli.compare",
+    "export": "robarch_cli.export",
 }
 
 HELP = {
@@ -63,6 +63,6 @@ def main() -> None:
 
 
 if __name__ == "__main__":  # python -m cli.main: the console script's entry (signal handlers first)
-    from cli.entry import run
+    from robarch_cli.entry import run
 
     run()

@@ -2,8 +2,8 @@
 
 ``robarch plan DOMAIN PROBLEM`` plans on PDDL files; ``robarch plan DESIGN
 --experiment E0N`` generates the experiment's files first (E04/E06 go to
-:func:`cli.tamp.run_tamp`). Every new best plan is written to ``--out`` as it
-is found (:class:`cli.planout.PlanWriter`), so SIGINT, SIGTERM or a time limit
+:func:`robarch_cli.tamp.run_tamp`). Every new best plan is written to ``--out`` as it
+is found (:class:`robarch_cli.planout.PlanWriter`), so SIGINT, SIGTERM or a time limit
 with a plan in hand ends with that plan on disk (exit 3). Exit codes:
 cli/exitcodes.py.
 """
@@ -16,10 +16,10 @@ from pathlib import Path
 
 import click
 
-from cli import exitcodes
-from cli.batch import batch_hook
-from cli.interrupt import STOP
-from cli.terminal import FiniteFloat, Terminal, examples, guarded, verbosity_options
+from robarch_cli import exitcodes
+from robarch_cli.batch import batch_hook
+from robarch_cli.interrupt import STOP
+from robarch_cli.terminal import FiniteFloat, Terminal, examples, guarded, verbosity_options
 from robarch.generate.domains import EXPERIMENTS, STREAM_EXPERIMENTS
 from robarch.search import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
 
@@ -85,7 +85,7 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
     early with the best plan written, 10 proven unsolvable, 11 no plan at a
     limit, 130/143 interrupted before any plan (docs/cli.md).
     """
-    from cli.outputs import check_dir, check_file
+    from robarch_cli.outputs import check_dir, check_file
     from robarch.errors import InputError, Problem
 
     if out:
@@ -107,7 +107,7 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
                                                          "are passed to its task searches)")])
         if len(inputs) != 1:
             raise InputError([Problem("INPUTS", f"expected one DESIGN with --experiment {exp}, found {len(inputs)} arguments")])
-        from cli.tamp import run_tamp
+        from robarch_cli.tamp import run_tamp
 
         if chart:
             _check_chart(chart, out)
@@ -125,7 +125,7 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
 
 
 def _check_chart(chart: str, out: str | None) -> None:
-    from cli.outputs import check_file
+    from robarch_cli.outputs import check_file
     from robarch.errors import InputError, Problem
 
     if not out:
@@ -170,12 +170,12 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     from robarch.deadline import Deadline
 
     # reading, generating and grounding count against --timeout (exit 11), from the process start
-    from cli import entry
+    from robarch_cli import entry
 
     # in-process callers (click's test runner, an embedding program) count from now
     deadline = Deadline.for_command(timeout) if entry.OWN_PROCESS else Deadline.after(timeout)
-    from cli.planout import PlanWriter
-    from cli.progress import progress_for
+    from robarch_cli.planout import PlanWriter
+    from robarch_cli.progress import progress_for
     from robarch.errors import InputError, Problem
     from robarch.pddl import ground, parse_domain, parse_domain_file, parse_problem, parse_problem_file
     from robarch.plans import SEED_MEANINGS, Configuration, PlanDocument, status_of, write_sas_plan

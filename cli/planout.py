@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from cli.interrupt import STOP
+from robarch_cli.interrupt import STOP
 from robarch.plans import PlanDocument, write_sas_plan
 
 

@@ -10,7 +10,7 @@
 * ``-v``: every message of the planner (the detailed log), plain lines.
 * ``-q``: nothing.
 
-Every callback first calls :meth:`cli.interrupt.Stop.check`, so a signal a
+Every callback first calls :meth:`robarch_cli.interrupt.Stop.check`, so a signal a
 dependency swallowed still stops the run at the next report.
 """
 
@@ -19,8 +19,8 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from cli.interrupt import STOP
-from cli.terminal import Terminal
+from robarch_cli.interrupt import STOP
+from robarch_cli.terminal import Terminal
 
 PLAIN_EVERY = 5.0
 

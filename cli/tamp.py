@@ -2,7 +2,7 @@
 
 :func:`run_tamp` is called by ``cli/plan.py``. Progress (sampler instances,
 level, samples, collision checks, searches, improvements with the best cost)
-goes to stderr (:mod:`cli.progress`); every new best certified plan goes to
+goes to stderr (:mod:`robarch_cli.progress`); every new best certified plan goes to
 ``--out`` as it is found (``.json``: the ``robarch.plan/1`` document with
 trajectories and the certificate; ``.plan``: sas_plan text), so an
 interrupted or timed-out run keeps it (exit 3). Exit codes: cli/exitcodes.py.
@@ -14,9 +14,9 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from cli import exitcodes
-from cli.interrupt import STOP
-from cli.terminal import Terminal
+from robarch_cli import exitcodes
+from robarch_cli.interrupt import STOP
+from robarch_cli.terminal import Terminal
 
 
 def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: bool = False, costs: str | None = None,
@@ -24,8 +24,8 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
              render_dir: str | None = None, search: str = "lazy-gbfs", heuristic: str | None = None,
              clearance: float = 0.0) -> int:
     """Plan ``experiment`` for the design at ``design_path`` with the TAMP loop; returns the exit code."""
-    from cli.planout import PlanWriter
-    from cli.progress import progress_for
+    from robarch_cli.planout import PlanWriter
+    from robarch_cli.progress import progress_for
 
     show = progress_for(term, enabled=not as_json, delay=0.0, title=f"{experiment} task and motion planning")
     with show:
@@ -41,7 +41,7 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
 
         STOP.check()  # a dependency's import may have swallowed the KeyboardInterrupt (trimesh does)
         t0 = time.perf_counter()
-        from cli import entry
+        from robarch_cli import entry
         from robarch.deadline import Deadline
 
         # one --timeout for the whole command, as for symbolic runs: reading the design, then the loop gets what is left

@@ -1,7 +1,7 @@
 """One object owns terminal output: rich consoles for stdout and stderr,
 honouring ``NO_COLOR`` and non-TTY streams, verbosity (``-q``/``-v``), and the
 turning of library errors into one clear message and the exit code of
-:mod:`cli.exitcodes`."""
+:mod:`robarch_cli.exitcodes`."""
 
 from __future__ import annotations
 
@@ -14,8 +14,8 @@ from typing import Any, Callable
 
 import click
 
-from cli import exitcodes
-from cli.interrupt import STOP
+from robarch_cli import exitcodes
+from robarch_cli.interrupt import STOP
 from robarch.errors import RobarchError
 
 
@@ -106,7 +106,7 @@ def guarded(fn: Callable[..., int | None]) -> Callable[..., None]:
     The body gets a :class:`Terminal` (built from the ``verbosity`` keyword,
     popped here) and returns an exit code (or None for 0). Errors with located
     problems print one line per problem; every error's code comes from
-    :func:`cli.exitcodes.code_for_error`. ``KeyboardInterrupt`` that reaches
+    :func:`robarch_cli.exitcodes.code_for_error`. ``KeyboardInterrupt`` that reaches
     here means nothing was written: exit 130 (143 for SIGTERM), and so does any
     other exception raised after a signal arrived (the interrupt surfacing as
     an ImportError in an extension's import). Anything else is a bug: exit 1

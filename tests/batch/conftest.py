@@ -31,7 +31,7 @@ def load_doc(path) -> dict:
 
 def robarch(*args, check: bool = False, **kw) -> subprocess.CompletedProcess:
     """``robarch ARGS`` in a fresh process, started the way the batch runner starts it."""
-    from cli.batch import _robarch_argv
+    from robarch_cli.batch import _robarch_argv
 
     env = {**os.environ, "NO_COLOR": "1", "COLUMNS": "160"}
     proc = subprocess.run([*_robarch_argv(), *map(str, args)], cwd=ROOT, capture_output=True, text=True, env=env,

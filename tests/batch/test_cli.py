@@ -144,7 +144,7 @@ def test_dry_run_lists_done_and_missing(batch_dir):
 def test_runner_refuses_other_robarch_version(tmp_path):
     from dataclasses import replace
 
-    from cli.batch import run_plan
+    from robarch_cli.batch import run_plan
     from robarch.batch import build_specs
 
     spec = replace(build_specs([FRAMES[0]], ["E05"], [0])[0], version="0.0.0")

@@ -49,7 +49,7 @@ def test_e06_through_dask_equals_single_run(cluster, tmp_path):
 def test_engine_dask_backend_with_client(cluster, tmp_path):
     """The engine's DaskBackend on a client given by the caller; a worker copy of a design that is
     not on the worker's disk (here: deleted after the specs were built) still plans."""
-    from cli.batch import run_plan
+    from robarch_cli.batch import run_plan
     from robarch.batch import Batch, DaskBackend, build_specs
 
     design = tmp_path / "frame3.json"

@@ -18,7 +18,7 @@ RUNS = 2 * 5
 
 
 def _start(tmp_path, out):
-    from cli.batch import _robarch_argv
+    from robarch_cli.batch import _robarch_argv
 
     designs = []
     for name in ("frame3", "frame8"):  # copies: their paths mark this test's planning processes

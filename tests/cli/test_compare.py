@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from cli.main import main
+from robarch_cli.main import main
 from robarch.baseline import transfer_plan
 from robarch.design import build_design
 from robarch.plans import write_sas_plan
@@ -223,7 +223,7 @@ def test_cantibox_json(runner):
 
 @needs_validator
 def test_plans_written_by_robarch_plan_are_compared(runner, tmp_path):
-    if importlib.util.find_spec("cli.plan") is None:
+    if importlib.util.find_spec("robarch_cli.plan") is None:
         pytest.skip("robarch plan not there yet")
     design, durations = _setup(tmp_path)
     text_plan = tmp_path / "Tiny.planned.plan"

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cli.main import main
+from robarch_cli.main import main
 from robarch.errors import InputError
 from robarch.plans import (DOCUMENT_KEYS, PLAN_STATUSES, STATUSES, Action, Configuration, Plan, PlanDocument,
                            read_plan, read_plan_text)

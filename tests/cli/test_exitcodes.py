@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 import robarch
-from cli import exitcodes
+from robarch_cli import exitcodes
 from robarch.errors import InputError, InternalError, Problem, RobarchError
 from robarch.plans import STATUSES
 

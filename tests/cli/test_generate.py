@@ -1,6 +1,6 @@
 import json
 
-from cli.main import main
+from robarch_cli.main import main
 
 from ..generate.conftest import tiny_design_dict
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from cli.main import COMMANDS, main
+from robarch_cli.main import COMMANDS, main
 
 ROOT = Path(__file__).parents[2]
 DESIGNS = [str(ROOT / "fixtures" / "designs" / f"CantiBox{b}.json") for b in ("Left", "Mid", "Right")]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from robarch_cli.main import main
 
 DESIGN = "fixtures/designs/frame3.json"
 

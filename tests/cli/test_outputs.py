@@ -4,7 +4,7 @@ option and the path, nothing written."""
 import os
 from pathlib import Path
 
-from cli.main import main
+from robarch_cli.main import main
 
 ROOT = Path(__file__).parents[2]
 DATA = ROOT / "tests" / "pddl" / "data"

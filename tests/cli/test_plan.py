@@ -3,7 +3,7 @@ from pathlib import Path
 
 import pytest
 
-from cli.main import main
+from robarch_cli.main import main
 from robarch.pddl import parse_domain_file, parse_problem_file
 from robarch.plans import read_sas_plan
 from robarch.search import validate_plan

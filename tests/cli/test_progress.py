@@ -21,7 +21,7 @@ CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")  # everything but \t and \n
 
 def _cmd() -> list[str]:
     script = Path(sys.executable).parent / "robarch"
-    return [str(script)] if script.exists() else [sys.executable, "-m", "cli.main"]
+    return [str(script)] if script.exists() else [sys.executable, "-m", "robarch_cli.main"]
 
 
 @pytest.mark.skipif(not hasattr(os, "openpty"), reason="needs a pty")

@@ -42,7 +42,7 @@ def _run(args: list[str], out: Path) -> subprocess.CompletedProcess:
     elif "--free-order" in args and "plan" == args[1]:
         args[args.index("--timeout") + 1] = "60"
     script = Path(sys.executable).parent / "robarch"
-    cmd = [str(script)] if script.exists() else [sys.executable, "-m", "cli.main"]
+    cmd = [str(script)] if script.exists() else [sys.executable, "-m", "robarch_cli.main"]
     return subprocess.run([*cmd, *args[1:]], capture_output=True, text=True, cwd=ROOT, timeout=600,
                           env={**os.environ, "NO_COLOR": "1"})
 

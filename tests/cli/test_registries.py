@@ -6,7 +6,7 @@ from pathlib import Path
 import click
 import pytest
 
-from cli.main import main
+from robarch_cli.main import main
 
 DOC = (Path(__file__).parents[2] / "docs" / "cli.md").read_text(encoding="utf-8")
 
@@ -53,7 +53,7 @@ def test_export_formats():
 
 
 def test_compare_formats_and_action_groups():
-    from cli.compare import GROUP_TITLES
+    from robarch_cli.compare import GROUP_TITLES
     from robarch.plans import ACTION_GROUPS, GROUPS
 
     assert tuple(g for g, _ in GROUP_TITLES) == GROUPS == tuple(dict.fromkeys(ACTION_GROUPS.values()))

@@ -34,7 +34,7 @@ pytestmark = pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="
 
 def robarch(*args: str, **kw) -> subprocess.Popen:
     script = Path(sys.executable).parent / "robarch"
-    cmd = [str(script)] if script.exists() else [sys.executable, "-m", "cli.main"]
+    cmd = [str(script)] if script.exists() else [sys.executable, "-m", "robarch_cli.main"]
     env = {**os.environ, "NO_COLOR": "1"}
     return subprocess.Popen([*cmd, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env,
                             **kw)

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 import robarch.tamp as tamp
-from cli.interrupt import STOP
-from cli.main import main
+from robarch_cli.interrupt import STOP
+from robarch_cli.main import main
 from robarch.plans import Action, Plan
 from robarch.tamp import TampStatistics, TampStatus
 from robarch.tamp.loop import TampResult

@@ -17,7 +17,7 @@ SAMPLE = [("portal", 5, 3), ("wall", 5, 7), ("frame", 8, 2)]
 
 def _robarch(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     exe = Path(sys.executable).with_name("robarch")
-    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "cli.main"]
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "robarch_cli.main"]
     return subprocess.run([*cmd, *args], cwd=cwd, capture_output=True, text=True, timeout=600)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main as cli
+from robarch_cli.main import main as cli
 from robarch.design import load_design
 from robarch.design.compas import MODEL_DTYPE, build_from_model, is_model, to_design
 from robarch.errors import InputError

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from robarch_cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
 BOXES = ("CantiBoxLeft", "CantiBoxMid", "CantiBoxRight")

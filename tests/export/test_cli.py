@@ -6,7 +6,7 @@ import json
 
 from click.testing import CliRunner
 
-from cli.main import main
+from robarch_cli.main import main
 
 
 def _run(*args):

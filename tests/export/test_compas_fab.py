@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from robarch_cli.main import main
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures"
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from click.testing import CliRunner
 
-from cli.main import main
+from robarch_cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
 DURATIONS = ROOT / "fixtures" / "durations" / "CantiBoxLeft.json"

@@ -44,7 +44,7 @@ class Outcome:
 def run_cli(args: list[str], *, outputs: tuple[Path, ...] = ()) -> Outcome:
     """Run ``robarch ARGS`` in-process and assert the invariants; ``outputs`` must not exist
     after a non-zero exit (pass paths that did not exist before)."""
-    from cli.main import main
+    from robarch_cli.main import main
 
     env = {"NO_COLOR": "1", "COLUMNS": "120", "ROBARCH_DEBUG": ""}
     r = CliRunner().invoke(main, [str(a) for a in args], env=env, catch_exceptions=True)
@@ -66,7 +66,7 @@ def check(out: Outcome, *, outputs: tuple[Path, ...] = ()) -> None:
 
 def run_subprocess(args: list[str], *, timeout: float = 120, cwd: Path | None = None) -> subprocess.CompletedProcess:
     """The console script as users run it; asserts no signal, a documented code, no traceback."""
-    code = "import sys; from cli.entry import run; run(sys.argv[1:])"
+    code = "import sys; from robarch_cli.entry import run; run(sys.argv[1:])"
     env = {**os.environ, "NO_COLOR": "1", "COLUMNS": "120"}
     env.pop("ROBARCH_DEBUG", None)
     r = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True, text=True,

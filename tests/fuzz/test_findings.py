@@ -22,7 +22,7 @@ _CHILD = textwrap.dedent("""
     import json, sys
     from pathlib import Path
     from click.testing import CliRunner
-    from cli.main import main
+    from robarch_cli.main import main
     out = {}
     for name in sorted(json.loads(sys.argv[2])):
         f = Path(sys.argv[1]) / name

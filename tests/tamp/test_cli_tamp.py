@@ -1,7 +1,7 @@
 import json
 
-from cli.terminal import Terminal
-from cli.tamp import run_tamp
+from robarch_cli.terminal import Terminal
+from robarch_cli.tamp import run_tamp
 from robarch.plans import read_sas_plan
 from tests.tamp.conftest import blocked_approach_dict, unreachable_dict
 

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.errors import Problem, RobarchError
 from robarch.geometry.collision import CollisionChecker, attach_beam, attach_tool
 from robarch.geometry.motions import (
@@ -71,6 +72,8 @@ class ProcessOptions:
     #: every motion the process computes keeps each non-allowed pair this far apart (mm) along the whole
     #: motion (geometry/sweep.py); the free moves take theirs from ``transit.clearance`` (set alike by callers)
     clearance: float = 0.0
+    #: checked before each plan step: past it, :class:`robarch.deadline.TimeLimitReached` (the TAMP loop's --timeout)
+    deadline: Deadline = NO_DEADLINE
 
 
 @dataclass(frozen=True, slots=True)
@@ -848,6 +851,7 @@ class RobotProcess:
     def run_plan(self) -> list[ProcessAction]:
         """The robot actions of every plan action (and the return home), computed or replayed."""
         for i, a in enumerate(self.plan_actions):
+            self.opt.deadline.check("certifying the robot process")
             traj = self.trajectories[i]
             self.step, self.step_text, self._rec = i, str(a), i
             self.traj_name = a.args[-1] if traj is not None and a.args else ""

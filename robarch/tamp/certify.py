@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.geometry import Attached, CollisionChecker, Scene
 from robarch.geometry.collision import allowed_mask, obb_penetration
 from robarch.geometry.sweep import SweepBound, certify_path, effective_clearance
@@ -318,16 +319,19 @@ def plan_trajectories(geo: GeometryStreams, domain: Domain, plan: Plan) -> list[
     return out
 
 
-def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: int = 0, clearance_mm: float = 0.0):
+def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: int = 0, clearance_mm: float = 0.0,
+                    deadline: Deadline | None = None):
     """The robot process of ``plan`` (:func:`robarch.geometry.process.run_process`: pick-ups, tool storage,
     retracts and free moves, each checked in its step's scene), from the plan's trajectories as the plan
     document stores them; the :class:`~robarch.geometry.process.RobotProcess`, or a :class:`Collision`
-    (phase "process") naming the step and what was not found."""
+    (phase "process") naming the step and what was not found. Past ``deadline`` (checked before each plan
+    step) it raises :class:`robarch.deadline.TimeLimitReached`."""
     from robarch.geometry.process import ProcessError, ProcessOptions, run_process
     from robarch.geometry.transit import TransitOptions
 
     try:
-        opt = ProcessOptions(seed=seed, clearance=clearance_mm, transit=TransitOptions(clearance=clearance_mm))
+        opt = ProcessOptions(seed=seed, clearance=clearance_mm, transit=TransitOptions(clearance=clearance_mm),
+                             deadline=deadline or NO_DEADLINE)
         return run_process(geo.cell, plan.actions, plan_trajectories(geo, domain, plan), options=opt,
                            pickups=geo.pickups, storage=geo.storage)
     except ProcessError as exc:
@@ -340,7 +344,8 @@ def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: i
 
 
 def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5, clearance: bool = True,
-            process: bool | None = None, clearance_mm: float | None = None) -> Certificate | Collision:
+            process: bool | None = None, clearance_mm: float | None = None, process_of: Certificate | None = None,
+            deadline: Deadline | None = None) -> Certificate | Collision:
     """Replay ``plan`` on the geometry; a :class:`Certificate`, or the first :class:`Collision`.
 
     ``clearance=False`` decides collision only (the same dense check) and leaves the
@@ -348,6 +353,10 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
     and computes the full certificate once for the plan it returns. ``process`` (default:
     as ``clearance``) also computes and checks the robot process (:func:`certify_process`)
     and keeps its motions in the certificate, which the plan document then carries.
+    ``process_of``: a certificate of the same plan at the same clearance whose process was
+    computed (the loop's candidate check): its process is taken, not computed again (the
+    process is deterministic: same plan, seed and clearance, same motions). ``deadline``
+    bounds the process (:func:`certify_process`).
     """
     if process is None:
         process = clearance
@@ -410,7 +419,10 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
                 min_clear = clear[o.id] if min_clear is None else min(min_clear, clear[o.id])
     if not process:
         return Certificate(tuple(pairs), min_clear, waypoints, density, clearance_mm=c_mm, bound_mm=bound)
-    proc = certify_process(geo, domain, plan, clearance_mm=c_mm)
+    if process_of is not None and process_of.process and process_of.clearance_mm == c_mm:
+        return Certificate(tuple(pairs), min_clear, waypoints, density, process_of.process, process_of.process_motions,
+                           process_of.process_waypoints, c_mm, bound, process_of.process_bound_mm)
+    proc = certify_process(geo, domain, plan, clearance_mm=c_mm, deadline=deadline)
     if isinstance(proc, Collision):
         return proc
     record = tuple(tuple(step) for step in proc.record)

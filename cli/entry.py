@@ -1,8 +1,13 @@
 """The ``robarch`` console script: signal handlers first, then everything else.
 
-This module imports only the standard library's ``sys`` and :mod:`robarch_cli.interrupt`
-before installing the SIGINT/SIGTERM handler, so a Ctrl-C at start-up ends
-with ``error: interrupted`` and exit 130, never a traceback.
+Start-up path, in order: the interpreter (and its ``site``), this package's
+empty ``__init__``, this module (``sys`` only) and :mod:`robarch_cli.interrupt`
+(the built-in ``_signal`` only); then the SIGINT/SIGTERM handler is installed,
+and only then click, rich and robarch are imported. A Ctrl-C from that moment
+ends with ``error: interrupted`` and exit 130, never a traceback; one during
+the two small imports before it is caught here too. What comes before (the
+interpreter's own start) is out of robarch's hands: docs/cli.md gives the
+window measured.
 """
 
 from __future__ import annotations
@@ -10,17 +15,17 @@ from __future__ import annotations
 import sys
 
 #: True once :func:`run` started: the command has a process of its own (the console script,
-#: ``python -m cli.main``), so ``--timeout`` may count from the process start
+#: ``python -m robarch_cli.main``), so ``--timeout`` may count from the process start
 OWN_PROCESS = False
-
 
 def run(argv: list[str] | None = None) -> None:
     global OWN_PROCESS
-    from robarch_cli.interrupt import STOP
+    STOP = None
+    try:  # one block from the first line: a KeyboardInterrupt anywhere in it ends here
+        from robarch_cli.interrupt import STOP
 
-    STOP.install()
-    OWN_PROCESS = True
-    try:
+        STOP.install()
+        OWN_PROCESS = True
         import click
 
         from robarch_cli.main import main
@@ -38,5 +43,8 @@ def run(argv: list[str] | None = None) -> None:
         STOP.check()
         sys.exit(code if isinstance(code, int) else 0)
     except KeyboardInterrupt:
+        if STOP is None:  # Python's own handler raised it, before robarch's was in place
+            sys.stderr.write("error: interrupted (SIGINT); nothing written\n")
+            sys.exit(130)
         sys.stderr.write(f"error: interrupted ({STOP.name}); nothing written\n")
         sys.exit(STOP.nothing_written_code())

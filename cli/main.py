@@ -62,7 +62,7 @@ def main() -> None:
 
 
 
-if __name__ == "__main__":  # python -m cli.main: the console script's entry (signal handlers first)
+if __name__ == "__main__":  # python -m robarch_cli.main (click is imported above: prefer python -m robarch_cli)
     from robarch_cli.entry import run
 
     run()

@@ -100,6 +100,48 @@ def test_sigint_at_start_up_ends_with_130_and_no_traceback(tmp_path, after):
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
+#: robarch's own files: a traceback through any of them (beyond the two module bodies that run
+#: before the handler can exist) is robarch's fault; one that stops in the interpreter's start-up
+#: (site, the console script's own import line) is outside robarch's reach (docs/cli.md)
+OWN = (str(ROOT / "cli"), str(ROOT / "robarch"))
+BEFORE_HANDLER = {(str(ROOT / "cli" / "__init__.py"), "<module>"), (str(ROOT / "cli" / "entry.py"), "<module>")}
+
+
+def robarch_frames(err: str) -> list[tuple[str, str]]:
+    import re
+
+    frames = re.findall(r'File "([^"]+)", line \d+, in (\S+)', err)
+    return [(f, fn) for f, fn in frames if f.startswith(OWN) and (f, fn) not in BEFORE_HANDLER]
+
+
+@pytest.mark.slow
+def test_sigint_from_spawn_never_a_traceback_through_robarch(tmp_path):
+    """SIGINT 0, 5, 10 … 200 ms after the console script is spawned (no waiting for the handler).
+
+    Accepted: exit 130 with robarch's message, or a process that Python's start-up ended
+    (killed by SIGINT, or Python's traceback with no robarch frame: the interpreter had not
+    reached robarch's first line). Never a traceback through robarch's code, never another
+    exit code. Which of the two a delay gives depends on the machine's load, so no delay is
+    tied to an outcome. Rarely Python's own start-up swallows the KeyboardInterrupt ("Failed
+    checking if argv[0] is an import path entry", then runs on): ``--timeout 2`` ends such a
+    run soon, before any plan."""
+    seen = {"130": 0, "start-up": 0}
+    for ms in range(0, 205, 5):
+        p = robarch("plan", str(LEFT), "-e", "E06", "--timeout", "2", "--out", str(tmp_path / "x.json"))
+        time.sleep(ms / 1000)
+        p.send_signal(signal.SIGINT)
+        rc, _, err = finish(p)
+        assert robarch_frames(err) == [], f"{ms} ms: {err}"
+        if rc == 130 and "Traceback" not in err:
+            assert "error: interrupted (SIGINT); nothing written" in err, err
+            seen["130"] += 1
+        else:  # the interpreter's own start-up: killed by the signal, or its traceback
+            assert rc in (-signal.SIGINT, 1) or "Traceback" in err, f"{ms} ms: exit {rc}: {err}"
+            seen["start-up"] += 1
+        assert not (tmp_path / "x.json").exists()
+    assert seen["130"] > 0, seen  # at 200 ms robarch runs on any machine that plans at all
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("after", [0.8, 1.2, 1.6])
 def test_sigint_during_the_heavy_imports_is_not_lost(tmp_path, after):

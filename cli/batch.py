@@ -232,6 +232,8 @@ def plan_batch(term: Terminal, kw: dict, batch: dict) -> int:
     manifest = manifests[0] if manifests else None
     if kw.get("render_dir"):
         raise InputError([Problem("--render", "expected a single run with --render, found a batch")])
+    if kw.get("keep_plans"):
+        raise InputError([Problem("--keep-plans", "expected a single run with --keep-plans, found a batch")])
     ctx = click.get_current_context()
     given = {PLAN_PASSTHROUGH[k]: kw[k] for k in PLAN_PASSTHROUGH
              if ctx.get_parameter_source(k) not in (click.core.ParameterSource.DEFAULT, None)}

@@ -64,6 +64,9 @@ SEED_HELP = ("Symbolic runs: tie-breaking (0 keeps operator order, others shuffl
 @click.option("--out", "-o", "out", type=click.Path(),
               help="Write the plan here, replaced by each better plan as it is found: .json the plan document "
                    "(robarch.plan/1), anything else sas_plan text (a batch: the folder).")
+@click.option("--keep-plans", "keep_plans", is_flag=True,
+              help="With --out: also write each better plan to a numbered copy OUT.1, OUT.2, … as it is found "
+                   "(like Fast Downward's sas_plan.N; costs never increase; copies of an earlier run are removed).")
 @click.option("--json", "as_json", is_flag=True, help="Print the plan document as JSON on stdout.")
 @click.option("--free-order", is_flag=True, help="E06: drop the design's fixed assembly order.")
 @click.option("--clearance", "clearance", type=FiniteFloat(min=0.0), default=0.0, metavar="MM",
@@ -75,7 +78,7 @@ SEED_HELP = ("Symbolic runs: tie-breaking (0 keeps operator order, others shuffl
 @guarded
 @batch_hook("plan")
 def command(term: Terminal, inputs, experiment, search, heuristic, weight, optimal, anytime, costs_file, timeout, seed, out,
-            as_json, free_order, render_dir, chart=None, clearance=0.0) -> int:
+            as_json, free_order, render_dir, chart=None, clearance=0.0, keep_plans=False) -> int:
     """Plan with the built-in heuristic search planner or the TAMP loop.
 
     DOMAIN PROBLEM are PDDL files; a single DESIGN (JSON) needs --experiment:
@@ -88,6 +91,9 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
     from robarch_cli.outputs import check_dir, check_file
     from robarch.errors import InputError, Problem
 
+    if keep_plans and not out:
+        raise InputError([Problem("--keep-plans", "expected --out FILE with --keep-plans (the copies are FILE.1, "
+                                                  "FILE.2, …), found none")])
     if out:
         check_file("--out", out)
     if render_dir:
@@ -113,14 +119,15 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
             _check_chart(chart, out)
         code = run_tamp(term, inputs[0], experiment=exp, free_order=free_order, costs=costs_file, timeout=timeout,
                         seed=seed, out=out, as_json=as_json, render_dir=render_dir, search=search, heuristic=heuristic,
-                        clearance=clearance)
+                        clearance=clearance, keep_plans=keep_plans)
         return _chart(term, code, chart, out, costs_file, inputs) if chart else code
     if anytime and timeout is None:
         raise InputError([Problem("--anytime", "expected --timeout S with --anytime, found none")])
     if chart:
         _check_chart(chart, out)
     code = _run_symbolic(term, inputs, exp or None, search=search, heuristic=heuristic, weight=weight, optimal=optimal,
-                         anytime=anytime, costs_file=costs_file, timeout=timeout, seed=seed, out=out, as_json=as_json)
+                         anytime=anytime, costs_file=costs_file, timeout=timeout, seed=seed, out=out, as_json=as_json,
+                         keep_plans=keep_plans)
     return _chart(term, code, chart, out, costs_file, inputs) if chart else code
 
 
@@ -166,7 +173,7 @@ def _chart(term: Terminal, code: int, chart: str, out: str, costs_file: str | No
 
 
 def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heuristic, weight, optimal, anytime,
-                  costs_file, timeout, seed, out, as_json) -> int:
+                  costs_file, timeout, seed, out, as_json, keep_plans=False) -> int:
     from robarch.deadline import Deadline
 
     # reading, generating and grounding count against --timeout (exit 11), from the process start
@@ -222,7 +229,7 @@ def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heu
     fixed = dict(design=design.name if design else None,
                  design_file=str(Path(inputs[0]).resolve()) if design else None, experiment=experiment,
                  domain=domain.name, problem=problem.name)
-    writer = PlanWriter(out)
+    writer = PlanWriter(out, keep=keep_plans)
     show = progress_for(term, enabled=not as_json, delay=1.0)
 
     def on_plan(plan) -> None:

@@ -22,7 +22,7 @@ from robarch_cli.terminal import Terminal
 def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: bool = False, costs: str | None = None,
              timeout: float | None = None, seed: int = 0, out: str | None = None, as_json: bool = False,
              render_dir: str | None = None, search: str = "lazy-gbfs", heuristic: str | None = None,
-             clearance: float = 0.0) -> int:
+             clearance: float = 0.0, keep_plans: bool = False) -> int:
     """Plan ``experiment`` for the design at ``design_path`` with the TAMP loop; returns the exit code."""
     from robarch_cli.planout import PlanWriter
     from robarch_cli.progress import progress_for
@@ -53,7 +53,7 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
         design_file = str(Path(design_path).resolve())
         config = tamp_configuration(seed=seed, search=search, heuristic=heuristic,
                                     options={"free_order": free_order, "costs": costs, "timeout": timeout})
-        writer = PlanWriter(out)
+        writer = PlanWriter(out, keep=keep_plans)
 
         def on_plan(snapshot) -> None:
             doc = tamp_document(snapshot, seed=seed, design_file=design_file, status="stopped_early", configuration=config)

@@ -147,8 +147,8 @@ def _chart(term: Terminal, code: int, chart: str, out: str, costs_file: str | No
     if code not in (exitcodes.OK, exitcodes.STOPPED_EARLY) or not Path(out).is_file():
         return code
     from robarch.baseline.gantt import plan_chart
-    from robarch.baseline.planio import read_plan_file
     from robarch.io import write_file
+    from robarch.plans import read_plan
 
     design = durations = costs = None
     if len(inputs) == 1:
@@ -166,7 +166,7 @@ def _chart(term: Terminal, code: int, chart: str, out: str, costs_file: str | No
             from robarch.search.costs import load_costs
 
             costs = load_costs(costs_file)
-    write_file(chart, plan_chart(read_plan_file(out), Path(chart).suffix.lower().lstrip("."), design=design,
+    write_file(chart, plan_chart(read_plan(out).plan, Path(chart).suffix.lower().lstrip("."), design=design,
                                  durations=durations, costs=costs))
     term.err.print(f"timeline chart written to {chart}", markup=False, highlight=False)
     return code

@@ -321,8 +321,9 @@ def _document_from_json(data: Any, source: str) -> PlanDocument:
     if fmt != PLAN_FORMAT:
         bad("format", f"'{PLAN_FORMAT}'", fmt)
     raw_actions = data.get("actions")
+    key = "actions"  # where the list stands: problems name that key
     if raw_actions is None and isinstance(data.get("plan"), list):  # robarch 0.1.0 `plan --json` without a plan list
-        raw_actions = data["plan"]
+        raw_actions, key = data["plan"], "plan"
     actions: list[PlannedAction] | None = None
     if raw_actions is not None:
         actions = []
@@ -330,7 +331,7 @@ def _document_from_json(data: Any, source: str) -> PlanDocument:
             bad("actions", "a list of actions or null", raw_actions)
             raw_actions = []
         for i, item in enumerate(raw_actions):
-            where = f"actions[{i}]"
+            where = f"{key}[{i}]"
             if isinstance(item, str):
                 try:
                     one = read_sas_plan(item, f"{source}: {where}")

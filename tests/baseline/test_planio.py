@@ -27,7 +27,7 @@ def test_json_problems_are_located():
         read_plan_text(json.dumps({"actions": [{"name": "a", "args": [1]}, 7, "(a b) (c d)"]}), "p.json")
     got = [str(p) for p in exc.value.problems]
     assert got[0] == "p.json: actions[0].args: expected a list of object names, found [1]"
-    assert got[1].startswith("p.json: actions[1]: expected '(name arg ...)' or")
+    assert got[1].startswith("p.json: actions[1]: expected {\"name\": ..., \"args\": [...]} or '(name arg ...)'")
     assert got[2].startswith("p.json: actions[2]")
 
 
@@ -53,5 +53,21 @@ def test_robarch_plan_json_output_is_read():
     assert plan.actions == (Action("pick_gripper_from_storage", ("g1",)), Action("x", ()))
     with pytest.raises(InputError, match=r"p.json: plan\[0\]"):
         read_plan_text(json.dumps({"plan": [3]}), "p.json")
-    with pytest.raises(InputError, match="expected an object with 'actions' \\(or 'plan'\\), found none"):
+    with pytest.raises(InputError, match="p.json: status: expected one of solved, .*found null"):
         read_plan_text(json.dumps({"plan": None}), "p.json")
+    # a document without a plan has nothing to price
+    with pytest.raises(InputError, match=r"p.json: actions: expected a plan, found none \(status time_limit\)"):
+        read_plan_text(json.dumps({"status": "time_limit", "actions": None}), "p.json")
+
+
+def test_one_reader_with_robarch_plans(tmp_path):
+    """The pricing reader is robarch.plans.read_plan's plan: the same actions and cost for every form."""
+    from robarch.plans import read_plan
+
+    forms = {"a.plan": "(pick_gripper_from_storage g1)\n(x)\n; cost = 2 (general cost)\n",
+             "b.json": json.dumps({"format": "robarch.plan/1", "status": "solved", "cost": 5, "unit_cost": False,
+                                   "actions": [{"name": "x", "args": []}]}),
+             "c.json": json.dumps(["(a x)", {"name": "B", "args": ["Y"]}])}
+    for name, text in forms.items():
+        (tmp_path / name).write_text(text)
+        assert read_plan_file(tmp_path / name) == read_plan(tmp_path / name).plan

@@ -257,7 +257,7 @@ def plan_batch(term: Terminal, kw: dict, batch: dict) -> int:
     if batch.get("dry_run"):
         return _dry_run(term, specs, out, batch.get("as_json"))
     backend = _backend(batch)
-    engine = Batch(specs, out, retry_failed=bool(batch.get("retry_failed")))
+    engine = Batch(specs, out, retry_failed=bool(batch.get("retry_failed")), final_codes=exitcodes.FINAL)
     as_json = kw.get("as_json")
     n = len(specs)
     done = [0]
@@ -300,7 +300,7 @@ def plan_batch(term: Terminal, kw: dict, batch: dict) -> int:
 def _dry_run(term: Terminal, specs, out: str, as_json: bool) -> int:
     from robarch.batch import Batch
 
-    engine = Batch(specs, out)
+    engine = Batch(specs, out, final_codes=exitcodes.FINAL)
     todo = {s.key for s in engine.scan()} if Path(out).is_dir() else {s.key for s in specs}
     rows = [{"name": s.name, "key": s.key, "cached": s.key not in todo} for s in specs]
     if as_json:

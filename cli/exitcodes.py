@@ -34,6 +34,11 @@ CODES: dict[int, tuple[str, str]] = {
     TERMINATED: ("terminated", "terminated by SIGTERM before anything was written"),
 }
 
+#: codes that are the outcome of a run's inputs (a rerun gives the same): a batch keeps their
+#: record and does not run them again (robarch.batch.Batch's ``final_codes``); a bug (1), an
+#: interrupt (130/143) or a run killed by a signal is run again
+FINAL: frozenset[int] = frozenset({OK, BAD_INPUT, STOPPED_EARLY, UNSOLVABLE, LIMIT, INVALID_PLAN})
+
 #: error class (module.qualname) -> code; the most specific class in an error's MRO wins
 ERRORS: dict[str, int] = {
     "robarch.errors.InternalError": INTERNAL,

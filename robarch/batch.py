@@ -69,9 +69,6 @@ PLAN_OPTIONS: dict[str, tuple[type, ...]] = {
 #: options naming a file whose bytes go into the run's key and travel with the run
 FILE_OPTIONS = ("costs",)
 
-#: exit codes of a run whose record is reused by a rerun; others (1 a bug, 130/143
-#: interrupted, negative: killed by a signal) are run again
-FINAL_CODES = frozenset({0, 2, 3, 10, 11, 12})
 
 
 @dataclass(frozen=True, slots=True)
@@ -450,10 +447,15 @@ class Batch:
     runs still to do. :meth:`scan` reads what earlier batches left, :meth:`record`
     stores one outcome, :meth:`run` does both around a backend."""
 
-    def __init__(self, specs: Sequence[RunSpec], out: str | Path, *, retry_failed: bool = False):
+    def __init__(self, specs: Sequence[RunSpec], out: str | Path, *, retry_failed: bool = False,
+                 final_codes: Iterable[int] = (0,)):
         self.specs = tuple(specs)
         self.out = Path(out)
         self.retry_failed = retry_failed
+        #: exit codes whose record a rerun reuses (the outcome of the run's inputs); any other code (a bug,
+        #: an interrupt, negative: killed by a signal) is run again. The engine knows no exit codes: the
+        #: command line passes its table's (robarch_cli.exitcodes.FINAL); by default only success is final
+        self.final_codes = frozenset(final_codes)
         self.outcomes: dict[str, RunOutcome] = {}  # run name -> outcome (cached or new)
         self.todo: list[RunSpec] = list(self.specs)
         self._by_key = {s.key: s for s in self.specs}  # keys hash JSON: computed once
@@ -481,7 +483,7 @@ class Batch:
         spec = self._by_key[outcome.key]
         self.outcomes[outcome.name] = outcome
         self.todo = [s for s in self.todo if s is not spec]
-        if outcome.exit_code not in FINAL_CODES:  # run again next time: nothing of it is kept
+        if outcome.exit_code not in self.final_codes:  # run again next time: nothing of it is kept
             return outcome
         if outcome.document is not None:
             write_file(self.out / doc_name, outcome.document)
@@ -563,7 +565,7 @@ class Batch:
         if rec is None or rec.get("key") != spec.key:
             return None
         code = rec.get("exit_code")
-        if code != 0 and self.retry_failed:
+        if code not in self.final_codes or (code != 0 and self.retry_failed):
             return None
         doc = None
         if rec.get("document"):

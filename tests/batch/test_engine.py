@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from robarch import batch as B
 from robarch.errors import InputError
+from robarch_cli.exitcodes import FINAL
 
 
 def fake_runner(spec: B.RunSpec) -> B.RunOutcome:
@@ -145,7 +146,7 @@ def test_resume_recomputes_only_missing_or_changed(designs, tmp_path, log):
 def test_failures_recorded_batch_goes_on(designs, tmp_path, log):
     out = tmp_path / "out"
     specs = B.build_specs(designs[:1], ["E05"], [0, 13, 99, 1])
-    summary = B.Batch(specs, out).run(Inline(), fake_runner)
+    summary = B.Batch(specs, out, final_codes=FINAL).run(Inline(), fake_runner)
     by = {r.seed: r for r in summary.rows}
     assert by[0].exit_code == 0 and by[1].exit_code == 0
     assert by[13].exit_code == 10 and by[13].status == "unsolvable_proven" and by[13].diagnosis == {"text": "seed 13 is unlucky"}
@@ -153,10 +154,14 @@ def test_failures_recorded_batch_goes_on(designs, tmp_path, log):
     assert not (out / "Alpha-E05-s13.json").exists()
     # a proven failure is final, a crash (exit 1) is run again; --retry-failed runs both again
     log.unlink()
-    B.Batch(specs, out).run(Inline(), fake_runner)
+    B.Batch(specs, out, final_codes=FINAL).run(Inline(), fake_runner)
     assert calls(log) == ["Alpha-E05-s99"]
     log.unlink()
-    B.Batch(specs, out, retry_failed=True).run(Inline(), fake_runner)
+    B.Batch(specs, out, retry_failed=True, final_codes=FINAL).run(Inline(), fake_runner)
+    assert sorted(calls(log)) == ["Alpha-E05-s13", "Alpha-E05-s99"]
+    # the engine knows no exit codes: by default only success is final, so the proof runs again
+    log.unlink()
+    B.Batch(specs, out).run(Inline(), fake_runner)
     assert sorted(calls(log)) == ["Alpha-E05-s13", "Alpha-E05-s99"]
 
 
@@ -254,7 +259,7 @@ def test_folder_reader_follows_last_batch(designs, tmp_path, log):
             return B.RunOutcome(spec.key, spec.name, 10, "unsolvable_proven")
         return fake_runner(spec)
 
-    b = B.Batch(specs, out)
+    b = B.Batch(specs, out, final_codes=FINAL)
     b.run(Inline(), failing_beta)
     b.write_summary()
     recs = {r["name"]: r for r in B.read_batch_folder(out)}

@@ -80,3 +80,10 @@ def test_tamp_internal_errors_and_budget_exhaustion():
 def test_the_cli_never_reads_codes_from_error_classes():
     for path in (Path(__file__).parents[2] / "cli").glob("*.py"):
         assert not re.search(r"getattr\(\s*\w+\s*,\s*[\"']exit_code", path.read_text(encoding="utf-8")), path
+
+
+def test_final_codes_are_outcomes_of_the_inputs():
+    """A batch reuses the record of these codes (robarch.batch.Batch final_codes): never a bug or an interrupt."""
+    assert exitcodes.FINAL <= set(exitcodes.CODES)
+    assert exitcodes.OK in exitcodes.FINAL and set(exitcodes.STATUSES.values()) <= exitcodes.FINAL
+    assert not exitcodes.FINAL & {exitcodes.INTERNAL, exitcodes.INTERRUPTED, exitcodes.TERMINATED, exitcodes.SOME_FAILED}

@@ -50,6 +50,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from robarch.deadline import Deadline, TimeLimitReached
 from robarch.design.model import Design
 from robarch.errors import InternalError, RobarchError
 from robarch.generate import STREAM_EXPERIMENTS, generate
@@ -215,6 +216,14 @@ class TampOptions:
     warm_order: tuple[str, ...] | None = None
     #: free order with a warm start: sampling levels the warm order gets before the next order is tried
     warm_levels: int = 1
+    #: free order from the blocking graph: orders derived again from what the samplers found in the way
+    #: under the previous one (:func:`robarch.tamp.order.order_hints`) before the free-order task is searched
+    order_repairs: int = 2
+    #: free order under a derived order (not the design's): a full search gives up after this many states (the
+    #: order is a guess; a level that finds nothing then lets the next order be tried); None: no limit
+    warm_search_states: int | None = 20_000
+    #: set by :func:`robarch.tamp.order.plan_free_order` on the runs under a derived order
+    derived_order: bool = False
     #: a search on from the prefix of a rejected plan gives up after this many states (then: a full search)
     repair_states: int = 2000
     #: the symbolic planner's lookahead along red-black plans: off here (on the collision-folded E06 tasks it
@@ -227,6 +236,12 @@ class TampOptions:
     period_gap_states: int = 1000
     #: state budget of the search that proves a task unsolvable with every motion assumed free
     proof_states: int = 200_000
+    #: every candidate plan of the improvement is certified with its robot process before it is kept (a plan
+    #: handed to ``on_plan`` is always process-certified); False: only dense checks (the process is not run)
+    process_candidates: bool = True
+    #: the time kept before the deadline for ending with the best plan (the caller writes its document, with
+    #: every trajectory): this many seconds per plan step, at least 0.2 s
+    final_reserve_s_per_step: float = 0.004
     #: collision facts steer the samplers: after the improvement, each assembly sampler whose motion a beam
     #: was found to block samples one motion with that beam in its scene, and the improvement runs again,
     #: up to this many times; None: 2 for E04 (free order by nature), 0 otherwise
@@ -313,9 +328,15 @@ class LoopState:
     process_failures: list = field(default_factory=list)
     #: (stream, inputs, beam) already sampled with that beam in the sampler's scene (see TampLoop.steer)
     steered: set = field(default_factory=set)
-    #: the best certified result so far
+    #: the best certified result so far (its certificate complete: dense check, robot process, clearances) and
+    #: the grounded task it was validated on
     best: TampResult | None = None
     best_cost: float | None = None
+    best_task: Task | None = None
+    #: the improvement was cut by the deadline (the result is then TIME_LIMIT with the best plan)
+    cut: bool = False
+    #: seconds per plan step of the robot-process certificates computed so far (the estimate for the next one)
+    process_rate: float | None = None
 
 
 class _OutOfTime(Exception):
@@ -352,6 +373,7 @@ class TampLoop:
         self.t0 = time.perf_counter()
         self.deadline = None if self.options.timeout is None else self.t0 + self.options.timeout
         self._ready = False
+        self.warm_order: tuple[str, ...] | None = None  # set by setup (a result before it names none)
 
     # ------------------------------------------------------------------ bookkeeping
     @property
@@ -362,11 +384,33 @@ class TampLoop:
     def lap(self, name: str, since: float) -> None:
         self.state.times[name] = self.state.times.get(name, 0.0) + time.perf_counter() - since
 
+    def reserve(self) -> float:
+        """Seconds kept before the deadline for ending with the best plan (already fully certified: what is
+        left is handing it back and the caller writing it)."""
+        best = self.state.best
+        if best is None or best.plan is None:
+            return 0.0
+        return max(0.2, self.options.final_reserve_s_per_step * len(best.plan.actions))
+
+    def work_deadline(self) -> float | None:
+        """The deadline of searching, sampling and improving: ``--timeout`` less :meth:`reserve`."""
+        return None if self.deadline is None else self.deadline - self.reserve()
+
     def out_of_time(self) -> bool:
-        return self.deadline is not None and time.perf_counter() > self.deadline
+        end = self.work_deadline()
+        return end is not None and time.perf_counter() > end
 
     def remaining(self) -> float | None:
-        return None if self.deadline is None else max(1e-3, self.deadline - time.perf_counter())
+        end = self.work_deadline()
+        return None if end is None else max(1e-3, end - time.perf_counter())
+
+    def process_fits(self, plan: Plan) -> bool:
+        """Whether the robot-process certificate of ``plan`` is expected to finish before the work deadline
+        (estimated from the seconds per plan step of the certificates computed so far in this run)."""
+        end, rate = self.work_deadline(), self.state.process_rate
+        if end is None or rate is None:
+            return True
+        return time.perf_counter() + rate * len(plan.actions) <= end
 
     def count(self, name: str) -> int:
         if not self._ready:  # interrupted during setup: nothing counted yet
@@ -435,7 +479,7 @@ class TampLoop:
         self.problem = parse_problem(files.problem, f"{src}-problem.pddl", domain=self.domain)
         self.sfile = parse_stream_file(files.stream, f"{src}-stream.pddl", domain=self.domain)
         # the order the first certified plan is searched under (free order with a warm start)
-        self.warm_order: tuple[str, ...] | None = None
+        self.warm_order = None
         order_design = design
         if o.free_order and o.warm_start and experiment == "E06":
             order = o.warm_order if o.warm_order is not None else design.assembly_order
@@ -585,8 +629,9 @@ class TampLoop:
         """One symbolic search on ``task`` (a :class:`robarch.search.SearchResult`)."""
         st, o = self.state, self.options
         ts = time.perf_counter()
+        capped = o.derived_order and o.warm_search_states is not None and self.first_problem is not self.problem
         res = solve(task, search=o.search, heuristic=o.heuristic, costs=o.costs, timeout=self.remaining(), seed=o.search_seed,
-                    improve=False, lookahead=o.lookahead)
+                    improve=False, lookahead=o.lookahead, **({"max_states": o.warm_search_states} if capped else {}))
         st.searches += 1
         st.expanded += res.statistics.expanded
         self.lap("search", ts)
@@ -698,6 +743,9 @@ class TampLoop:
                     raise _OutOfTime
             if plan is None:
                 res = self.search(task)
+                if (res.status is Status.MEMORY_LIMIT and self.options.derived_order
+                        and self.options.warm_search_states is not None and not self.out_of_time()):
+                    return None  # a derived order's level found nothing within its state budget: not a proof
                 if res.status in (Status.TIME_LIMIT, Status.MEMORY_LIMIT):
                     raise _OutOfTime
                 if res.plan is None:
@@ -716,14 +764,22 @@ class TampLoop:
             outcome = self.dense_check(plan)
             if isinstance(outcome, Collision):
                 continue
+            if self.options.process_candidates:
+                final = self.certify(task, plan)
+                if isinstance(final, Collision):
+                    self.reject_process(final)
+                    continue
+                outcome = final
             return task, plan, outcome
 
     # ------------------------------------------------------------------ 6. improvement
     def publish(self, plan: Plan, cert: Certificate, task: Task) -> None:
-        """``plan`` is the new best certified plan: keep it and hand it to ``on_plan``."""
+        """``plan`` is the new best certified plan (with ``process_candidates``: its certificate complete,
+        robot process and clearances included, and validated on ``task``): keep it and hand it to ``on_plan``."""
         st = self.state
         st.best_cost = plan.cost if plan.cost is not None else float(len(plan.actions))
         st.best = self.result(TampStatus.SOLVED, plan, cert)
+        st.best_task = task
         if self.on_plan is not None:
             self.on_plan(st.best)
 
@@ -743,7 +799,7 @@ class TampLoop:
             improve_plan(inc, options=ImproveOptions(first_states=first, max_states=largest, polish_first=True,
                                                      period_moves=o.period_moves if unordered else 0,
                                                      gap_states=o.period_gap_states, seed=o.search_seed),
-                         deadline=self.deadline)
+                         deadline=self.work_deadline())
         finally:
             self.lap("improve", ts - inc.outside)
         return inc.task, inc.plan, inc.cert
@@ -784,8 +840,16 @@ class TampLoop:
         completed is returned as its :class:`Collision` (phase "process"; see :meth:`reject_process`)."""
         st = self.state
         ts = time.perf_counter()
-        outcome = certify(self.geo, self.domain, plan, density=self.options.density)
-        self.lap("certify", ts)
+        end = self.work_deadline()
+        try:
+            outcome = certify(self.geo, self.domain, plan, density=self.options.density,
+                              deadline=None if end is None else Deadline(time.monotonic() + end - time.perf_counter()))
+        except TimeLimitReached:
+            raise _OutOfTime from None
+        finally:
+            self.lap("certify", ts)
+        if plan.actions:
+            st.process_rate = (time.perf_counter() - ts) / len(plan.actions)
         if isinstance(outcome, Collision):
             if outcome.phase == "process":
                 return outcome
@@ -799,14 +863,21 @@ class TampLoop:
             raise InternalError(f"internal error: the TAMP plan failed validation: {check if not check.valid else full}")
         return outcome
 
-    def reject_process(self, outcome: Collision) -> None:
+    def reject_process(self, outcome: Collision, *, keep: frozenset[str] | None = None) -> bool:
         """The robot process of the plan found no motion somewhere (a pick-up, a tool storage move, a free
         move): a movable object in the way becomes a collision fact, else the trajectory the process could not
-        reach is dropped (its sampler gives another at the next level); the search starts again."""
+        reach is dropped (its sampler gives another at the next level); the search starts again. ``keep``
+        (an improvement candidate): the trajectories of the certified incumbent, never dropped — then False
+        is returned where nothing was learnt (the candidate is passed over); None: nothing to keep, and a
+        failure nothing can repair raises ``_NoRepair``."""
         st = self.state
         self.report("certify", f"rejected: {outcome.message or outcome.obstacle}")
         st.process_failures.append(outcome.message or f"{outcome.robot_part} hits {outcome.obstacle} at step {outcome.step + 1}")
-        st.best, st.best_cost = None, None  # the plans published so far ran through the same process
+        if not self.options.process_candidates:
+            st.best, st.best_cost = None, None  # the plans published so far were not process-certified
+        if keep is not None and outcome.key is None and (outcome.trajectory is None or outcome.trajectory in keep
+                                                         or outcome.trajectory not in st.certified):
+            return False
         if outcome.key is not None and outcome.trajectory is not None:
             pred = "traj_collides_beam" if len(outcome.key) == 1 else "traj_collides_clamp"
             self.add_collision(pred, (outcome.trajectory, *(self.geo.pddl(x) for x in outcome.key)), outcome.robot_part)
@@ -816,6 +887,7 @@ class TampLoop:
             self.regrounding()
         else:
             raise _NoRepair(outcome)
+        return True
 
     # ------------------------------------------------------------------ the run
     def run(self) -> TampResult:
@@ -869,16 +941,28 @@ class TampLoop:
                             break
                         task = self.ground(st.grounded_problem)
                         task, plan, cert = self.improve(task, plan, cert)
+                    if self.options.process_candidates:
+                        # every plan kept was certified in full when it was found (process and clearances)
+                        if self.out_of_time():  # the improvement was cut by the deadline
+                            st.cut = True
+                            return self.finish(TampStatus.TIME_LIMIT, plan, cert)
+                        return self.finish(TampStatus.SOLVED, plan, cert)
                     final = self.certify(task, plan)
                     if isinstance(final, Certificate):
-                        return self.finish(TampStatus.SOLVED, plan, final)
+                        return self.finish(TampStatus.TIME_LIMIT if self.out_of_time() else TampStatus.SOLVED, plan, final)
                     self.reject_process(final)
         except _OutOfTime:
             best = st.best
-            if best is not None:  # the improvement ran out of time after a certified plan: keep it
-                final = self.certify(st.last_task, best.plan)
+            if best is not None and self.options.process_candidates:
+                # cut by the deadline with a plan certified in full: end with it (not solved: stopped early)
+                st.cut = True
+                return self.finish(TampStatus.TIME_LIMIT, best.plan, best.certificate)
+            if best is not None and st.best_task is not None:  # only dense-checked so far: certify it in the reserve
+                st.cut = True
+                self.deadline = None
+                final = self.certify(st.best_task, best.plan)
                 if isinstance(final, Certificate):
-                    return self.finish(TampStatus.SOLVED, best.plan, final)
+                    return self.finish(TampStatus.TIME_LIMIT, best.plan, final)
                 st.best = None
             return self.finish(TampStatus.TIME_LIMIT)
         except _NoRepair as exc:
@@ -939,6 +1023,19 @@ class _LoopIncumbent:
                 return Verdict.STOP  # the static cell (or a stored tool) in the way: keep the certified plan
             self.task = loop._task_again()
             return Verdict.RETRY
+        if o.process_candidates:
+            # the robot process too, before the candidate is kept or written: when it would not finish before
+            # the deadline, the improvement ends here with the incumbent (certified in full)
+            if not loop.process_fits(candidate):
+                raise _OutOfTime
+            final = loop.certify(t, candidate)
+            if isinstance(final, Collision):
+                keep = frozenset(x for a in self.plan.actions for x in a.args if x in loop.state.certified)
+                if not loop.reject_process(final, keep=keep):
+                    return Verdict.WORSE  # nothing learnt: this candidate is passed over
+                self.task = loop._task_again()
+                return Verdict.RETRY
+            outcome = final
         self.plan, self.cert = candidate, outcome
         loop.state.improvements += 1
         loop.publish(candidate, outcome, self.task)

@@ -27,7 +27,7 @@ an order first and improves the certified plan over free orders:
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import replace
 
 import numpy as np
@@ -49,12 +49,17 @@ def _valid_order(design: Design, order) -> bool:
     return all(pos[j.earlier] < pos[j.later] for j in design.joints)
 
 
+def _order_streams(design: Design, cell: Workcell, rng: np.random.Generator, stream_options=None) -> GeometryStreams:
+    """Streams whose samplers see only the beams every plan builds before (the joints' partial order)."""
+    return GeometryStreams(cell, rng, required=required_before(design, fixed_order=False), **dict(stream_options or {}))
+
+
 def blocking_graph(design: Design, cell: Workcell, rng: np.random.Generator, *, stream_options=None,
-                   motions: int = ORDER_MOTIONS) -> dict[str, list[frozenset[str]]]:
+                   motions: int = ORDER_MOTIONS, geo: GeometryStreams | None = None) -> dict[str, list[frozenset[str]]]:
     """Beam id -> for each sampled assembly motion (sampled among the beams every plan builds before
     the beam), the other beams of the finished structure it collides with."""
-    required = required_before(design, fixed_order=False)
-    geo = GeometryStreams(cell, rng, required=required, **dict(stream_options or {}))
+    geo = geo or _order_streams(design, cell, rng, stream_options)
+    required = geo.required
     ids = [b.id for b in design.beams]
     out: dict[str, list[frozenset[str]]] = {}
     for b in design.beams:
@@ -72,6 +77,34 @@ def blocking_graph(design: Design, cell: Workcell, rng: np.random.Generator, *, 
                 break
         out[b.id] = found
     return out
+
+
+def clamp_blockers(design: Design, cell: Workcell, rng: np.random.Generator, *, stream_options=None,
+                   geo: GeometryStreams | None = None) -> dict[str, frozenset[str]]:
+    """Beam id -> the other beams of the finished structure that the clamps of its joints run into: for
+    each clamped joint whose later beam is that beam, the first attach and the first detach motion
+    (sampled among the beams every plan builds before the joint's later beam; the clamp's pose on the
+    joint is their end and start) tested against every beam that is not built before it. The clamp sits
+    on the joint while its later beam goes in, so those beams must come after the joint's later beam.
+    A joint without a motion adds nothing (the loop's samplers decide)."""
+    geo = geo or _order_streams(design, cell, rng, stream_options)
+    required = geo.required
+    ids = [b.id for b in design.beams]
+    out: dict[str, set[str]] = {b: set() for b in ids}
+    for j in design.clamped_joints():
+        if not cell.tools_of_type(j.clamp_type):
+            continue
+        others = [(x,) for x in ids if x not in (j.earlier, j.later) and x not in required[j.later]]
+        if not others:
+            continue
+        args = (geo.pddl(j.clamp_type), geo.pddl(j.earlier), geo.pddl(j.later))
+        for gen in (geo.sample_attach(*args), geo.sample_detach(*args)):
+            m = next(gen, None)
+            if m is None:
+                continue
+            geo.prefetch(m.name, others)
+            out[j.later] |= {x for (x,) in others if geo.test_beam(m.name, geo.pddl(x))}
+    return {b: frozenset(v) for b, v in out.items()}
 
 
 def symbolic_rank(design: Design, *, costs=None, timeout: float | None = None) -> dict[str, int] | None:
@@ -95,31 +128,94 @@ def symbolic_rank(design: Design, *, costs=None, timeout: float | None = None) -
 
 
 def geometric_order(design: Design, cell: Workcell, rng: np.random.Generator, *, stream_options=None,
-                    rank: dict[str, int] | None = None) -> tuple[str, ...]:
+                    rank: dict[str, int] | None = None, clamp_motions: bool = True) -> tuple[str, ...]:
     """A beam order from the blocking graph (see the module docstring); ``rank`` breaks ties (default: the
-    design's beam order)."""
-    graph = blocking_graph(design, cell, rng, stream_options=stream_options)
+    design's beam order); ``clamp_motions``: the clamps' motions are in the graph too (:func:`clamp_blockers`)."""
+    order = order_from_blocks(design, order_blocks(design, cell, rng, stream_options=stream_options,
+                                                   clamp_motions=clamp_motions), rank=rank)
+    return order if order is not None else tuple(b.id for b in design.beams)
+
+
+def order_blocks(design: Design, cell: Workcell, rng: np.random.Generator, *, stream_options=None,
+                 clamp_motions: bool = True) -> dict[str, frozenset[str]]:
+    """Beam id -> the beams that must come after it by the geometry: those its assembly motion with the
+    fewest blockers hits (:func:`blocking_graph`), and those its joints' clamps run into (:func:`clamp_blockers`)."""
+    geo = _order_streams(design, cell, rng, stream_options)
+    graph = blocking_graph(design, cell, rng, geo=geo)
+    clamps = clamp_blockers(design, cell, rng, geo=geo) if clamp_motions else {}
+    return {b.id: min(graph.get(b.id) or [frozenset()], key=len) | clamps.get(b.id, frozenset()) for b in design.beams}
+
+
+def order_from_blocks(design: Design, block: Mapping[str, frozenset[str]], *, rank: dict[str, int] | None = None,
+                      must: Mapping[str, frozenset[str]] | None = None) -> tuple[str, ...] | None:
+    """A topological order of the joints, ``block`` (beam -> beams after it; in a cycle, the constraints of
+    its beam with the most blockers are dropped) and ``must`` (beam -> beams after it, never dropped: what
+    the samplers found under an earlier order); None when the joints and ``must`` alone are cyclic."""
     ids = [b.id for b in design.beams]
     rank = rank or {b: i for i, b in enumerate(ids)}
-    # each beam's motion with the fewest blockers
-    block = {b: min(graph.get(b) or [frozenset()], key=len) for b in ids}
+    must = must or {}
     dropped: set[str] = set()
     while True:
         before: dict[str, set[str]] = {b: set() for b in ids}  # b -> beams that must come before b
         for j in design.joints:
             before[j.later].add(j.earlier)
+        for b, xs in must.items():
+            for x in xs:
+                before[x].add(b)
         for b in ids:
             if b not in dropped:
-                for x in block[b]:
+                for x in block.get(b, ()):
                     before[x].add(b)
         order, cycle = _topological(ids, before, rank, {b.id: b.gripper_type for b in design.beams})
         if order is not None:
             return tuple(order)
         # a cycle: drop the blocking constraints of its beam with the most blockers
-        worst = max((b for b in cycle if b not in dropped and block[b]), key=lambda b: (len(block[b]), -rank[b]), default=None)
-        if worst is None:  # the joints alone are cyclic (the design loader rejects that): the design's beam order
-            return tuple(ids)
+        worst = max((b for b in cycle if b not in dropped and block.get(b)), key=lambda b: (len(block[b]), -rank[b]),
+                    default=None)
+        if worst is None:  # the joints and the samplers' findings alone are cyclic
+            return None
         dropped.add(worst)
+
+
+def order_hints(design: Design, result: TampResult, order: tuple[str, ...]) -> dict[str, frozenset[str]]:
+    """What a run under ``order`` that found no plan says about the order: beam -> beams to put after it.
+    A sampler without a motion whose best failure is a collision with a beam built before it under
+    ``order`` (an approach hitting an earlier beam, a clamp of a joint running into one), or one each of
+    whose motions a collision test found blocked by beams built before it, asks for the element's beam
+    (a joint's later beam) before those beams — unless the joints put them first."""
+    if result.diagnosis is None:
+        return {}
+    ids = {b.id.lower(): b.id for b in design.beams}
+    pos = {b: i for i, b in enumerate(order)}
+    forced = required_before(design, fixed_order=False)
+    out: dict[str, set[str]] = {}
+    for m in result.diagnosis.missing:
+        if m.reason != "collision" or m.obstacle is None:
+            continue
+        x = ids.get(m.obstacle.lower())
+        b = ids.get(m.element.split("-")[-1].lower()) if "-" in m.element else ids.get(m.element.lower())
+        if x is None or b is None or x == b or x in forced[b] or pos.get(x, 1 << 30) > pos.get(b, -1):
+            continue
+        out.setdefault(b, set()).add(x)
+    # every motion sampled for an element was found blocked by beams built before it under ``order``
+    geo = result.geometry
+    if geo is not None:
+        hit: dict[str, set[str]] = {}
+        for traj, key, _ in result.blocked:
+            if len(key) == 1 and key[0] in pos:
+                hit.setdefault(traj, set()).add(key[0])
+        groups: dict[tuple, list[str]] = {}
+        for name, m in geo.motions.items():
+            groups.setdefault((m.stream, m.inputs), []).append(name)
+        for names in groups.values():
+            m = geo.motions[names[0]]
+            b = m.beam if m.beam is not None else (m.joint[1] if m.joint is not None else None)
+            if b not in pos:
+                continue
+            per = [{x for x in hit.get(n, ()) if pos[x] < pos[b] and x not in forced[b] and x != b} for n in names]
+            if per and all(per):
+                out.setdefault(b, set()).update(set().union(*per))
+    return {b: frozenset(v) for b, v in out.items()}
 
 
 def _topological(ids, before: dict[str, set[str]], rank, kind=None) -> tuple[list[str] | None, set[str]]:
@@ -161,8 +257,8 @@ def plan_free_order(design: Design, experiment: str, *, rng: np.random.Generator
     tried: list[tuple[str, ...]] = []
     last: TampResult | None = None
 
-    def attempt(order: tuple[str, ...] | None, *, final: bool) -> TampResult:
-        opts = replace(options, timeout=left(), warm_order=order, warm_start=order is not None,
+    def attempt(order: tuple[str, ...] | None, *, final: bool, derived: bool = False) -> TampResult:
+        opts = replace(options, timeout=left(), warm_order=order, warm_start=order is not None, derived_order=derived,
                        max_level=options.max_level if final else min(options.warm_levels, options.levels()))
         loop = TampLoop(design, experiment, rng=rng, options=opts, cell=cell, progress=progress, on_plan=on_plan, memo=memo)
         return loop.run()
@@ -180,16 +276,35 @@ def plan_free_order(design: Design, experiment: str, *, rng: np.random.Generator
         # out of time before (or after) the design's order: the run's own time-limit result, never None
         return last if last is not None else attempt(None, final=True)
     ts = time.perf_counter()
-    derived = geometric_order(design, cell, np.random.default_rng(rng.integers(0, 2**63)), stream_options=options.stream_options)
+    blocks = order_blocks(design, cell, np.random.default_rng(rng.integers(0, 2**63)), stream_options=options.stream_options)
+    must: dict[str, frozenset[str]] = {}
+    derived = order_from_blocks(design, blocks) or tuple(b.id for b in design.beams)
     if progress is not None:
         progress(Progress("order", 0, 0, 0, 0, time.perf_counter() - t0,
                           f"order from the blocking graph ({time.perf_counter() - ts:.2f} s): {' '.join(derived)}"))
-    if derived not in tried:
+    for repair in range(options.order_repairs + 1):
+        if derived in tried:
+            break
         tried.append(derived)
-        last = attempt(derived, final=False)
-        if ends(last):
-            return last
+        last = attempt(derived, final=False, derived=True)
+        if ends(last) or repair == options.order_repairs or (left() is not None and left() <= 1e-3):
+            if ends(last):
+                return last
+            break
+        # the samplers found beams in the way under this order: those go after, and the order is derived again
+        hints = order_hints(design, last, derived)
+        if not hints:
+            break
+        merged = {b: must.get(b, frozenset()) | hints.get(b, frozenset()) for b in set(must) | set(hints)}
+        again = order_from_blocks(design, blocks, must=merged)
+        if again is None:
+            break
+        must, derived = merged, again
+        if progress is not None:
+            said = "; ".join(f"{b} before {' '.join(sorted(xs))}" for b, xs in sorted(hints.items()))
+            progress(Progress("order", 0, 0, 0, 0, time.perf_counter() - t0, f"order again ({said}): {' '.join(derived)}"))
     return attempt(None, final=True)
 
 
-__all__ = ["ORDER_MOTIONS", "blocking_graph", "geometric_order", "plan_free_order"]
+__all__ = ["ORDER_MOTIONS", "blocking_graph", "clamp_blockers", "geometric_order", "order_blocks", "order_from_blocks",
+           "order_hints", "plan_free_order"]

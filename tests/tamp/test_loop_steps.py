@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 
@@ -98,10 +100,23 @@ def test_dense_check_certifies_a_checked_plan():
     found = loop.search_level()
     assert found is not None
     task, plan, cert = found
-    assert isinstance(cert, Certificate) and cert.min_clearance_mm is None  # dense check only, no clearances
+    # the plan a level hands back is certified in full: dense check, robot process and clearances
+    assert isinstance(cert, Certificate) and cert.process and cert.min_clearance_mm is not None
+    dense = loop.dense_check(plan)
+    assert isinstance(dense, Certificate) and dense.min_clearance_mm is None and not dense.process  # dense only
     final = loop.certify(task, plan)
     assert final.min_clearance_mm is not None and final.waypoints_checked > 0
-    assert isinstance(loop.dense_check(plan), Certificate)
+    assert final.robot_motions() == cert.robot_motions()  # the process is deterministic
+
+
+def test_without_process_candidates_a_level_hands_back_the_dense_check_only():
+    loop = _loop(_blocked(), process_candidates=False)
+    loop.state.level = 1
+    loop.sample()
+    found = loop.search_level()
+    assert found is not None
+    _, _, cert = found
+    assert isinstance(cert, Certificate) and cert.min_clearance_mm is None and not cert.process
 
 
 def test_a_dense_collision_with_the_static_cell_drops_the_motion(monkeypatch):
@@ -127,7 +142,56 @@ def test_improve_never_worsens_and_publishes_each_better_plan():
     costs = [len(r.plan) for r in seen]
     assert costs == sorted(costs, reverse=True) and costs[-1] == len(res.plan)
     assert all(r.status is TampStatus.SOLVED and r.certificate is not None for r in seen)
+    # every plan handed out (written by the CLI) was certified with its robot process and clearances
+    assert all(r.certificate.process and r.certificate.min_clearance_mm is not None for r in seen)
     assert loop.best.plan == res.plan
+    assert res.certificate.robot_motions() == seen[-1].certificate.robot_motions()
+
+
+def test_a_deadline_during_the_improvement_ends_with_the_certified_plan_as_time_limit():
+    seen = []
+    loop = TampLoop(_trapped(), "E06", rng=np.random.default_rng(0), options=TampOptions(timeout=3600.0))
+
+    def on_plan(r):
+        seen.append(r)
+        loop.deadline = time.perf_counter() - 1.0  # the deadline passes right after the first certified plan
+
+    loop.on_plan = on_plan
+    res = loop.run()
+    assert res.status is TampStatus.TIME_LIMIT and loop.state.cut
+    assert len(seen) == 1 and res.plan == seen[0].plan and res.certificate.process
+    assert res.certificate.robot_motions() == seen[0].certificate.robot_motions()
+
+
+def test_a_candidate_whose_robot_process_fails_is_never_handed_out(monkeypatch):
+    """A cheaper candidate that passes the lazy and dense checks is process-certified before it is kept:
+    when its robot process has no motion (and nothing can be learnt) it is passed over, on_plan never sees it;
+    when the process is found, the kept plan carries it."""
+    import robarch.tamp.loop as loopmod
+
+    seen = []
+    loop = TampLoop(_trapped(), "E06", rng=np.random.default_rng(0), on_plan=seen.append)
+    loop.setup()
+    loop.state.level = 1
+    loop.sample()
+    task, plan, cert = loop.search_level()
+    loop.publish(plan, cert, task)
+    inc = loopmod._LoopIncumbent(loop, task, plan, cert)
+    real_cost = loopmod.plan_cost
+    cand = list(inc.view().ops)  # the same steps, offered as if cheaper
+    monkeypatch.setattr(loopmod, "plan_cost", lambda c, ops: real_cost(c, ops) - (1.0 if ops is cand else 0.0))
+    real = loopmod.certify
+
+    def failing(geo, domain, plan, **kw):
+        if kw.get("clearance", True):
+            return Collision(0, None, "pickup station", "link_5", None, "process", "pick up: no motion")
+        return real(geo, domain, plan, **kw)
+
+    monkeypatch.setattr(loopmod, "certify", failing)
+    assert inc.offer(cand, "test") is Verdict.WORSE and len(seen) == 1 and inc.plan is plan
+    monkeypatch.setattr(loopmod, "certify", real)
+    assert inc.offer(cand, "test") is Verdict.BETTER and len(seen) == 2
+    assert seen[-1].certificate.process and seen[-1].certificate.min_clearance_mm is not None
 
 
 def test_keyboard_interrupt_hands_back_the_best_certified_plan():

@@ -67,7 +67,7 @@ def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json,
     from robarch.export.views import VIEW_FORMATS, view_files
     from robarch.export.writers import WRITERS
     from robarch.geometry import Workcell
-    from robarch.io import write_tree
+    from robarch.io import write_trees
 
     plan_input, doc = read_plan_input(plan)
     d = load_design(find_design(plan, doc, design))
@@ -107,9 +107,7 @@ def _export(term: Terminal, show, plan, fmt, out, design, seed, render, as_json,
 
     STOP.check()
     STOP.commit()  # from here a signal no longer changes the outcome: every folder is written whole
-    written = write_tree(out, files)
-    if render:
-        written += write_tree(render, pictures)
+    written = write_trees({out: files, **({render: pictures} if render else {})})  # both folders or neither
     n_mv = sum(len(a.movements) for a in program.actions)
     if as_json:
         term.json({"format": fmt, "design": d.name, "beams": len(program.beams), "robot_actions": len(program.actions),

@@ -12,6 +12,7 @@ import math
 import os
 import re
 import shutil
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +26,57 @@ def write_tree(out: str | Path, files: dict[str, str | bytes]) -> list[Path]:
     If ``out`` does not exist, the whole folder is built beside it and renamed
     into place; if it exists, each file is replaced atomically.
     """
-    out = Path(out)
+    return write_trees({out: files})
+
+
+def write_trees(trees: Mapping[str | Path, Mapping[str, str | bytes]]) -> list[Path]:
+    """Several output folders (``--out`` and ``--render``), all or none: every tree is
+    built beside its folder first, so a folder that cannot be written leaves every
+    folder as it was; then each is moved into place as :func:`write_tree` does
+    (renames, which do not fail for want of space). A folder inside another (or the
+    same one twice) is written as part of the outer one."""
+    merged: dict[Path, dict[str, str | bytes]] = {}
+    for out in sorted(trees, key=lambda p: len(Path(p).resolve().parts)):  # outer folders first
+        path = Path(out)
+        outer = next((m for m in merged if _inside(path, m)), None)
+        if outer is None:
+            merged[path] = dict(trees[out])
+        else:
+            rel = path.resolve().relative_to(outer.resolve())
+            merged[outer].update({str(rel / k): v for k, v in trees[out].items()})
+    stages: list[tuple[Path, Path, bool, Mapping[str, str | bytes]]] = []
+    try:
+        for out, files in merged.items():
+            stages.append(_stage(out, files))
+        for out, stage, fresh, files in stages:
+            try:
+                if fresh:
+                    os.replace(stage, out)
+                else:
+                    for rel in files:
+                        target = out / rel
+                        target.parent.mkdir(parents=True, exist_ok=True)
+                        os.replace(stage / rel, target)
+            except OSError as exc:
+                raise InputError([Problem(str(out), f"cannot write output: {exc.strerror}")]) from None
+        return [Path(out) / rel for out, files in trees.items() for rel in files]
+    finally:
+        for _, stage, _, _ in stages:
+            if stage.exists():
+                shutil.rmtree(stage, ignore_errors=True)
+
+
+def _inside(a: Path, b: Path) -> bool:
+    """``a`` is ``b`` or a folder below it."""
+    try:
+        a.resolve().relative_to(b.resolve())
+    except ValueError:
+        return False
+    return True
+
+
+def _stage(out: Path, files: Mapping[str, str | bytes]) -> tuple[Path, Path, bool, Mapping[str, str | bytes]]:
+    """Build ``files`` in a hidden folder beside ``out``: (out, that folder, whether out is new, files)."""
     if out.exists() and not out.is_dir():
         raise InputError([Problem(str(out), "expected an output folder, found a file")])
     parent = out.parent if str(out.parent) else Path(".")
@@ -35,8 +86,8 @@ def write_tree(out: str | Path, files: dict[str, str | bytes]) -> list[Path]:
         raise InputError([Problem(str(out), f"cannot create output folder: {exc.strerror}")]) from None
     fresh = not out.exists()
     stage = _fresh_name(parent, out.name)
-    os.mkdir(stage)  # mode 0o777 less the umask, like any folder the user makes
     try:
+        os.mkdir(stage)  # mode 0o777 less the umask, like any folder the user makes
         for rel, data in files.items():
             path = stage / rel
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -44,19 +95,11 @@ def write_tree(out: str | Path, files: dict[str, str | bytes]) -> list[Path]:
                 path.write_bytes(data)
             else:
                 path.write_text(data, encoding="utf-8", newline="\n")
-        if fresh:
-            os.replace(stage, out)
-        else:
-            for rel in files:
-                target = out / rel
-                target.parent.mkdir(parents=True, exist_ok=True)
-                os.replace(stage / rel, target)
     except OSError as exc:
-        raise InputError([Problem(str(out), f"cannot write output: {exc.strerror}")]) from None
-    finally:
         if stage.exists():
             shutil.rmtree(stage, ignore_errors=True)
-    return [out / rel for rel in files]
+        raise InputError([Problem(str(out), f"cannot write output: {exc.strerror}")]) from None
+    return out, stage, fresh, files
 
 
 def _fresh_name(folder: Path, name: str) -> Path:
@@ -167,6 +210,33 @@ def json_path(parts: list[Any] | tuple[Any, ...]) -> str:
         else:
             out += ("." if out else "") + str(p)
     return out or "$"
+
+
+def nonfinite_problems(data: Any, *, prefix: str = "", root: tuple[Any, ...] = (),
+                       max_depth: int | None = None) -> list[Problem]:
+    """Every non-finite float (NaN, ±Infinity) in a structure built in code (dicts, lists,
+    tuples), by JSON path: ``prefix + json_path(root + path)``; sorted by place.
+
+    :func:`parse_json` refuses such numbers in a file; this walker is for values that did
+    not come through it (a design built in Python, a plan's stored trajectories). With
+    ``max_depth``, a container nested deeper than that below ``root`` is one problem and
+    is not entered."""
+    problems: list[Problem] = []
+    stack: list[tuple[Any, tuple[Any, ...]]] = [(data, tuple(root))]
+    while stack:
+        node, path = stack.pop()
+        if max_depth is not None and len(path) - len(root) > max_depth and isinstance(node, (dict, list, tuple)):
+            problems.append(Problem(prefix + json_path(path), f"expected nesting at most {max_depth} deep, found deeper"))
+            continue
+        if isinstance(node, dict):
+            stack.extend((v, (*path, k)) for k, v in node.items())
+        elif isinstance(node, (list, tuple)):
+            stack.extend((v, (*path, i)) for i, v in enumerate(node))
+        elif isinstance(node, float) and not math.isfinite(node):
+            found = "NaN" if node != node else ("Infinity" if node > 0 else "-Infinity")
+            problems.append(Problem(prefix + json_path(path), f"expected a finite number, found {found}"))
+    problems.sort(key=lambda p: p.where)
+    return problems
 
 
 def _value_problems(data: Any, limits: JsonLimits, prefix: str) -> list[Problem]:

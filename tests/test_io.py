@@ -38,3 +38,41 @@ def test_outputs_follow_the_umask(tmp_path):
     assert stat.S_IMODE(path.stat().st_mode) == 0o644
     assert stat.S_IMODE(out.stat().st_mode) == 0o644
     assert stat.S_IMODE(out.parent.stat().st_mode) == 0o755
+
+
+def test_nonfinite_problems_one_walker_for_built_values():
+    """robarch.io.nonfinite_problems: the one walker (designs built in code, plans' trajectories)."""
+    from robarch.io import nonfinite_problems
+
+    data = {"q": [[0.0, float("nan")], (1.0, float("-inf"))], "ok": 1e300, "n": {"x": float("inf")}}
+    got = [str(p) for p in nonfinite_problems(data, prefix="p.json: ", root=("actions", 2, "trajectory"))]
+    assert got == ["p.json: actions[2].trajectory.n.x: expected a finite number, found Infinity",
+                   "p.json: actions[2].trajectory.q[0][1]: expected a finite number, found NaN",
+                   "p.json: actions[2].trajectory.q[1][1]: expected a finite number, found -Infinity"]
+    assert nonfinite_problems([[[[1.0]]]], max_depth=2) == nonfinite_problems([[[[float("nan")]]]], max_depth=2)
+    assert [p.message for p in nonfinite_problems([[[[1.0]]]], max_depth=2)] == [
+        "expected nesting at most 2 deep, found deeper"]
+    assert nonfinite_problems({"a": [1, 2.5, "nan"]}) == []
+
+
+def test_write_trees_all_or_none(tmp_path):
+    """export --out and --render: a folder that cannot be written leaves the other unwritten too."""
+    from robarch.io import write_trees
+
+    (tmp_path / "afile").write_text("x")
+    with pytest.raises(InputError, match="expected an output folder, found a file"):
+        write_trees({tmp_path / "out": {"a.txt": "A"}, tmp_path / "afile": {"p.png": b"P"}})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]  # no out/, no stage folder
+    written = write_trees({tmp_path / "out": {"a.txt": "A"}, tmp_path / "pics": {"p.png": b"P"}})
+    assert written == [tmp_path / "out" / "a.txt", tmp_path / "pics" / "p.png"]
+    assert (tmp_path / "pics" / "p.png").read_bytes() == b"P"
+
+
+def test_write_trees_nested_and_same_folder(tmp_path):
+    from robarch.io import write_trees
+
+    write_trees({tmp_path / "out": {"a.txt": "A"}, tmp_path / "out" / "pics": {"p.png": b"P"}})
+    assert (tmp_path / "out" / "a.txt").read_text() == "A" and (tmp_path / "out" / "pics" / "p.png").read_bytes() == b"P"
+    write_trees({tmp_path / "same": {"a.txt": "A"}, str(tmp_path / "same"): {"b.txt": "B"}})
+    assert sorted(p.name for p in (tmp_path / "same").iterdir()) == ["a.txt", "b.txt"]
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -26,7 +25,7 @@ from robarch.design.model import (
     unit,
 )
 from robarch.errors import InputError, Problem
-from robarch.io import DEFAULT_JSON_LIMITS, json_path, read_json
+from robarch.io import DEFAULT_JSON_LIMITS, json_path, nonfinite_problems, read_json
 from robarch.io import parse_json as _parse_json
 
 #: the built-in cell's pickup station (the case study's: x along +Y, z down), reachable by the built-in gantry; the
@@ -53,23 +52,7 @@ COORD_LIMIT = 1e6
 def _number_problems(data: Any) -> list[Problem]:
     """Non-finite numbers and too deep nesting by JSON path (a document built in code may hold
     them; jsonschema lets NaN through every bound and recurses once per level)."""
-    problems: list[Problem] = []
-    stack: list[tuple[Any, tuple[Any, ...]]] = [(data, ())]
-    while stack:
-        node, path = stack.pop()
-        if len(path) > DEFAULT_JSON_LIMITS.max_depth and isinstance(node, (dict, list, tuple)):
-            problems.append(Problem(json_path(list(path)),
-                                    f"expected nesting at most {DEFAULT_JSON_LIMITS.max_depth} deep, found deeper"))
-            continue
-        if isinstance(node, dict):
-            stack.extend((v, (*path, k)) for k, v in node.items())
-        elif isinstance(node, (list, tuple)):
-            stack.extend((v, (*path, i)) for i, v in enumerate(node))
-        elif isinstance(node, float) and not math.isfinite(node):
-            found = "NaN" if node != node else ("Infinity" if node > 0 else "-Infinity")
-            problems.append(Problem(json_path(list(path)), f"expected a finite number, found {found}"))
-    problems.sort(key=lambda p: p.where)
-    return problems
+    return nonfinite_problems(data, max_depth=DEFAULT_JSON_LIMITS.max_depth)
 
 
 def _strict_pattern(validator, pattern, instance, schema):

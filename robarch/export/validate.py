@@ -156,21 +156,11 @@ def replay_plan(plan, design, *, declared: str | None = None, free_order: bool =
 def trajectory_problems(trajectories, *, source: str = "plan") -> list[Problem]:
     """Every non-finite number in the plan's stored trajectories (waypoints, escapes, anything numeric),
     by JSON path; they would otherwise be silently dropped or reach numpy and FCL."""
-    import math
+    from robarch.io import nonfinite_problems
 
     problems: list[Problem] = []
     for i, t in enumerate(trajectories):
-        if t is None:
-            continue
-        stack = [(t, f"actions[{i}].trajectory")]
-        while stack:
-            node, where = stack.pop()
-            if isinstance(node, dict):
-                stack.extend((v, f"{where}.{k}") for k, v in node.items())
-            elif isinstance(node, (list, tuple)):
-                stack.extend((v, f"{where}[{k}]") for k, v in enumerate(node))
-            elif isinstance(node, float) and not math.isfinite(node):
-                found = "NaN" if node != node else ("Infinity" if node > 0 else "-Infinity")
-                problems.append(Problem(f"{source}: {where}", f"expected a finite number, found {found}"))
+        if t is not None:
+            problems.extend(nonfinite_problems(t, prefix=f"{source}: ", root=("actions", i, "trajectory")))
     problems.sort(key=lambda p: p.where)
     return problems

@@ -327,20 +327,27 @@ def parse_json(text: str, source: str, *, limits: JsonLimits = DEFAULT_JSON_LIMI
     return data
 
 
-def read_json(path: str | Path, *, what: str = "JSON file", limits: JsonLimits = DEFAULT_JSON_LIMITS,
-              path_prefix: str | None = None) -> Any:
-    """Read and parse a JSON file with :func:`parse_json`; a missing, unreadable or oversized file
-    is an input error naming it."""
+def read_text(path: str | Path, *, what: str, max_bytes: int | None = None) -> str:
+    """The UTF-8 text of an input file; a missing, unreadable, oversized (``max_bytes``) file or a
+    folder is an input error naming it: ``expected a <what>, found no such file``."""
     path = Path(path)
     try:
-        size = path.stat().st_size
-        if size > limits.max_bytes:
-            raise InputError([Problem(str(path), f"expected a {what} of at most {limits.max_bytes} bytes, found {size}")], str(path))
-        text = path.read_text(encoding="utf-8")
+        if max_bytes is not None:
+            size = path.stat().st_size
+            if size > max_bytes:
+                raise InputError([Problem(str(path), f"expected a {what} of at most {max_bytes} bytes, found {size}")], str(path))
+        return path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise InputError([Problem(str(path), f"expected a {what}, found no such file")], str(path)) from None
     except IsADirectoryError:
         raise InputError([Problem(str(path), f"expected a {what}, found a folder")], str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError([Problem(str(path), f"cannot read {what}: {exc}")], str(path)) from None
+
+
+def read_json(path: str | Path, *, what: str = "JSON file", limits: JsonLimits = DEFAULT_JSON_LIMITS,
+              path_prefix: str | None = None) -> Any:
+    """Read and parse a JSON file with :func:`parse_json`; a missing, unreadable or oversized file
+    is an input error naming it."""
+    text = read_text(path, what=what, max_bytes=limits.max_bytes)
     return parse_json(text, str(path), limits=limits, path_prefix=path_prefix)

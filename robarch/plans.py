@@ -456,13 +456,6 @@ def read_plan_text(text: str, source: str = "<plan>") -> PlanDocument:
 
 def read_plan(path: str | Path) -> PlanDocument:
     """The one reader of plan files (compare, export, batch runs): :func:`read_plan_text` on the file."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError([Problem(str(path), "expected a plan file, found no such file")], str(path)) from None
-    except IsADirectoryError:
-        raise InputError([Problem(str(path), "expected a plan file, found a folder")], str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError([Problem(str(path), f"cannot read plan file: {exc}")], str(path)) from None
-    return read_plan_text(text, str(path))
+    from robarch.io import read_text
+
+    return read_plan_text(read_text(path, what="plan file"), str(path))

@@ -13,17 +13,10 @@ import robarch.tamp as tamp
 from robarch.baseline.validation import replay_on_design
 from robarch.design import load_design
 from robarch.plans import read_plan
-from robarch_cli.interrupt import STOP
 from robarch_cli.main import main
 
 ROOT = Path(__file__).parents[2]
 LEFT = str(ROOT / "fixtures" / "designs" / "CantiBoxLeft.json")
-
-
-@pytest.fixture
-def stop_reset():
-    yield
-    STOP.signum, STOP._defer = None, 0
 
 
 def copies(out: Path) -> list[Path]:

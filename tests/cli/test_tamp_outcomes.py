@@ -5,7 +5,6 @@ import json
 import signal
 from pathlib import Path
 
-import pytest
 
 import robarch.tamp as tamp
 from robarch_cli.interrupt import STOP
@@ -21,12 +20,6 @@ BETTER = Plan((Action("assemble_beam", ("b0", "g1")),))
 
 def _result(status, plan=PLAN):
     return TampResult(status, plan, {}, None, None, TampStatistics(), "CantiBoxLeft", "E06", False)
-
-
-@pytest.fixture
-def stop_reset():
-    yield
-    STOP.signum, STOP._defer = None, 0
 
 
 def _fake(monkeypatch, behaviour):

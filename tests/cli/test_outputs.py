@@ -29,6 +29,8 @@ def _commands(bad: Path, tmp_path: Path):
     plan.write_text("(noop)\n")
     yield "plan --out", ["plan", *BLOCKS, "--out", str(bad)], "--out"
     yield "plan --render", ["plan", DESIGN, "-e", "E06", "--render", str(bad)], "--render"
+    yield "plan --chart", ["plan", *BLOCKS, "--out", str(tmp_path / "ok.plan"), "--chart", str(bad) + ".png"], "--chart"
+    yield "plan --keep-plans", ["plan", *BLOCKS, "--keep-plans", "--out", str(bad)], "--out"
     yield "generate --out", ["generate", DESIGN, "--out", str(bad)], "--out"
     yield "compare --chart", ["compare", DESIGN, "--chart", str(bad) + ".png"], "--chart"
     yield "export --out", ["export", str(plan), "--format", "json", "--out", str(bad)], "--out"
@@ -48,7 +50,7 @@ def test_unwritable_outputs_exit_2_before_work(runner, tmp_path):
             assert "internal error" not in r.stderr and "Traceback" not in r.output
             assert sorted(p.name for p in tmp_path.rglob("*")) == before, (kind, name)
             checked += 1
-    assert checked >= 12
+    assert checked >= 16
 
 
 def test_an_output_that_is_a_folder_is_refused(runner, tmp_path):

@@ -39,7 +39,8 @@ from robarch.geometry.motions import (
     MotionFailure, MotionResult, assembly_approach, clamp_attach, clamp_detach, flange_for_interface, linear_motion,
     polyline_waypoints,
 )
-from robarch.geometry.sweep import SweepBound, certify_path, effective_clearance
+from robarch.geometry.contacts import achieved_clearance, certify_motion
+from robarch.geometry.sweep import SweepBound
 from robarch.geometry.transforms import frame_matrix, inverse, pose, rot_x, translation
 from robarch.geometry.transit import TransitOptions, TransitPlanner
 
@@ -370,17 +371,19 @@ class RobotProcess:
         if self.recorded is None:
             out = fn()
             entry = {"kind": kind, "q": None if out is None else np.asarray(out, dtype=float)}
-            if out is not None and kind == "free" and checker is not None:  # certified by the transit planner
+            if out is not None and kind in ("free", "up") and checker is not None:  # certified by the transit planner
                 ok, bound, n = self.transit.path_check(np.asarray(out, dtype=float), checker)
-                entry.update(bound=bound, checked=n)
+                entry.update(bound=bound, checked=n, clearance=float(self.opt.clearance),
+                             achieved=achieved_clearance(checker, np.asarray(out, dtype=float), self.opt.clearance))
             elif out is not None and checker is not None and len(out) > 1:
-                pc = certify_path(checker, SweepBound(self.model, checker.attached), np.asarray(out, dtype=float),
-                                  clearance=effective_clearance(self.opt.clearance))
+                pc = certify_motion(checker, SweepBound(self.model, checker.attached), np.asarray(out, dtype=float),
+                                    clearance=self.opt.clearance)
                 if not pc.ok:
                     where = f"{pc.hit}, {pc.distance:.1f} mm" if pc.hit is not None and pc.distance is not None else "too many points"
                     raise self.fail(f"{kind} motion: between waypoints {pc.index + 1} and {pc.index + 2} ({pc.t:.0%}) closer than the "
                                     f"clearance of {self.opt.clearance:g} mm: {where}")
-                entry.update(bound=pc.bound, checked=pc.waypoints)
+                entry.update(bound=pc.bound, checked=pc.waypoints, clearance=float(self.opt.clearance),
+                             achieved=achieved_clearance(checker, np.asarray(out, dtype=float), self.opt.clearance))
             self.record[rec].append(entry)
             return out
         items = self.recorded[rec] if rec < len(self.recorded) else ()
@@ -829,7 +832,8 @@ class RobotProcess:
         # back up the way in where the whole approach was retracted and that way is clear with the beam in place
         if entry is not None and len(back) == len(path):
             checker = self.checker()
-            up = self._computed("up", lambda: entry[::-1] if self.transit.path_certified(entry[::-1], checker) else None)
+            up = self._computed("up", lambda: entry[::-1] if self.transit.path_certified(entry[::-1], checker) else None,
+                                checker)
             if up is not None:
                 self.run(mv, "linear", f"Linear retract to safe height after placing {blabel}", up, "transit",
                          source=self.source(traj, backwards=True))

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.geometry.kinematics import Kinematics
 
 
@@ -50,10 +51,12 @@ def reach_gap(kin: Kinematics, flange_targets: np.ndarray) -> np.ndarray:
     return d - limit if G else np.linalg.norm(v, axis=1) - limit
 
 
-def station_proofs(cell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -500.0), margin: float = 1.0) -> list[tuple[str, str]]:
+def station_proofs(cell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -500.0), margin: float = 1.0,
+                   deadline: Deadline = NO_DEADLINE) -> list[tuple[str, str]]:
     """``(element, message)`` for every station the robot provably cannot reach: a beam none of whose
     pick-up poses (every grasp robarch models × the four turns at the pickup station) is within reach,
-    and a tool whose storage frame is not (``margin`` mm beyond the stretch at least)."""
+    and a tool whose storage frame is not (``margin`` mm beyond the stretch at least). Raises
+    :class:`~robarch.deadline.TimeLimitReached` once ``deadline`` passes (looked at per beam)."""
     from robarch.geometry.motions import flange_for_interface
     from robarch.geometry.process import pickup_interfaces, storage_frame
 
@@ -61,6 +64,7 @@ def station_proofs(cell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -500.0), m
     stretch = abs(kin.shoulder[0]) + kin.reach
     out: list[tuple[str, str]] = []
     for b in cell.design.beams:
+        deadline.check("proving the stations' reach")
         try:
             grasps = cell.grasps(b.id, b.gripper_type, offsets=grasp_offsets)
         except (KeyError, ValueError):

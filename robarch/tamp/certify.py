@@ -26,7 +26,8 @@ import numpy as np
 from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.geometry import Attached, CollisionChecker, Scene
 from robarch.geometry.collision import allowed_mask, obb_penetration
-from robarch.geometry.sweep import SweepBound, certify_path, effective_clearance
+from robarch.geometry.contacts import certify_motion, clamp_contacts
+from robarch.geometry.sweep import SweepBound, effective_clearance
 from robarch.pddl.ast import Domain
 from robarch.plans import Plan
 from robarch.tamp.streams import GeometryStreams, Motion
@@ -46,9 +47,11 @@ class CheckedPair:
     kind: str  # beam | clamp | tool | env
     clearance_mm: float
     contact_allowed: bool
+    #: a designed contact (geometry/contacts.py): certified at the contact tolerance, not at the clearance
+    designed_contact: bool = False
 
     def to_dict(self) -> dict:
-        return {
+        out = {
             "step": self.step,
             "action": self.action,
             "trajectory": self.trajectory,
@@ -58,6 +61,9 @@ class CheckedPair:
             "contact_allowed": self.contact_allowed,
             "clearance_mm": round(self.clearance_mm, 1),
         }
+        if self.designed_contact:
+            out["designed_contact"] = True
+        return out
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,17 +93,37 @@ class Certificate:
                 "bound_mm": round(self.bound_mm, 2),
                 "meaning": "every non-allowed pair is at least clearance_mm apart at every point of every motion, "
                            "interpolated in joint space between its waypoints (checked points at most bound_mm of "
-                           "swept displacement apart, densified until the slack covers it)",
+                           "swept displacement apart, densified until the slack covers it); designed contacts (a "
+                           "clamp motion's clamp with its joint's beams) are held to the 1 mm contact tolerance instead",
             },
         }
         if self.process:
+            per = _process_motions(self.process)
+            got = [m["achieved_mm"] for m in per if m["achieved_mm"] is not None]
             out["process"] = {"certified": True, "motions": self.process_motions, "waypoints": self.process_waypoints,
-                              "bound_mm": round(self.process_bound_mm, 2)}
+                              "bound_mm": round(self.process_bound_mm, 2), "clearance_mm": self.clearance_mm,
+                              "achieved_min_mm": round(min(got), 1) if got else None, "per_motion": per}
         return out
 
     def robot_motions(self) -> tuple[list[dict], ...]:
         """JSON-ready robot motions per plan step (the last entry: the return home)."""
         return tuple([_motion_json(m) for m in step] for step in self.process)
+
+
+def _process_motions(process) -> list[dict]:
+    """Per process motion (plan step, index in its step, kind): the clearance asked for, the clearance achieved
+    (the smallest distance kept at its waypoints, geometry/contacts.py ``achieved_clearance``; capped at 200 mm),
+    the largest bound between checked points and how many points were checked."""
+    out = []
+    for i, step in enumerate(process):
+        for k, m in enumerate(step):
+            if m.get("q") is None:
+                continue
+            a = m.get("achieved")
+            out.append({"step": i, "motion": k, "kind": m["kind"], "clearance_mm": m.get("clearance"),
+                        "achieved_mm": None if a is None else round(float(a), 1),
+                        "bound_mm": round(float(m.get("bound", 0.0)), 2), "checked": int(m.get("checked", len(m["q"])))})
+    return out
 
 
 def _motion_json(m: dict) -> dict:
@@ -309,6 +335,15 @@ def replay(geo: GeometryStreams, domain: Domain, plan: Plan):
             on_robot = None
 
 
+def _contacts(st: Step) -> tuple[tuple[str, str], ...]:
+    """The designed contacts of a step's motion (geometry/contacts.py): a clamp motion's clamp with its joint's beams."""
+    m = st.motion
+    if m.joint is None or m.kind not in ("attach", "detach"):
+        return ()
+    clamp = next((a.id for a in st.attached if a.kind == "tool"), None)
+    return clamp_contacts(clamp, m.joint) if clamp is not None else ()
+
+
 def plan_trajectories(geo: GeometryStreams, domain: Domain, plan: Plan) -> list[dict | None]:
     """Per plan action, its motion's trajectory as the plan document holds it (``Trajectory.to_dict()``), or None."""
     out: list[dict | None] = []
@@ -379,7 +414,7 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
             # every point of the joint-space motion, not only its waypoints (geometry/sweep.py): each
             # non-allowed pair at least c_mm apart, the bound between checked points below the slack
             checker = CollisionChecker(cell.model, st.scene, attached=st.attached, allowed=st.allowed)
-            pc = certify_path(checker, SweepBound(cell.model, st.attached), Q, clearance=effective_clearance(c_mm))
+            pc = certify_motion(checker, SweepBound(cell.model, st.attached), Q, clearance=c_mm, contacts=_contacts(st))
             n_checked, b_max = pc.waypoints, pc.bound
             geo.counters.waypoint_checks += pc.waypoints
             if not pc.ok:
@@ -408,7 +443,9 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
         bound = max(bound, b_max)
         if not clearance:
             continue
-        clear = _clearance(cell.model, st.attached, m.trajectory.q, st.scene, st.allowed)
+        contacts = _contacts(st)
+        # every robot part that may not touch an object, the designed contacts left out (listed on their own below)
+        clear = _clearance(cell.model, st.attached, m.trajectory.q, st.scene, st.allowed + contacts)
         allowed_objs = {x for p in st.allowed for x in p}
         for o in st.scene.objects:
             if o.id not in clear:
@@ -417,6 +454,16 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
             pairs.append(CheckedPair(st.index, st.action, m.name, o.id, kind, clear[o.id], o.id in allowed_objs))
             if o.id not in allowed_objs:  # contacts a motion may make are listed, not counted
                 min_clear = clear[o.id] if min_clear is None else min(min_clear, clear[o.id])
+        if contacts:  # the designed contacts alone (the carried part with each object): certified at the contact tolerance
+            named = {x for p in contacts for x in p}
+            others = [(s.link, o) for s in cell.model.shapes for o in named] + [
+                (a.id, o) for a in st.attached for o in named if (a.id, o) not in contacts]
+            touch = _clearance(cell.model, st.attached, m.trajectory.q, Scene(tuple(o for o in st.scene.objects if o.id in named)),
+                               st.allowed + tuple(others))
+            for o in st.scene.objects:
+                if o.id in touch:
+                    pairs.append(CheckedPair(st.index, st.action, m.name, o.id, "beam" if o.kind == "beam" else o.kind,
+                                             touch[o.id], False, True))
     if not process:
         return Certificate(tuple(pairs), min_clear, waypoints, density, clearance_mm=c_mm, bound_mm=bound)
     if process_of is not None and process_of.process and process_of.clearance_mm == c_mm:

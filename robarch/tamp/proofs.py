@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.geometry import Workcell
 from robarch.geometry.collision import obb_penetration
 from robarch.geometry.motions import flange_for_interface
@@ -60,14 +61,16 @@ def _overlap(a, b) -> float:
     return float(obb_penetration(ca[i], Ra[i], ha[i], cb[j], Rb[j], hb[j]).max())
 
 
-def clamp_placement_proofs(cell: Workcell, joints=None) -> list[Proof]:
-    """Clamped joints whose clamp overlaps the static cell in every placement (or whose clamp type has no tool)."""
+def clamp_placement_proofs(cell: Workcell, joints=None, *, deadline: Deadline = NO_DEADLINE) -> list[Proof]:
+    """Clamped joints whose clamp overlaps the static cell in every placement (or whose clamp type has no tool).
+    Raises :class:`~robarch.deadline.TimeLimitReached` once ``deadline`` passes (looked at per joint)."""
     from robarch.geometry.scene import SceneObject
 
     design = cell.design
     env = cell.environment()
     out = []
     for j in (joints if joints is not None else design.clamped_joints()):
+        deadline.check("proving clamp placements")
         cids = cell.tools_of_type(j.clamp_type)
         name = f"{j.earlier}-{j.later}"
         if not cids:
@@ -114,9 +117,11 @@ def _distance_to_region(p: np.ndarray, region) -> float | None:
     return float(np.linalg.norm(origin + J @ g - p))
 
 
-def reach_proofs(cell: Workcell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -500.0), clamps: bool = True) -> list[Proof]:
+def reach_proofs(cell: Workcell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -500.0), clamps: bool = True,
+                 deadline: Deadline = NO_DEADLINE) -> list[Proof]:
     """Beams none of whose grasps puts the wrist centre within the arm's stretch of any gantry position,
-    and clamped joints whose clamp pose is out of reach in both placements."""
+    and clamped joints whose clamp pose is out of reach in both placements. Raises
+    :class:`~robarch.deadline.TimeLimitReached` once ``deadline`` passes (looked at per beam and joint)."""
     kin = cell.kin
     region = _shoulder_region(kin)
     stretch = region[4]
@@ -128,6 +133,7 @@ def reach_proofs(cell: Workcell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -5
         return None if d is None else d - stretch
 
     for b in design.beams:
+        deadline.check("proving reach")
         try:
             grasps = cell.grasps(b.id, b.gripper_type, offsets=grasp_offsets)
         except (KeyError, ValueError):
@@ -142,6 +148,7 @@ def reach_proofs(cell: Workcell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -5
                              f"from every gantry position", f"assemble {b.id}"))
     if clamps:
         for j in design.clamped_joints():
+            deadline.check("proving reach")
             cids = cell.tools_of_type(j.clamp_type)
             if not cids:
                 continue
@@ -151,17 +158,18 @@ def reach_proofs(cell: Workcell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -5
                 out.append(Proof("out of reach", f"{j.earlier}-{j.later}", f"the clamp on joint {j.earlier}-{j.later} is out "
                                  f"of reach in both placements (wrist centre {min(gaps):.0f} mm beyond the arm's stretch)",
                                  f"clamp {j.earlier}-{j.later}"))
-    return out + station_proofs(cell, grasp_offsets=grasp_offsets, clamps=clamps)
+    return out + station_proofs(cell, grasp_offsets=grasp_offsets, clamps=clamps, deadline=deadline)
 
 
-def station_proofs(cell: Workcell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -500.0), clamps: bool = True) -> list[Proof]:
+def station_proofs(cell: Workcell, *, grasp_offsets=(0.0, 250.0, -250.0, 500.0, -500.0), clamps: bool = True,
+                   deadline: Deadline = NO_DEADLINE) -> list[Proof]:
     """(B, geometry-cert) Beams that cannot be picked up at the pickup station in any grasp, and tool types a
     plan needs (a beam's gripper type, a clamped joint's clamp type) none of whose tools' storage is within
     reach (:func:`robarch.geometry.reach.station_proofs`)."""
     from robarch.geometry.reach import station_proofs as unreachable
 
     design = cell.design
-    found = unreachable(cell, grasp_offsets=grasp_offsets)
+    found = unreachable(cell, grasp_offsets=grasp_offsets, deadline=deadline)
     beams = {b.id for b in design.beams}
     out = [Proof("out of reach", e, m, f"pick up {e}") for e, m in found if e in beams]
     far = {e: m for e, m in found if e not in beams}

@@ -42,14 +42,16 @@ import numpy as np
 
 from robarch.design.model import Design
 from robarch.errors import InputError, Problem
+from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.geometry import Attached, CollisionChecker, Scene, SceneObject, Workcell, attach_beam, attach_tool
+from robarch.geometry.contacts import certify_motion, clamp_contacts
 from robarch.geometry.motions import (
     FailureReason, MotionFailure, MotionResult, Trajectory, approach_way_in, clamp_attach, clamp_detach, flange_for_interface,
     linear_motion,
 )
 from robarch.geometry.process import pickup_segment, storage_segment
 from robarch.geometry.scene import ClampPlacement, beam_box, beam_pose
-from robarch.geometry.sweep import SweepBound, certify_path, effective_clearance
+from robarch.geometry.sweep import SweepBound
 from robarch.geometry.transforms import inverse, translation
 from robarch.pddl.ast import And, Atom, StreamDef, StreamFile
 
@@ -129,17 +131,24 @@ def _conj(f) -> list[Atom]:
     raise InputError([Problem("stream", f"expected a conjunction of atoms in a stream's :domain, found {type(f).__name__}")])
 
 
-def instances(stream: StreamDef, facts: Mapping[str, set[tuple[str, ...]]]) -> list[tuple[str, ...]]:
+def instances(stream: StreamDef, facts: Mapping[str, set[tuple[str, ...]]], *,
+              deadline: Deadline = NO_DEADLINE) -> list[tuple[str, ...]]:
     """Input tuples (in the order of ``stream.inputs``) whose ``:domain`` atoms all hold in ``facts``.
 
     ``facts`` maps a predicate to its true argument tuples. Sorted, so the
-    enumeration is deterministic.
+    enumeration is deterministic. Raises :class:`~robarch.deadline.TimeLimitReached` once
+    ``deadline`` passes (looked at every 256 partial bindings).
     """
     atoms = _conj(stream.domain)
     names = [v.name for v in stream.inputs]
     out: set[tuple[str, ...]] = set()
+    seen = [0]
+    deadline.check("listing the sampler instances")
 
     def join(i: int, b: dict[str, str]) -> None:
+        seen[0] += 1
+        if not seen[0] & 255:
+            deadline.check("listing the sampler instances")
         if i == len(atoms):
             if all(n in b for n in names):
                 out.add(tuple(b[n] for n in names))
@@ -459,18 +468,19 @@ class GeometryStreams:
                 between = CollisionChecker(cell.model, cell.scene(assembled=assembled, clamps={}, on_robot=[cid]), attached=att)
             return self._between(fn(cell, key, rng, clamp_id=cid, placement=pl, assembled=assembled, other_clamps={},
                       distance=distance, step=step, n_gantry=n, extra_gantry=0, escape=escape, escape_prefer=prefer),
-                                 between, att, label)
+                                 between, att, label, clamp_contacts(cid, key))
 
         return _SamplerPrep(label, verb, (), [att], attempt, None, joint.key,
                             [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}], req, -1 if detach else 0)
 
-    def _between(self, r: MotionResult, checker: CollisionChecker, attached, label: str) -> MotionResult:
-        """``r`` if it keeps the clearance between its waypoints too (geometry/sweep.py, in the sampler's scene),
-        else why not: the certificate checks every point of a motion, so a sampler yields no motion it would reject."""
+    def _between(self, r: MotionResult, checker: CollisionChecker, attached, label: str, contacts=()) -> MotionResult:
+        """``r`` if it keeps the clearance between its waypoints too (geometry/sweep.py, in the sampler's scene;
+        designed ``contacts`` at the contact tolerance, geometry/contacts.py), else why not: the certificate
+        checks every point of a motion, so a sampler yields no motion it would reject."""
         if not r.ok:
             return r
-        pc = certify_path(checker, SweepBound(self.cell.model, attached), np.asarray(r.q, float),
-                          clearance=effective_clearance(self.clearance))
+        pc = certify_motion(checker, SweepBound(self.cell.model, attached), np.asarray(r.q, float),
+                            clearance=self.clearance, contacts=contacts)
         self.counters.waypoint_checks += pc.waypoints
         if pc.ok:
             return r

@@ -1,0 +1,88 @@
+"""Designed contacts: the pairs a motion touches by design, and certification that treats them apart.
+
+A safety clearance (``--clearance MM``) asks every pair of bodies to stay at least that far apart.
+Some pairs touch by design, and no clearance can hold for them: the clamp's guides slide about 2 mm
+from the two beams of the joint it is put on (its jaws close on them), a gripper closes on the beam it
+holds, a placed beam sits on the beams it is joined to. robarch names them in two classes:
+
+* **allowed** pairs (``CollisionChecker(allowed=...)``) are not checked at all: the held beam with the
+  beams it joins and with the clamps on its joints (it ends pressed against them), the held beam with
+  the platform (a beam that rests on it) and with the pickup table, the tool that just let go of an
+  object with that object (the open gripper slides off the beam, the tool changer off the clamp it
+  unlocked). These are the contacts of the motions' own definition; the collision checker has always
+  ignored them.
+* **designed contacts** (this module) are checked, but at the box models' contact tolerance instead of
+  the clearance: touching is fine, penetrating more than :data:`~robarch.geometry.sweep.CONTACT_TOLERANCE`
+  (1 mm) is not, anywhere along the motion. Today these are the clamp a clamp motion carries with the two
+  beams of its joint (:func:`clamp_contacts`).
+
+Every other pair is certified at the clearance. :func:`certify_motion` does it in two passes of
+:func:`~robarch.geometry.sweep.certify_path`: the whole scene at the clearance with the designed
+contacts left out, then the objects named in the designed contacts at the contact tolerance (a pair
+in both passes, e.g. a robot link with a joint beam, is held to the stricter clearance by the first).
+At clearance 0 (the default) both classes of checked pair ask the same and one pass is run, exactly as
+before designed contacts existed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from robarch.geometry.collision import CollisionChecker
+from robarch.geometry.scene import Scene
+from robarch.geometry.sweep import CONTACT_TOLERANCE, PathCheck, SweepBound, certify_path, effective_clearance
+
+#: the cap (mm) of the achieved clearance: a motion farther than this from everything reports this value
+ACHIEVED_CAP = 200.0
+
+
+def clamp_contacts(clamp_id: str, joint: Sequence[str]) -> tuple[tuple[str, str], ...]:
+    """The designed contacts of a clamp motion: the carried clamp with each beam of its joint."""
+    return tuple((clamp_id, b) for b in joint)
+
+
+def achieved_clearance(checker: CollisionChecker, Q: np.ndarray, clearance: float, *, cap: float = ACHIEVED_CAP) -> float:
+    """The smallest distance (mm) between a pair ``checker`` checks, over the waypoints ``Q``: the separating-axis
+    lower bound, and FCL's exact distance where that bound is below the clearance (or is the smallest). Two robot
+    parts count ``(gap + c) / 2`` (each moving body's share, as certification measures them; ``>= c`` iff the gap is).
+    Capped at ``cap``. The value is at the waypoints; certification guarantees ``>= c`` between them."""
+    Q = np.atleast_2d(np.asarray(Q, dtype=float))
+    c = effective_clearance(clearance)
+    e = checker.slack(Q, clearance=c, cap=cap)
+    look = set(np.flatnonzero(e < 0).tolist()) | {int(np.argmin(e))}
+    for i in sorted(look):
+        e[i] = max(e[i], checker.exact_slack(Q[i], clearance=c, cap=cap)[0])
+    return float(c + e.min())
+
+
+def certify_motion(checker: CollisionChecker, sweep: SweepBound, Q: np.ndarray, *, clearance: float,
+                   contacts: Iterable[tuple[str, str]] = ()) -> PathCheck:
+    """:func:`certify_path` of the joint-space path ``Q`` at the requested ``clearance`` (mm; 0: the contact
+    tolerance) for every pair ``checker`` checks except the designed ``contacts``, which are held to the contact
+    tolerance only (see the module text)."""
+    Q = np.atleast_2d(np.asarray(Q, dtype=float))
+    contacts = tuple(tuple(p) for p in contacts)
+    c = effective_clearance(clearance)
+    if c <= -CONTACT_TOLERANCE or not contacts:
+        return certify_path(checker, sweep, Q, clearance=c)
+    allowed = [tuple(p) for p in checker._allowed]
+    wide = CollisionChecker(checker.model, checker.scene, attached=checker.attached, allowed=allowed + list(contacts),
+                            self_collision=checker.self_collision, tolerance=checker.tolerance)
+    pc = certify_path(wide, sweep, Q, clearance=c)
+    if not pc.ok:
+        return pc
+    named = {x for p in contacts for x in p}
+    near = Scene(tuple(o for o in checker.scene.objects if o.id in named))
+    if near.objects:
+        tight = CollisionChecker(checker.model, near, attached=checker.attached, allowed=allowed, self_collision=False,
+                                 tolerance=checker.tolerance)
+        pt = certify_path(tight, sweep, Q, clearance=-CONTACT_TOLERANCE)
+        if not pt.ok:
+            return pt
+        pc = PathCheck(True, c, max(pc.bound, pt.bound), pc.waypoints + pt.waypoints)
+    return pc
+
+
+__all__ = ["ACHIEVED_CAP", "achieved_clearance", "certify_motion", "clamp_contacts"]

@@ -34,6 +34,8 @@ from robarch.geometry.scene import Scene
 from robarch.geometry.tools import Box, Grasp, ToolModel
 
 CHUNK = 512
+#: mm taken off FCL's distance where a bound uses it in place of the separating-axis gap (its solver's tolerance)
+FCL_MARGIN = 1e-3
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -95,7 +97,7 @@ class CollisionChecker:
         "model", "scene", "attached", "tolerance", "self_collision", "_allowed",
         "_m_link", "_m_local", "_m_half", "_m_part", "_m_name", "_m_exact", "_m_geom",
         "_s_centre", "_s_rot", "_s_half", "_s_aabb", "_s_obj", "_s_name",
-        "_env_mask", "_self_a", "_self_b", "_groups",
+        "_env_mask", "_self_a", "_self_b", "_groups", "_s_fcl", "_n_links", "_inexact",
     )
 
     def __init__(
@@ -141,10 +143,14 @@ class CollisionChecker:
         self._m_name = tuple(name)
         self._m_exact = np.asarray(exact, dtype=bool)
         self._m_geom = list(geom)  # LinkShape / Box until _geom builds its FCL geometry
+        self._n_links = n_links
+        #: some robot shape is not a box (its bounding box stands in for it in the separating-axis bounds)
+        self._inexact = bool((~self._m_exact).any())
 
         # the scene's world boxes (scene.world_boxes()), from arrays cached per object
         self._s_obj, self._s_name, self._s_centre, self._s_rot, self._s_half = scene.world_arrays()
         self._s_aabb = np.einsum("sij,sj->si", np.abs(self._s_rot), self._s_half)
+        self._s_fcl: list = [None] * len(self._s_obj)  # FCL objects of the (static) scene boxes, built on first use
         self._env_mask = ~allowed_mask(part, self._s_obj, self._allowed)
         of_link = {li: _structural(model, li) for li in set(link)}
         structural = np.array([of_link[li] for li in link], dtype=bool)
@@ -310,18 +316,33 @@ class CollisionChecker:
         return [tuple(h) for h in out]
 
     def _geom(self, m: int):
-        """The FCL geometry of robot box ``m`` (built once per checker, on first use)."""
+        """The FCL geometry of robot box ``m`` (built on first use; a robot link's once per robot model,
+        an attached object's once per checker)."""
         g = self._m_geom[m]
         if isinstance(g, LinkShape):
-            g = self._m_geom[m] = _fcl_geometry(g.kind, g.extents, g.params, g.vertices, g.faces)
+            cache = self.model.fcl_cache
+            k = m if m < self._n_links else None
+            if k is not None and k in cache:
+                g = cache[k]
+            else:
+                g = _fcl_geometry(g.kind, g.extents, g.params, g.vertices, g.faces)
+                if k is not None:
+                    cache[k] = g
+            self._m_geom[m] = g
         elif isinstance(g, Box):
             g = self._m_geom[m] = fcl.Box(*g.extents)
         return g
 
+    def _scene_fcl(self, s: int):
+        """The FCL object of scene box ``s`` (static: built once per checker, on first use)."""
+        o = self._s_fcl[s]
+        if o is None:
+            o = self._s_fcl[s] = fcl.CollisionObject(fcl.Box(*(2 * self._s_half[s])), fcl.Transform(self._s_rot[s], self._s_centre[s]))
+        return o
+
     def _fcl_pair_env(self, Wm: np.ndarray, m: int, s: int, tol: float | None = None) -> bool:
         oa = fcl.CollisionObject(self._geom(m), fcl.Transform(Wm[:3, :3], Wm[:3, 3]))
-        ob = fcl.CollisionObject(fcl.Box(*(2 * self._s_half[s])), fcl.Transform(self._s_rot[s], self._s_centre[s]))
-        return _fcl_penetrates(oa, ob, self.tolerance if tol is None else tol)
+        return _fcl_penetrates(oa, self._scene_fcl(s), self.tolerance if tol is None else tol)
 
     def _fcl_pair_self(self, W: np.ndarray, a: int, b: int, tol: float | None = None) -> bool:
         oa = fcl.CollisionObject(self._geom(a), fcl.Transform(W[a][:3, :3], W[a][:3, 3]))
@@ -333,7 +354,14 @@ class CollisionChecker:
         """The robot-box index pairs checked for self-collision (indices as in :meth:`robot_world_boxes`)."""
         return self._self_a, self._self_b
 
-    def slack(self, Q: np.ndarray, *, clearance: float = 0.0, cap: float = 50.0, weights=None) -> np.ndarray:
+    @property
+    def inexact(self) -> bool:
+        """Whether some robot shape is not a box (a mesh hull, cylinder or sphere), so that :meth:`slack`'s
+        separating-axis bound uses its bounding box and can be far below the true distance."""
+        return self._inexact
+
+    def slack(self, Q: np.ndarray, *, clearance: float = 0.0, cap: float = 50.0, weights=None,
+              refine: bool = False) -> np.ndarray:
         """(N,) the clearance slack of each configuration, a lower bound by separating axes: the smallest,
         over non-allowed pairs, of ``gap - clearance`` (robot against the scene) and ``(gap - clearance) / 2``
         (two robot parts, both moving), capped at ``cap``; negative where a pair is closer than
@@ -341,18 +369,23 @@ class CollisionChecker:
 
         ``weights`` ``(w_box (N, M), w_pair (N, P))``: each pair's slack is divided by its weight (how fast
         it closes relative to the fastest body, :func:`~robarch.geometry.sweep.certify_path`), self pairs
-        then not halved; a pair of weight 0 (rigidly joined, or not moving) counts only when below 0."""
+        then not halved; a pair of weight 0 (rigidly joined, or not moving) counts only when below 0.
+
+        ``refine``: pairs with a shape that is not a box take FCL's distance where their bounding-box bound
+        would set the slack (:meth:`_refine`): still a lower bound, much closer to the truth for mesh links."""
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
         out = np.full(Q.shape[0], float(cap))
+        refine = refine and self._inexact
         for k in range(0, Q.shape[0], CHUNK):
             w = None if weights is None else (weights[0][k : k + CHUNK], weights[1][k : k + CHUNK])
-            out[k : k + CHUNK] = self._slack_chunk(Q[k : k + CHUNK], float(clearance), float(cap), w)
+            out[k : k + CHUNK] = self._slack_chunk(Q[k : k + CHUNK], float(clearance), float(cap), w, refine)
         return out
 
-    def _slack_chunk(self, Q: np.ndarray, c: float, cap: float, w=None) -> np.ndarray:
+    def _slack_chunk(self, Q: np.ndarray, c: float, cap: float, w=None, refine: bool = False) -> np.ndarray:
         W = self._robot_boxes(Q)
         n = Q.shape[0]
         out = np.full(n, cap)
+        terms: list = []  # the pairs' terms, for refine
         cen, R = W[..., :3, 3], W[..., :3, :3]
         ha = _aabb_half(R, self._m_half)
         g = c + cap  # pairs farther apart than this (by bounding boxes) have slack >= cap
@@ -372,7 +405,10 @@ class CollisionChecker:
                 ni, si = ni[k], si[k]
                 if ni.size:
                     gap = -obb_penetration(cen[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si])
-                    np.minimum.at(out, ni, gap - c if w is None else _weighted(gap - c, w[0][ni, mi], cap))
+                    val = gap - c if w is None else _weighted(gap - c, w[0][ni, mi], cap)
+                    np.minimum.at(out, ni, val)
+                    if refine:
+                        terms.append((ni, mi, si, gap, val, None if w is None else w[0][ni, mi], False))
         if self._self_a.size:
             a, b = self._self_a, self._self_b
             gs = c + 2 * cap
@@ -383,8 +419,51 @@ class CollisionChecker:
             if ni.size:
                 a_, b_ = a[pi], b[pi]
                 gap = -obb_penetration(cen[ni, a_], R[ni, a_], self._m_half[a_], cen[ni, b_], R[ni, b_], self._m_half[b_])
-                np.minimum.at(out, ni, (gap - c) / 2 if w is None else _weighted(gap - c, w[1][ni, near[pi]], cap))
+                val = (gap - c) / 2 if w is None else _weighted(gap - c, w[1][ni, near[pi]], cap)
+                np.minimum.at(out, ni, val)
+                if refine:
+                    terms.append((ni, a_, b_, gap, val, None if w is None else w[1][ni, near[pi]], True))
+        if refine and terms:
+            out = self._refine(W, out, terms, c, cap)
         return np.minimum(out, cap)
+
+    def _refine(self, W: np.ndarray, out: np.ndarray, terms: list, c: float, cap: float) -> np.ndarray:
+        """The slacks ``out`` with FCL's distance for the pairs with a shape that is not a box, lazily: per
+        configuration, such pairs in increasing order of their bounding-box slack, until the next one cannot
+        lower the smallest slack found (its FCL distance is at least its bound). FCL's distance, less
+        :data:`FCL_MARGIN`, replaces the separating-axis gap where it is larger (it is never smaller for
+        separated shapes); overlapping shapes keep the bound. The result is the slack with every such pair at
+        its FCL distance (the pairs left out cannot change it) and is still a lower bound."""
+        best = np.full(out.shape[0], cap)  # the smallest slack of the exact (box-box) pairs
+        cand = []
+        for ni, i1, i2, gap, val, wt, is_self in terms:
+            exact = self._m_exact[i1] & (self._m_exact[i2] if is_self else True)
+            np.minimum.at(best, ni[exact], val[exact])
+            k = np.flatnonzero(~exact & (val < cap))
+            cand.extend(zip(ni[k].tolist(), val[k].tolist(), i1[k].tolist(), i2[k].tolist(), gap[k].tolist(),
+                            [None] * len(k) if wt is None else wt[k].tolist(), [is_self] * len(k)))
+        if not cand:
+            return out
+        cand.sort(key=lambda x: (x[0], x[1]))
+        req, res = fcl.DistanceRequest(), fcl.DistanceResult()
+        done = -1  # a configuration whose remaining pairs cannot lower its slack
+        for n, val, i1, i2, gap, wt, is_self in cand:
+            if n == done or val >= best[n]:
+                done = n
+                continue
+            Wn = W[n]
+            oa = fcl.CollisionObject(self._geom(i1), fcl.Transform(Wn[i1][:3, :3], Wn[i1][:3, 3]))
+            ob = (fcl.CollisionObject(self._geom(i2), fcl.Transform(Wn[i2][:3, :3], Wn[i2][:3, 3])) if is_self
+                  else self._scene_fcl(i2))
+            d = float(fcl.distance(oa, ob, req, res)) - FCL_MARGIN
+            g = max(gap, d) if d > 0 else gap
+            e = g - c
+            if wt is None:
+                v = e / 2 if is_self else e
+            else:
+                v = e / wt if wt > 1e-9 else (cap if e >= 0 else e)
+            best[n] = min(best[n], v)
+        return np.minimum(best, cap)
 
     def exact_slack(self, q: np.ndarray, *, clearance: float = 0.0, cap: float = 50.0) -> tuple[float, Hit | None]:
         """:meth:`slack` of one configuration with FCL's exact distances (for the pairs the separating-axis
@@ -412,8 +491,7 @@ class CollisionChecker:
             for k in np.flatnonzero(sat):
                 m, s_ = mi[k], si[k]
                 oa = fcl.CollisionObject(self._geom(m), fcl.Transform(W[m][:3, :3], W[m][:3, 3]))
-                ob = fcl.CollisionObject(fcl.Box(*(2 * self._s_half[s_])), fcl.Transform(self._s_rot[s_], self._s_centre[s_]))
-                d = _fcl_distance(oa, ob) - margin
+                d = _fcl_distance(oa, self._scene_fcl(s_)) - margin
                 if d < best:
                     best, hit = d, Hit(self._m_part[m], self._s_obj[s_], self._m_name[m], self._s_name[s_])
         if self._self_a.size:

@@ -13,7 +13,7 @@ file order). For the built-in cell that is ``gantry_x, gantry_y, gantry_z``
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -23,6 +23,8 @@ import numpy as np
 from robarch.errors import InputError, Problem
 
 BUILTIN_ROBOTS = {"gantry-irb4600": "gantry_irb4600.urdf"}
+#: RobotModel fields that are caches, not inputs (not pickled)
+_CACHES = ("fk_cache", "fcl_cache")
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -44,6 +46,20 @@ class LinkShape:
     params: tuple[float, ...] = ()
     vertices: np.ndarray | None = None
     faces: np.ndarray | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class _FkPlan:
+    """What :meth:`RobotModel.fk` needs per link: ``links`` (link, parent, slot of its joint matrix or -1),
+    per slot the joint, axis; the slots of prismatic joints, of revolute joints per coordinate axis, of others."""
+
+    links: tuple[tuple[int, int, int], ...]
+    moving: np.ndarray
+    joint: np.ndarray
+    axis: np.ndarray
+    prismatic: np.ndarray
+    by_code: tuple[tuple[int, np.ndarray], ...]
+    general: tuple[int, ...]
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
@@ -73,10 +89,25 @@ class RobotModel:
     tool_interface: str
     #: per link, which coordinate axis its joint turns about (0, 1, 2; -1 for another axis): derived
     axis_code: tuple[int, ...] = field(default=(), repr=False)
+    #: the FK's per-link plan (built on first use; not an input: a copy made with ``replace`` builds its own)
+    fk_cache: list = field(default_factory=list, init=False, repr=False, compare=False)
+    #: FCL geometries of the shapes by shape index (collision.py builds them on first use, once per model)
+    fcl_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not self.axis_code:
             object.__setattr__(self, "axis_code", tuple(_axis_code(a) for a in self.link_axis))
+
+    def __getstate__(self) -> list:
+        # the caches stay behind (FCL geometries do not pickle); a copy builds its own
+        return [getattr(self, f.name) for f in fields(self) if f.name not in _CACHES]
+
+    def __setstate__(self, state: list) -> None:
+        names = [f.name for f in fields(self) if f.name not in _CACHES]
+        for name, value in zip(names, state):
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "fk_cache", [])
+        object.__setattr__(self, "fcl_cache", {})
 
     def __repr__(self) -> str:
         return f"RobotModel({self.name!r}, {self.dof} joints, {len(self.link_names)} links, {len(self.shapes)} shapes)"
@@ -101,29 +132,55 @@ class RobotModel:
 
     # -- kinematics
     def fk(self, q: np.ndarray) -> np.ndarray:
-        """Poses of every link: ``q`` (N, J) or (J,) → (N, L, 4, 4) or (L, 4, 4), mm."""
+        """Poses of every link: ``q`` (N, J) or (J,) → (N, L, 4, 4) or (L, 4, 4), mm.
+
+        The joint matrices of all links are built in a few array operations (grouped by the axis each
+        joint turns about), then composed down the tree: two matrix products per link, the same
+        products, in the same order, as building each link's joint matrix on its own."""
         q = np.asarray(q, dtype=float)
         single = q.ndim == 1
         Q = q[None] if single else q
         n = Q.shape[0]
         L = len(self.link_names)
+        plan = self._fk_plan()
+        M = np.zeros((n, len(plan.moving), 4, 4))
+        M[:, :, 3, 3] = 1.0
+        if plan.prismatic.size:
+            k = plan.prismatic
+            M[:, k, 0, 0] = M[:, k, 1, 1] = M[:, k, 2, 2] = 1.0
+            for kk in k:
+                M[:, kk, :3, 3] = Q[:, plan.joint[kk], None] * plan.axis[kk][None]
+        for code, k in plan.by_code:  # revolute joints about a coordinate axis
+            ang = Q[:, plan.joint[k]]
+            c, s = np.cos(ang), np.sin(ang)
+            a, b = (code + 1) % 3, (code + 2) % 3  # the plane it turns in
+            M[:, k, code, code] = 1.0
+            M[:, k, a, a] = c
+            M[:, k, a, b] = -s
+            M[:, k, b, a] = s
+            M[:, k, b, b] = c
+        for k in plan.general:
+            M[:, k, :3, :3] = _axis_rotations(plan.axis[k], Q[:, plan.joint[k]], -1)
         T = np.empty((n, L, 4, 4))
-        for i in range(L):
-            p = self.link_parent[i]
+        for i, p, k in plan.links:
             base = self.link_origin[i] if p < 0 else T[:, p] @ self.link_origin[i]
-            j = self.link_joint[i]
-            if j < 0:
-                T[:, i] = base
-                continue
-            M = np.zeros((n, 4, 4))
-            M[:, 3, 3] = 1.0
-            if self.link_prismatic[i]:
-                M[:, 0, 0] = M[:, 1, 1] = M[:, 2, 2] = 1.0
-                M[:, :3, 3] = Q[:, j, None] * self.link_axis[i][None]
-            else:
-                M[:, :3, :3] = _axis_rotations(self.link_axis[i], Q[:, j], self.axis_code[i])
-            T[:, i] = base @ M
+            T[:, i] = base if k < 0 else base @ M[:, k]
         return T[0] if single else T
+
+    def _fk_plan(self) -> _FkPlan:
+        plan = self.fk_cache
+        if not plan:
+            moving = [i for i in range(len(self.link_names)) if self.link_joint[i] >= 0]
+            slot = {i: k for k, i in enumerate(moving)}
+            joint = np.asarray([int(self.link_joint[i]) for i in moving], dtype=int)
+            axis = np.asarray([self.link_axis[i] for i in moving], dtype=float).reshape(-1, 3)
+            prism = np.asarray([bool(self.link_prismatic[i]) for i in moving], dtype=bool)
+            codes = np.asarray([self.axis_code[i] for i in moving], dtype=int)
+            by_code = tuple((c, np.flatnonzero(~prism & (codes == c))) for c in range(3) if np.any(~prism & (codes == c)))
+            plan.append(_FkPlan(tuple((i, int(self.link_parent[i]), slot.get(i, -1)) for i in range(len(self.link_names))),
+                                np.asarray(moving, dtype=int), joint, axis, np.flatnonzero(prism), by_code,
+                                tuple(int(k) for k in np.flatnonzero(~prism & (codes < 0)))))
+        return plan[0]
 
     def link_pose(self, name: str, q: np.ndarray) -> np.ndarray:
         return self.fk(q)[..., self.link_index(name), :, :]

@@ -155,3 +155,25 @@ def test_a_design_names_an_arm_on_the_gantry(tmp_path):
     d = build_design(_design({"urdf": str(arm), "mount": "gantry-irb4600"}), str(tmp_path / "d.json"))
     model = robot_for_design(d)
     assert model.dof == 9 and "link_6" in model.link_names
+
+
+@pytest.mark.slow
+def test_cantibox_left_plans_and_exports_with_the_compas_fab_arm_on_the_gantry(tmp_path):
+    """The mesh arm end to end (issue 17): its links' bounding boxes overlap, so certification takes FCL's
+    distances for them where the boxes are loose (CollisionChecker.slack(refine=True)); ~20 s of CPU."""
+    from click.testing import CliRunner
+
+    from robarch_cli.main import main
+
+    arm = compas_fab_urdf("abb_irb4600_40_255")
+    doc = json.loads((FIXTURES / "CantiBoxLeft.json").read_text())
+    doc["robot"] = {"urdf": str(arm), "mount": "gantry-irb4600"}
+    design = tmp_path / "CantiBoxLeft_irb4600.json"
+    design.write_text(json.dumps(doc))
+    plan = tmp_path / "plan.json"
+    r = CliRunner().invoke(main, ["plan", str(design), "-e", "E06", "--out", str(plan)])
+    assert r.exit_code == 0, r.output
+    cert = json.loads(plan.read_text())["certificate"]
+    assert cert["process"]["certified"]
+    r = CliRunner().invoke(main, ["export", str(plan), "--format", "rapid", "--out", str(tmp_path / "rapid")])
+    assert r.exit_code == 0, r.output

@@ -1,0 +1,112 @@
+"""The fast paths of certification give the answers of the plain computation: batched FK against a link-by-link
+composition, model copies without their caches, mesh links bounded by FCL where their bounding boxes are loose."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+
+from robarch.geometry import CollisionChecker, Scene, SceneObject, builtin_robot
+from robarch.geometry.robot import _axis_rotations, arm_on_gantry, load_robot
+from robarch.geometry.sweep import SweepBound, certify_path
+from robarch.geometry.tools import Box
+from tests.geometry.conftest import compas_fab_urdf
+
+
+def _fk_link_by_link(m, Q):
+    """Forward kinematics one link and one joint matrix at a time (the plain composition)."""
+    n, L = Q.shape[0], len(m.link_names)
+    T = np.empty((n, L, 4, 4))
+    for i in range(L):
+        p = m.link_parent[i]
+        base = m.link_origin[i] if p < 0 else T[:, p] @ m.link_origin[i]
+        j = m.link_joint[i]
+        if j < 0:
+            T[:, i] = base
+            continue
+        M = np.zeros((n, 4, 4))
+        M[:, 3, 3] = 1.0
+        if m.link_prismatic[i]:
+            M[:, 0, 0] = M[:, 1, 1] = M[:, 2, 2] = 1.0
+            M[:, :3, 3] = Q[:, j, None] * m.link_axis[i][None]
+        else:
+            M[:, :3, :3] = _axis_rotations(m.link_axis[i], Q[:, j], m.axis_code[i])
+        T[:, i] = base @ M
+    return T
+
+
+def _mesh_arm():
+    arm = compas_fab_urdf("abb_irb4600_40_255")
+    return load_robot(arm, text=arm_on_gantry(arm))
+
+
+@pytest.mark.parametrize("which", ["builtin", "mesh"])
+def test_batched_fk_is_the_link_by_link_composition_to_the_bit(which):
+    m = builtin_robot() if which == "builtin" else _mesh_arm()
+    rng = np.random.default_rng(3)
+    for n in (1, 5, 64):
+        Q = rng.uniform(m.lower, m.upper, (n, m.dof))
+        assert np.array_equal(m.fk(Q), _fk_link_by_link(m, Q))
+    assert np.array_equal(m.fk(Q[0]), _fk_link_by_link(m, Q[:1])[0])
+
+
+def test_a_model_copies_without_its_caches():
+    m = builtin_robot()
+    q = np.clip(np.ones(m.dof), m.lower, m.upper)
+    m.fk(q)
+    assert m.fk_cache
+    c = pickle.loads(pickle.dumps(m))
+    assert not c.fk_cache and not c.fcl_cache
+    assert np.array_equal(c.fk(q), m.fk(q)) and c.joint_names == m.joint_names
+
+
+def _platform(z_top=0.0):
+    T = np.eye(4)
+    T[:3, 3] = [4000.0, 2000.0, z_top - 50.0]
+    return Scene((SceneObject("platform", "env", "static", T, (Box("platform", np.array([8000.0, 6000.0, 100.0]), np.eye(4)),)),))
+
+
+def test_refined_slack_lies_between_the_box_bound_and_fcl():
+    m = _mesh_arm()
+    checker = CollisionChecker(m, _platform())
+    assert checker.inexact and not CollisionChecker(builtin_robot(), _platform()).inexact
+    rng = np.random.default_rng(5)
+    lo, hi = m.lower.copy(), m.upper.copy()
+    lo[2], hi[2] = 1800.0, 3000.0  # low enough for the arm to come near the platform
+    Q = rng.uniform(lo, hi, (60, m.dof))
+    cap = 200.0
+    fast = checker.slack(Q, clearance=-1.0, cap=cap)
+    sharp = checker.slack(Q, clearance=-1.0, cap=cap, refine=True)
+    assert np.all(sharp >= fast)
+    assert np.any(sharp > fast + 1.0)  # the mesh links' boxes are loose somewhere
+    looked = 0
+    for q, s in zip(Q, sharp):
+        exact, _ = checker.exact_slack(q, clearance=-1.0, cap=cap)  # FCL for every pair near the bound
+        if exact >= 0:  # separated (for penetrating pairs FCL's contact depth is not the smallest one)
+            assert s <= exact + 1e-6
+            looked += 1
+    assert looked > 10
+
+
+def test_a_mesh_arm_motion_is_certified_without_halving_to_the_floor_and_a_clipping_one_is_caught():
+    m = _mesh_arm()
+    q0 = np.clip(np.zeros(m.dof), m.lower, m.upper)
+    q0[:3] = [3000.0, 2000.0, 4000.0]
+    a, b = q0.copy(), q0.copy()
+    a[3], b[3] = -0.8, 0.8  # joint_1 swings the arm
+    a[4] = b[4] = 0.4
+    sweep = SweepBound(m)
+    free = CollisionChecker(m, _platform())
+    pc = certify_path(free, sweep, np.stack([a, b]), clearance=-1.0)
+    assert pc.ok and pc.waypoints < 400
+    Qd = a[None] + np.linspace(0, 1, 201)[:, None] * (b - a)[None]
+    assert not free.colliding(Qd).any()
+    # a post where the flange passes half way
+    p = m.fk((a + b) / 2)[m.link_index("tool0")][:3, 3]
+    T = np.eye(4)
+    T[:3, 3] = p
+    post = Scene((SceneObject("post", "env", "static", T, (Box("post", np.full(3, 80.0), np.eye(4)),)),))
+    r = certify_path(CollisionChecker(m, post), sweep, np.stack([a, b]), clearance=-1.0)
+    assert not r.ok and r.hit is not None and r.hit.obstacle == "post"

@@ -350,6 +350,16 @@ def _folder_runs(folder: str) -> list[dict]:
     return read_batch_folder(folder)
 
 
+def _solved_runs(folder: str) -> list[dict]:
+    """The records of the batch folder's solved runs (with a document); none is bad input."""
+    from robarch.errors import InputError, Problem
+
+    recs = [r for r in _folder_runs(folder) if r.get("exit_code") == 0 and r.get("document")]
+    if not recs:
+        raise InputError([Problem(folder, "expected solved runs in the batch folder, found none")])
+    return recs
+
+
 def compare_batch(term: Terminal, fn, kw: dict) -> int:
     """``compare DIR``: the batch's designs, one plan row per (experiment, variant, seed)."""
     from robarch.errors import InputError, Problem
@@ -357,9 +367,7 @@ def compare_batch(term: Terminal, fn, kw: dict) -> int:
     folder = kw["designs"][0]
     if kw.get("plans"):
         raise InputError([Problem("--plan", "expected the plans of the batch folder only, found --plan too")])
-    recs = [r for r in _folder_runs(folder) if r.get("exit_code") == 0 and r.get("document")]
-    if not recs:
-        raise InputError([Problem(folder, "expected solved runs in the batch folder, found none")])
+    recs = _solved_runs(folder)
     designs: list[str] = []
     for r in recs:
         if r["design"] not in designs:
@@ -394,9 +402,7 @@ def export_batch(term: Terminal, fn, kw: dict) -> int:
     folder = kw["plan"]
     if kw.get("design"):
         raise InputError([Problem("--design", "expected each plan's own design in a batch folder, found --design")])
-    recs = [r for r in _folder_runs(folder) if r.get("exit_code") == 0 and r.get("document")]
-    if not recs:
-        raise InputError([Problem(folder, "expected solved runs in the batch folder, found none")])
+    recs = _solved_runs(folder)
     results = []
     for r in recs:
         name = r["name"]

@@ -22,6 +22,7 @@ joint and its retreat leaves both beams.
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -97,7 +98,7 @@ class CollisionChecker:
         "model", "scene", "attached", "tolerance", "self_collision", "_allowed",
         "_m_link", "_m_local", "_m_half", "_m_part", "_m_name", "_m_exact", "_m_geom",
         "_s_centre", "_s_rot", "_s_half", "_s_aabb", "_s_obj", "_s_name",
-        "_env_mask", "_self_a", "_self_b", "_groups", "_s_fcl", "_n_links", "_inexact",
+        "_env_mask", "_self_a", "_self_b", "_groups", "_s_fcl", "_n_links", "_inexact", "_key",
     )
 
     def __init__(
@@ -151,6 +152,7 @@ class CollisionChecker:
         self._s_obj, self._s_name, self._s_centre, self._s_rot, self._s_half = scene.world_arrays()
         self._s_aabb = np.einsum("sij,sj->si", np.abs(self._s_rot), self._s_half)
         self._s_fcl: list = [None] * len(self._s_obj)  # FCL objects of the (static) scene boxes, built on first use
+        self._key: bytes | None = None
         self._env_mask = ~allowed_mask(part, self._s_obj, self._allowed)
         of_link = {li: _structural(model, li) for li in set(link)}
         structural = np.array([of_link[li] for li in link], dtype=bool)
@@ -355,6 +357,29 @@ class CollisionChecker:
         return self._self_a, self._self_b
 
     @property
+    def key(self) -> bytes:
+        """A digest of everything the answers depend on besides the robot model: the scene's boxes (ids,
+        names, poses, sizes, in order), the attached objects, the allowed pairs, self-collision and the
+        tolerance. Two checkers of one model with the same key give the same answers (memo keys)."""
+        if self._key is None:
+            h = hashlib.blake2b(digest_size=20)
+            for part in ("\x1f".join(self._s_obj), "\x1f".join(self._s_name)):
+                h.update(part.encode())
+                h.update(b"\x1e")
+            for arr in (self._s_centre, self._s_rot, self._s_half):
+                h.update(np.ascontiguousarray(arr, dtype=float).tobytes())
+            for a in self.attached:
+                h.update(f"\x1d{a.id}\x1f{a.kind}".encode())
+                for b in a.boxes:
+                    h.update(f"\x1f{b.name}".encode())
+                    h.update(np.ascontiguousarray(b.extents, dtype=float).tobytes())
+                    h.update(np.ascontiguousarray(b.pose, dtype=float).tobytes())
+            h.update(repr(sorted(tuple(sorted(p)) for p in self._allowed)).encode())
+            h.update(repr((self.self_collision, self.tolerance)).encode())
+            self._key = h.digest()
+        return self._key
+
+    @property
     def inexact(self) -> bool:
         """Whether some robot shape is not a box (a mesh hull, cylinder or sphere), so that :meth:`slack`'s
         separating-axis bound uses its bounding box and can be far below the true distance."""
@@ -404,11 +429,13 @@ class CollisionChecker:
                 k, mi = np.nonzero(ov)
                 ni, si = ni[k], si[k]
                 if ni.size:
-                    gap = -obb_penetration(cen[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si])
-                    val = gap - c if w is None else _weighted(gap - c, w[0][ni, mi], cap)
+                    wt = None if w is None else w[0][ni, mi]
+                    gap = obb_gap(cen[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si],
+                                  _capped_at(c + cap if wt is None else c + cap * wt))
+                    val = gap - c if wt is None else _weighted(gap - c, wt, cap)
                     np.minimum.at(out, ni, val)
                     if refine:
-                        terms.append((ni, mi, si, gap, val, None if w is None else w[0][ni, mi], False))
+                        terms.append((ni, mi, si, gap, val, wt, False))
         if self._self_a.size:
             a, b = self._self_a, self._self_b
             gs = c + 2 * cap
@@ -418,11 +445,13 @@ class CollisionChecker:
             ni, pi = np.nonzero(_all3(np.abs(cen[:, a] - cen[:, b]) <= ha[:, a] + ha[:, b] + gs))
             if ni.size:
                 a_, b_ = a[pi], b[pi]
-                gap = -obb_penetration(cen[ni, a_], R[ni, a_], self._m_half[a_], cen[ni, b_], R[ni, b_], self._m_half[b_])
-                val = (gap - c) / 2 if w is None else _weighted(gap - c, w[1][ni, near[pi]], cap)
+                wt = None if w is None else w[1][ni, near[pi]]
+                gap = obb_gap(cen[ni, a_], R[ni, a_], self._m_half[a_], cen[ni, b_], R[ni, b_], self._m_half[b_],
+                              _capped_at(c + 2 * cap if wt is None else c + cap * wt))
+                val = (gap - c) / 2 if wt is None else _weighted(gap - c, wt, cap)
                 np.minimum.at(out, ni, val)
                 if refine:
-                    terms.append((ni, a_, b_, gap, val, None if w is None else w[1][ni, near[pi]], True))
+                    terms.append((ni, a_, b_, gap, val, wt, True))
         if refine and terms:
             out = self._refine(W, out, terms, c, cap)
         return np.minimum(out, cap)
@@ -623,6 +652,30 @@ def _edge_overlap(ha, hb, Rab, A, t) -> np.ndarray:
             o = np.where(ln > 1e-4, (ra + rb - dist) / np.maximum(ln, 1e-4), np.inf)
             best = np.minimum(best, o)
     return best
+
+
+def _capped_at(need):
+    """The separating-axis gap from which a pair's slack is at the cap for sure: ``need`` and a little more, so
+    that rounding in the slack's own arithmetic cannot bring a pair left at its face-axis gap below the cap."""
+    return need + np.abs(need) * 1e-9 + 1e-9
+
+
+def obb_gap(ca, Ra, ha, cb, Rb, hb, enough) -> np.ndarray:
+    """``-obb_penetration`` (the separating-axis gap, a lower bound of the distance; minus the penetration
+    depth where the boxes overlap), except that a pair whose face axes alone give a gap of at least ``enough``
+    (scalar or (K,)) keeps that gap: the nine edge axes can only make it larger. The same values as
+    ``-obb_penetration`` wherever either is below ``enough``."""
+    Rab = np.einsum("kji,kjl->kil", Ra, Rb)  # a_i · b_j
+    A = np.abs(Rab) + 1e-12
+    t = np.einsum("kji,kj->ki", Ra, cb - ca)  # centre offset in a's frame
+    fa = ha + np.einsum("kij,kj->ki", A, hb) - np.abs(t)
+    fb = np.einsum("kij,ki->kj", A, ha) + hb - np.abs(np.einsum("ki,kij->kj", t, Rab))
+    face = np.minimum(fa.min(axis=1), fb.min(axis=1))
+    gap = -face
+    k = np.flatnonzero(gap < enough)
+    if k.size:
+        gap[k] = -np.minimum(face[k], _edge_overlap(ha[k], hb[k], Rab[k], A[k], t[k]))
+    return gap
 
 
 def obb_penetration(ca, Ra, ha, cb, Rb, hb) -> np.ndarray:

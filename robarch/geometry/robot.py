@@ -24,7 +24,7 @@ from robarch.errors import InputError, Problem
 
 BUILTIN_ROBOTS = {"gantry-irb4600": "gantry_irb4600.urdf"}
 #: RobotModel fields that are caches, not inputs (not pickled)
-_CACHES = ("fk_cache", "fcl_cache")
+_CACHES = ("fk_cache", "fcl_cache", "segment_memo")
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -93,6 +93,8 @@ class RobotModel:
     fk_cache: list = field(default_factory=list, init=False, repr=False, compare=False)
     #: FCL geometries of the shapes by shape index (collision.py builds them on first use, once per model)
     fcl_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    #: free-move segment results by checker content (geometry/transit.py; pure functions of their keys)
+    segment_memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not self.axis_code:
@@ -108,6 +110,7 @@ class RobotModel:
             object.__setattr__(self, name, value)
         object.__setattr__(self, "fk_cache", [])
         object.__setattr__(self, "fcl_cache", {})
+        object.__setattr__(self, "segment_memo", {})
 
     def __repr__(self) -> str:
         return f"RobotModel({self.name!r}, {self.dof} joints, {len(self.link_names)} links, {len(self.shapes)} shapes)"

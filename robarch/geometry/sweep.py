@@ -148,12 +148,28 @@ def certify_path(checker: CollisionChecker, sweep: SweepBound, Q: np.ndarray, *,
     top = np.maximum(full, 1e-12)[:, None]
     w_body, w_pair = body_rate / top, pair_rate / top
 
-    def slack(s_, t_):
-        return checker.slack(Q[s_] + t_[:, None] * dq[s_], clearance=c, cap=cap, weights=(w_body[s_], w_pair[s_]))
+    def slack(s_, t_, refine=False):
+        return checker.slack(Q[s_] + t_[:, None] * dq[s_], clearance=c, cap=cap, weights=(w_body[s_], w_pair[s_]),
+                             refine=refine)
 
     # a segment's end is checked with its own weights: the next segment's start is the same point, other weights
     e = slack(seg, t)
     checked = len(t)
+    # robots with shapes that are not boxes (mesh hulls): their bounding boxes make the first bound loose (two
+    # neighbouring links' boxes may overlap for good); the ends of an interval that fails take FCL's distances
+    # for those shapes (CollisionChecker.slack(refine=True)) before the interval is halved
+    refine = checker.inexact
+    refined = np.zeros(len(t), dtype=bool)
+
+    def sharpen(idx: np.ndarray) -> None:
+        idx = idx[~refined[idx]]
+        if idx.size:
+            e[idx] = np.maximum(e[idx], slack(seg[idx], t[idx], refine=True))
+            refined[idx] = True
+
+    if refine:
+        sharpen(np.flatnonzero(e < 0))
+
     def violated(new: np.ndarray):
         """A point closer than the clearance (by FCL's exact distance too): the path cannot be certified."""
         for i in new[np.argsort(e[new])]:
@@ -174,6 +190,12 @@ def certify_path(checker: CollisionChecker, sweep: SweepBound, Q: np.ndarray, *,
         t_end = t[1:]
         b = np.where(s1 == s0, full[s0] * (t_end - t[:-1]), 0.0)  # no interval across two segments
         bad = (e[:-1] + e[1:] < b - 1e-9) & (s1 == s0)
+        if refine and bad.any():
+            ends = np.flatnonzero(bad)
+            ends = np.union1d(ends, ends + 1)
+            if not refined[ends].all():
+                sharpen(ends)
+                continue
         if not bad.any():
             return PathCheck(True, c, float(b.max(initial=0.0)), checked)
         fine = bad & (b <= min_bound)
@@ -200,8 +222,11 @@ def certify_path(checker: CollisionChecker, sweep: SweepBound, Q: np.ndarray, *,
         seg = np.insert(seg, idx + 1, ms)
         t = np.insert(t, idx + 1, mt)
         e = np.insert(e, idx + 1, me)
+        refined = np.insert(refined, idx + 1, False)
         new = idx + 1 + np.arange(len(idx))  # where the midpoints landed
-        neg = new[me < 0]
+        if refine:
+            sharpen(new[me < 0])
+        neg = new[e[new] < 0]
         if neg.size and (r := violated(neg)) is not None:
             return r
 

@@ -122,9 +122,26 @@ class TransitPlanner:
         return MotionFailure(last.reason, last.message, label, last.robot_part, last.obstacle, last.attempts, last.at)
 
     # ------------------------------------------------------------------ segments
+    #: checkers' segment results a robot model keeps (the oldest half is dropped beyond this)
+    MEMO_CHECKERS = 4096
+
     def _memo(self, checker: CollisionChecker) -> None:
+        """The segment results of checkers with ``checker``'s content (:attr:`CollisionChecker.key`) at these
+        options: kept on the robot model, so that free moves in the same scene, in this process or a later
+        one (the loop certifies each better plan's process), share what was decided (pure functions of
+        the segment, the checker's content and the options; the generator plays no part)."""
         if self._seg_checker is not checker:
-            self._seg_checker, self._seg_cache, self._seg_check = checker, {}, {}
+            o = self.options
+            memo = self.model.segment_memo
+            k = (checker.key, o.clearance, o.step_mm, o.step_rad, o.coarse)
+            entry = memo.get(k)
+            if entry is None:
+                if len(memo) >= self.MEMO_CHECKERS:
+                    for old in list(memo)[: len(memo) // 2]:
+                        del memo[old]
+                entry = memo[k] = ({}, {})
+            self._seg_checker = checker
+            self._seg_cache, self._seg_check = entry
             self._sweep = SweepBound(self.model, checker.attached)
 
     def segment_free(self, a: np.ndarray, b: np.ndarray, checker: CollisionChecker) -> bool:

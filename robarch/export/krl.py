@@ -1,11 +1,14 @@
 """KUKA KRL: ``<name>.src`` (motions and I/O) and ``<name>.dat`` (the points).
 
-Free moves are ``PTP`` to ``E6AXIS`` points (A1–A6 in degrees, the gantry
-axes as external axes E1–E3 in mm); linear and synchronous moves are ``LIN``
-to ``E6POS`` frames of the tool-changer interface in the world frame
-($BASE = world, $TOOL = the interface; X/Y/Z mm, A/B/C deg, ZYX), with the
-gantry's E1–E3 of the same waypoint. Intermediate points blend (``C_PTP`` /
-``C_DIS``), the last point of a movement is an exact stop. Outputs are
+Every motion is ``PTP`` to ``E6AXIS`` points (A1–A6 in degrees, the gantry
+axes as external axes E1–E3 in mm): free moves, and linear and synchronous
+moves too, through their joint waypoints (25 mm of tool travel apart). A
+``PTP`` interpolates in joint space, which is the path ``plan`` certified
+between waypoints (docs/geometry.md); a ``LIN`` would follow the Cartesian
+line between them instead, which nothing certifies. Linear moves are slower
+(the speed class's fraction of each axis' speed) and each is marked in a
+comment. Intermediate points blend (``C_PTP``), the last point of a movement
+is an exact stop. Outputs are
 ``$OUT[n]`` (signal names bound with ``SIGNAL`` declarations), feedback
 ``WAIT FOR $IN[n]``, fixed waits ``WAIT SEC``, operator steps a message
 comment and ``HALT``. KRL names are at most 24 characters.
@@ -15,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from robarch.export.fmt import KRL_IDS, code_name, deg, euler_zyx_deg, num
+from robarch.export.fmt import KRL_IDS, code_name, deg, num
 from robarch.export.model import MOTION_KINDS, SPEEDS, Movement, Program, UnsupportedRobot
 from robarch.export.validate import validate
 
@@ -34,15 +37,6 @@ def _axis(program: Program, q: np.ndarray) -> str:
     arm = ",".join(f"A{i + 1} {num(deg(q[j]), 4)}" for i, j in enumerate(program.arm_joints))
     e = _e(program, q)
     return "{" + arm + ("," + e if e else "") + "}"
-
-
-def _pos(program: Program, q: np.ndarray) -> str:
-    model = program.model
-    T = model.fk(q)[model.link_index(model.tool_interface)]
-    a, b, c = euler_zyx_deg(T[:3, :3])
-    xyz = f"X {num(T[0, 3], 3)},Y {num(T[1, 3], 3)},Z {num(T[2, 3], 3)},A {num(a, 4)},B {num(b, 4)},C {num(c, 4)}"
-    e = _e(program, q)
-    return "{" + xyz + ("," + e if e else "") + "}"
 
 
 def _signal_table(program: Program) -> dict[str, tuple[str, int]]:
@@ -93,23 +87,16 @@ def write_krl(program: Program, *, name: str | None = None) -> dict[str, str]:
             src.append(f"; {m.id} {m.kind}: {m.tag}")
             src += _io(m.io)
             if m.q is not None:
-                lin = m.kind in MOTION_KINDS and m.kind != "free"
-                v_tcp, frac = SPEEDS[m.speed]
-                if lin:
-                    src.append(f"$VEL.CP = {num(v_tcp / 1000.0, 3)}")
-                    src.append(f"$APO.CDIS = {num(m.zone, 1)}")
-                else:
-                    src.append(f"BAS(#VEL_PTP, {int(round(frac * 100))})")
-                    src.append(f"$APO.CPTP = {int(round(min(100.0, m.zone)))}")
+                _, frac = SPEEDS[m.speed]
+                if m.kind in MOTION_KINDS and m.kind != "free":
+                    src.append("; a linear move as joint moves through its certified waypoints (not LIN)")
+                src.append(f"BAS(#VEL_PTP, {int(round(frac * 100))})")
+                src.append(f"$APO.CPTP = {int(round(min(100.0, m.zone)))}")
                 for k in range(1, len(m.q)):
                     last = k == len(m.q) - 1
                     pn = point_name(m, k)
-                    if lin:
-                        dat.append(f"DECL E6POS {pn}={_pos(program, m.q[k])}")
-                        src.append(f"LIN {pn}" + ("" if last else " C_DIS"))
-                    else:
-                        dat.append(f"DECL E6AXIS {pn}={_axis(program, m.q[k])}")
-                        src.append(f"PTP {pn}" + ("" if last else " C_PTP"))
+                    dat.append(f"DECL E6AXIS {pn}={_axis(program, m.q[k])}")
+                    src.append(f"PTP {pn}" + ("" if last else " C_PTP"))
             if m.payload_kg is not None:
                 src.append(f"; payload {num(m.payload_kg, 3)} kg")
                 src.append(f"$LOAD_A3.M = {num(m.payload_kg, 3)}")

@@ -1,7 +1,8 @@
 """URScript: one ``def … end`` program for a six-axis arm without external axes.
 
-Free moves are ``movej`` through joint waypoints, linear moves ``movel``
-with joint targets (the controller takes the pose by forward kinematics);
+Every motion is ``movej`` through its joint waypoints, linear moves too
+(``movel`` would follow the Cartesian line between waypoints, which ``plan``
+does not certify; joint interpolation is what it certifies, docs/geometry.md);
 blend radii (m) on intermediate waypoints, none on the last. Outputs are
 ``set_standard_digital_out``, feedback waits a loop on
 ``get_standard_digital_in``, fixed waits ``sleep``, payloads
@@ -16,7 +17,6 @@ from robarch.export.model import SPEEDS, Program, UnsupportedRobot
 from robarch.export.validate import validate
 
 JOINT_ACC = 1.2  # rad/s²
-TOOL_ACC = 0.5  # m/s²
 
 
 def _q(program: Program, q) -> str:
@@ -58,13 +58,11 @@ def write_urscript(program: Program, *, name: str | None = None) -> dict[str, st
             lines.append(f"  # {m.id} {m.kind}: {m.tag}")
             lines += ["  " + s for s in _io(m.io)]
             if m.q is not None:
-                v_tcp, frac = SPEEDS[m.speed]
+                _, frac = SPEEDS[m.speed]
                 for k in range(1, len(m.q)):
                     r = 0.0 if k == len(m.q) - 1 else m.zone / 1000.0
-                    if m.kind == "free":
-                        lines.append(f"  movej({_q(program, m.q[k])}, a={num(JOINT_ACC, 2)}, v={num(frac * 2.0, 3)}, r={num(r, 3)})")
-                    else:
-                        lines.append(f"  movel({_q(program, m.q[k])}, a={num(TOOL_ACC, 2)}, v={num(v_tcp / 1000.0, 3)}, r={num(r, 3)})")
+                    # every motion joint-interpolated (linear ones too): the path plan certified (docs/export.md)
+                    lines.append(f"  movej({_q(program, m.q[k])}, a={num(JOINT_ACC, 2)}, v={num(frac * 2.0, 3)}, r={num(r, 3)})")
             if m.payload_kg is not None:
                 lines.append(f"  set_payload({num(m.payload_kg, 3)})")
             if m.prompt:

@@ -13,15 +13,22 @@ holds, a placed beam sits on the beams it is joined to. robarch names them in tw
   ignored them.
 * **designed contacts** (this module) are checked, but at the box models' contact tolerance instead of
   the clearance: touching is fine, penetrating more than :data:`~robarch.geometry.sweep.CONTACT_TOLERANCE`
-  (1 mm) is not, anywhere along the motion. Today these are the clamp a clamp motion carries with the two
-  beams of its joint (:func:`clamp_contacts`).
+  (1 mm) is not, anywhere along the motion. They are
 
-Every other pair is certified at the clearance. :func:`certify_motion` does it in two passes of
-:func:`~robarch.geometry.sweep.certify_path`: the whole scene at the clearance with the designed
-contacts left out, then the objects named in the designed contacts at the contact tolerance (a pair
-in both passes, e.g. a robot link with a joint beam, is held to the stricter clearance by the first).
-At clearance 0 (the default) both classes of checked pair ask the same and one pass is run, exactly as
-before designed contacts existed.
+  - the clamp a clamp motion carries with the two beams of its joint (:func:`clamp_contacts`): its guides
+    slide about 2 mm from them by the clamp model's design;
+  - the robot's own links with each other (the self-collision pairs of the robot model, not the carried
+    tool or beam): the arm's design keeps them apart, and their boxes, which enclose the real links, come
+    within a few mm of each other at the wrist (``link_4`` and ``link_6`` 4.6 mm apart on CantiBoxMid's
+    pick-ups) without the links touching (:func:`robot_self_contacts`).
+
+Every other pair is certified at the clearance: robot links, the tool and the held beam against every
+beam, clamp, stored tool and the static cell, and the carried tool and beam against the robot's links.
+:func:`certify_motion` does it in passes of :func:`~robarch.geometry.sweep.certify_path`: the whole scene
+at the clearance with the designed contacts left out, then the objects named in designed contacts, and
+the robot's self pairs, at the contact tolerance (a pair in both, e.g. a robot link with a joint beam, is
+held to the stricter clearance by the first). At clearance 0 (the default) both classes of checked pair
+ask the same and one pass is run, exactly as before designed contacts existed.
 """
 
 from __future__ import annotations
@@ -43,13 +50,31 @@ def clamp_contacts(clamp_id: str, joint: Sequence[str]) -> tuple[tuple[str, str]
     return tuple((clamp_id, b) for b in joint)
 
 
-def achieved_clearance(checker: CollisionChecker, Q: np.ndarray, clearance: float, *, cap: float = ACHIEVED_CAP) -> float:
-    """The smallest distance (mm) between a pair ``checker`` checks, over the waypoints ``Q``: the separating-axis
-    lower bound, and FCL's exact distance where that bound is below the clearance (or is the smallest). Two robot
-    parts count ``(gap + c) / 2`` (each moving body's share, as certification measures them; ``>= c`` iff the gap is).
-    Capped at ``cap``. The value is at the waypoints; certification guarantees ``>= c`` between them."""
+def robot_self_contacts(model) -> tuple[tuple[str, str], ...]:
+    """The robot model's own self-collision pairs (link names), designed contacts at every clearance."""
+    names = [s.link for s in model.shapes]
+    return tuple(dict.fromkeys((names[i], names[j]) for i, j in np.asarray(model.self_pairs, dtype=int).reshape(-1, 2)))
+
+
+def clearance_checker(checker: CollisionChecker, contacts: Iterable[tuple[str, str]] = ()) -> CollisionChecker:
+    """``checker`` less the designed contacts (``contacts`` and the robot's self pairs): the pairs a clearance applies to."""
+    allowed = [tuple(p) for p in checker._allowed] + [tuple(p) for p in contacts] + list(robot_self_contacts(checker.model))
+    return CollisionChecker(checker.model, checker.scene, attached=checker.attached, allowed=allowed,
+                            self_collision=checker.self_collision, tolerance=checker.tolerance)
+
+
+def achieved_clearance(checker: CollisionChecker, Q: np.ndarray, clearance: float, *, contacts: Iterable[tuple[str, str]] = (),
+                       cap: float = ACHIEVED_CAP) -> float:
+    """The smallest distance (mm) between a pair certified at the clearance (``checker``'s pairs less the designed
+    contacts, :func:`clearance_checker`; all of them at clearance 0), over the waypoints ``Q``: the separating-axis
+    lower bound, and FCL's exact distance where that bound is below the clearance (or is the smallest). A carried
+    object and a robot link count ``(gap + c) / 2`` (each moving body's share, as certification measures them;
+    ``>= c`` iff the gap is). Capped at ``cap``. The value is at the waypoints; certification guarantees ``>= c``
+    between them."""
     Q = np.atleast_2d(np.asarray(Q, dtype=float))
     c = effective_clearance(clearance)
+    if c > -CONTACT_TOLERANCE:
+        checker = clearance_checker(checker, contacts)
     e = checker.slack(Q, clearance=c, cap=cap)
     look = set(np.flatnonzero(e < 0).tolist()) | {int(np.argmin(e))}
     for i in sorted(look):
@@ -65,24 +90,27 @@ def certify_motion(checker: CollisionChecker, sweep: SweepBound, Q: np.ndarray, 
     Q = np.atleast_2d(np.asarray(Q, dtype=float))
     contacts = tuple(tuple(p) for p in contacts)
     c = effective_clearance(clearance)
-    if c <= -CONTACT_TOLERANCE or not contacts:
+    if c <= -CONTACT_TOLERANCE:
         return certify_path(checker, sweep, Q, clearance=c)
-    allowed = [tuple(p) for p in checker._allowed]
-    wide = CollisionChecker(checker.model, checker.scene, attached=checker.attached, allowed=allowed + list(contacts),
-                            self_collision=checker.self_collision, tolerance=checker.tolerance)
-    pc = certify_path(wide, sweep, Q, clearance=c)
+    pc = certify_path(clearance_checker(checker, contacts), sweep, Q, clearance=c)
     if not pc.ok:
         return pc
+    allowed = [tuple(p) for p in checker._allowed]
     named = {x for p in contacts for x in p}
     near = Scene(tuple(o for o in checker.scene.objects if o.id in named))
-    if near.objects:
-        tight = CollisionChecker(checker.model, near, attached=checker.attached, allowed=allowed, self_collision=False,
-                                 tolerance=checker.tolerance)
-        pt = certify_path(tight, sweep, Q, clearance=-CONTACT_TOLERANCE)
+    passes = []
+    if near.objects:  # the designed contacts' objects (every robot part and carried object) at the contact tolerance
+        passes.append((CollisionChecker(checker.model, near, attached=checker.attached, allowed=allowed, self_collision=False,
+                                        tolerance=checker.tolerance), sweep))
+    if checker.self_collision and len(robot_self_contacts(checker.model)):  # the robot's own links at the contact tolerance
+        passes.append((CollisionChecker(checker.model, Scene(()), allowed=allowed, tolerance=checker.tolerance),
+                       SweepBound(checker.model)))
+    for ch, sw in passes:
+        pt = certify_path(ch, sw, Q, clearance=-CONTACT_TOLERANCE)
         if not pt.ok:
             return pt
         pc = PathCheck(True, c, max(pc.bound, pt.bound), pc.waypoints + pt.waypoints)
     return pc
 
 
-__all__ = ["ACHIEVED_CAP", "achieved_clearance", "certify_motion", "clamp_contacts"]
+__all__ = ["ACHIEVED_CAP", "achieved_clearance", "certify_motion", "clamp_contacts", "clearance_checker", "robot_self_contacts"]

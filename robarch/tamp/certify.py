@@ -26,7 +26,7 @@ import numpy as np
 from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.geometry import Attached, CollisionChecker, Scene
 from robarch.geometry.collision import allowed_mask, obb_penetration
-from robarch.geometry.contacts import certify_motion, clamp_contacts
+from robarch.geometry.contacts import certify_motion, clamp_contacts, clearance_checker
 from robarch.geometry.sweep import SweepBound, effective_clearance
 from robarch.pddl.ast import Domain
 from robarch.plans import Plan
@@ -94,7 +94,8 @@ class Certificate:
                 "meaning": "every non-allowed pair is at least clearance_mm apart at every point of every motion, "
                            "interpolated in joint space between its waypoints (checked points at most bound_mm of "
                            "swept displacement apart, densified until the slack covers it); designed contacts (a "
-                           "clamp motion's clamp with its joint's beams) are held to the 1 mm contact tolerance instead",
+                           "clamp motion's clamp with its joint's beams, the robot's own links with each other) are "
+                           "held to the 1 mm contact tolerance instead (docs/geometry.md)",
             },
         }
         if self.process:
@@ -423,6 +424,8 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
             elif st.allowed:  # the waypoint where the free move joins: no contact allowed
                 geo.counters.waypoint_checks += 1
                 strict = CollisionChecker(cell.model, st.scene, attached=st.attached)
+                if c_mm > 0:  # the robot's own links are designed contacts, held to the tolerance along the path above
+                    strict = clearance_checker(strict)
                 ce = effective_clearance(c_mm)
                 e, h = strict.exact_slack(m.free_end_q, clearance=ce, cap=1.0) if strict.slack(
                     m.free_end_q[None], clearance=ce, cap=1.0)[0] < 0 else (1.0, None)

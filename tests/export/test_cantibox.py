@@ -10,8 +10,10 @@ validates the program before it returns text.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -98,3 +100,77 @@ def test_every_clamp_detach_and_placement_leaves_by_the_planned_way_out(box):
     tags = [m.tag for _, m in program.movements()]
     assert sum(t.startswith("Linear retract to safe height with") for t in tags) == detaches
     assert sum(t.startswith("Linear move down from safe height with Beam") for t in tags) == 20
+
+
+def _krl_points(krl: dict[str, str]) -> tuple[list[str], dict[str, np.ndarray]]:
+    """The motion instructions of the .src (in order) and the .dat's E6AXIS points (A1-A6 deg, E1-E3 mm)."""
+    src = next(t for n, t in krl.items() if n.endswith(".src"))
+    dat = next(t for n, t in krl.items() if n.endswith(".dat"))
+    moves = [ln.split()[0] + " " + ln.split()[1] for ln in src.splitlines() if ln.split()[:1] in (["PTP"], ["LIN"])]
+    points = {}
+    for ln in dat.splitlines():
+        m = re.match(r"DECL E6AXIS (\w+)=\{(.*)\}$", ln)
+        if m:
+            vals = dict(kv.split() for kv in m.group(2).split(","))
+            points[m.group(1)] = np.array([float(vals[k]) for k in ("A1", "A2", "A3", "A4", "A5", "A6", "E1", "E2", "E3")])
+    return moves, points
+
+
+def test_exported_programs_are_clear_along_each_instruction_s_interpolation(box):
+    """Issue 14: every exported movement, interpolated as its controller instruction interpolates, is covered by
+    the plan's guarantee. The KRL program has no LIN (a Cartesian line nothing certifies): every motion is a PTP
+    (joint interpolation) through the certified waypoints, read back from the .dat. Each movement, joint-interpolated
+    between those points, is re-checked at points at most 10 mm of swept displacement apart (not the certificate's
+    adaptive scheme) in the scene of its plan step, with only the contacts the motion makes by definition allowed
+    (the held beam with the beams it joins, the clamps on its joints, the platform and the pickup table; the tool
+    with what it just let go of or docks onto)."""
+    from robarch.design import load_design
+    from robarch.export.krl import point_name, write_krl
+    from robarch.export.planfile import read_plan_input
+    from robarch.geometry import Workcell
+    from robarch.geometry.process import RobotProcess
+    from robarch.geometry.sweep import SweepBound
+
+    name, plan, _, program = box
+    moves, points = _krl_points(write_krl(program))
+    assert moves and all(m.startswith("PTP ") for m in moves)
+    for _, m in program.movements():
+        if m.q is None:
+            continue
+        for k in range(1, len(m.q)):
+            p = points[point_name(m, k)]
+            want = np.concatenate([np.degrees(m.q[k][list(program.arm_joints)]), m.q[k][list(program.gantry_joints)]])
+            assert np.allclose(p, want, atol=2e-3), (m.id, k)
+
+    design = load_design(ROOT / "fixtures" / "designs" / f"{name}.json")
+    cell = Workcell.from_design(design)
+    plan_input, _ = read_plan_input(str(plan))
+    captured = []
+
+    class Recheck(RobotProcess):
+        def motion(self, kind, tag, q, speed, **kw):
+            allowed = []
+            if self.held is not None:
+                b = self.held
+                near = {j.earlier for j in design.joints_into(b)} | {j.later for j in design.joints if j.earlier == b}
+                allowed += [(b, n) for n in near] + [(b, c) for c, p in self.clamps.items() if b in p.joint]
+                allowed += [(b, "platform"), (b, "pickup_table")]
+            hands = [self.tool] if self.tool is not None else ["tool_changer", "tool_interface"]
+            released = [*self.assembled[-1:], *self.clamps]
+            allowed += [(h, r) for h in hands for r in released]
+            captured.append((tag, np.asarray(q, float), self.checker(allowed=allowed)))
+            return super().motion(kind, tag, q, speed, **kw)
+
+    Recheck(cell, plan_input.plan.actions, plan_input.trajectories, recorded=plan_input.robot_motions).run_plan()
+    n_motion = sum(1 for _, m in program.movements() if m.q is not None)
+    assert len(captured) == n_motion
+    points_checked = 0
+    for tag, q, checker in captured:
+        sweep = SweepBound(cell.model, checker.attached)
+        for a, b in zip(q[:-1], q[1:]):
+            n = max(1, int(np.ceil(float(sweep.delta(b - a)) / 10.0)))
+            P = a[None] + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a)[None]
+            points_checked += len(P)
+            bad = checker.colliding(P)
+            assert not bad.any(), f"{tag}: {checker.check(P[int(np.flatnonzero(bad)[0])])}"
+    assert points_checked > 2 * n_motion

@@ -12,11 +12,12 @@ file order). For the built-in cell that is ``gantry_x, gantry_y, gantry_z``
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
-from functools import lru_cache
+from functools import lru_cache, wraps
 from importlib import resources
 from pathlib import Path
+from typing import Any, TypeVar, cast
 
 import numpy as np
 
@@ -297,6 +298,21 @@ def resolve_package_path(
     raise InputError([Problem(uri, f"expected a file inside package {pkg!r}, found none in {[str(c) for c in candidates[:4]]}")])
 
 
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def _quiet_overflow(fn: _F) -> _F:
+    """Run ``fn`` with numpy's overflow and invalid-value warnings off: a hostile URDF's huge numbers overflow
+    while they are scaled, and the finiteness checks that follow report them as located input errors
+    (exit 2, the message alone; the warnings were printed before it)."""
+    @wraps(fn)
+    def quiet(*args, **kwargs):
+        with np.errstate(over="ignore", invalid="ignore"):
+            return fn(*args, **kwargs)
+    return cast(_F, quiet)
+
+
+@_quiet_overflow
 def load_robot(
     path: str | Path,
     *,

@@ -70,3 +70,19 @@ def test_a_bad_joint_axis_is_a_located_input_error(tmp_path, axis):
     with pytest.raises(InputError) as info:
         load_robot(f)
     assert any(p.where.startswith("robot.urdf: joint ") for p in info.value.problems), info.value
+
+
+@pytest.mark.slow
+def test_a_hostile_urdf_gives_the_message_alone(tmp_path):
+    """1e308 in a joint origin overflows when scaled to mm: the exit-2 message, no numpy RuntimeWarning before it
+    (the console script in its own process, where Python prints warnings)."""
+    from tests.fuzz.harness import run_subprocess
+
+    (tmp_path / "robot.urdf").write_text(re.sub(r'<origin xyz="[^ "]+', '<origin xyz="1e308', URDF, count=3))
+    doc = json.loads((ROOT / "fixtures" / "designs" / "frame3.json").read_text())
+    doc["robot"] = {"urdf": "robot.urdf"}
+    (tmp_path / "d.json").write_text(json.dumps(doc))
+    r = run_subprocess(["plan", tmp_path / "d.json", "-e", "E04", "--timeout", "30", "--out", tmp_path / "p.json"])
+    assert r.returncode == 2
+    assert "expected a finite joint origin" in r.stderr
+    assert "Warning" not in r.stderr and "overflow" not in r.stderr, r.stderr

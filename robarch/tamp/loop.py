@@ -396,6 +396,12 @@ class TampLoop:
         """The deadline of searching, sampling and improving: ``--timeout`` less :meth:`reserve`."""
         return None if self.deadline is None else self.deadline - self.reserve()
 
+    def time_limit(self) -> Deadline:
+        """(G) The work deadline (:meth:`work_deadline`) as a :class:`~robarch.deadline.Deadline`, for the phases
+        that look at one (setup, static proofs, grounding): they raise TimeLimitReached past it."""
+        end = self.work_deadline()
+        return Deadline() if end is None else Deadline(time.monotonic() + end - time.perf_counter(), self.options.timeout)
+
     def out_of_time(self) -> bool:
         end = self.work_deadline()
         return end is not None and time.perf_counter() > end
@@ -474,6 +480,7 @@ class TampLoop:
         ts = time.perf_counter()
         design, experiment = self.design, self.experiment
         files = generate(design, experiment, free_order=o.free_order)
+        self.time_limit().check("generating the PDDL")
         src = f"{design.name}-{experiment}"
         self.domain = parse_domain(files.domain, f"{src}-domain.pddl")
         self.problem = parse_problem(files.problem, f"{src}-problem.pddl", domain=self.domain)
@@ -491,6 +498,7 @@ class TampLoop:
             self.first_problem = parse_problem(generate(order_design, experiment, free_order=False).problem,
                                                f"{src}-problem.pddl", domain=self.domain)
         self.lap("parse", ts)
+        self.time_limit().check("reading the PDDL")
         self.cell = self.cell or Workcell.from_design(design)
         fixed = experiment == "E06" and (self.warm_order is not None or not o.free_order)
         self.required = required_before(order_design, fixed_order=fixed)
@@ -512,7 +520,7 @@ class TampLoop:
         insts: list[_Instance] = []
         for s in self.sfile.streams:
             if registry[s.name].kind == SAMPLER:
-                for inp in instances(s, facts):
+                for inp in instances(s, facts, deadline=self.time_limit()):
                     insts.append(_Instance(s.name, inp, registry[s.name]))
         if entry and [(i.stream, i.inputs) for i in entry[1]] == [(i.stream, i.inputs) for i in insts]:
             insts = entry[1]  # an earlier run's instances: their motions, generators and the geometry's caches
@@ -535,9 +543,9 @@ class TampLoop:
         ts = time.perf_counter()
         streams = {i.stream for i in self.insts}
         clamps = bool(streams & {"sample_attach_motion", "sample_detach_motion"})
-        proofs = reach_proofs(self.cell, grasp_offsets=self.geo.grasp_offsets, clamps=clamps)
+        proofs = reach_proofs(self.cell, grasp_offsets=self.geo.grasp_offsets, clamps=clamps, deadline=self.time_limit())
         if clamps:
-            proofs += clamp_placement_proofs(self.cell)
+            proofs += clamp_placement_proofs(self.cell, deadline=self.time_limit())
         self.lap("prove", ts)
         self.state.proofs.extend(proofs)
         return proofs
@@ -552,7 +560,7 @@ class TampLoop:
             objs.append(TypedName(name, ("trajectory",)))
             extra.extend(certified_facts(self.sdefs[inst.stream], inst.inputs, (name,)))
         grounder = Grounder(self.stripped or self.domain, replace(self.problem, objects=tuple(self.problem.objects) + tuple(objs)))
-        task = grounder.ground(extra)
+        task = grounder.ground(extra, deadline=self.time_limit())
         res = solve(task, search=self.options.search, heuristic=self.options.heuristic, timeout=self.remaining(),
                     improve=False, max_states=self.options.proof_states, lookahead=False)
         self.lap("prove", ts)
@@ -608,10 +616,12 @@ class TampLoop:
             st.grounder = Grounder(self.stripped or self.domain, replace(problem, objects=tuple(problem.objects) + objs))
             st.grounded_problem, st.folder, st.stale = problem, None, False
         if self.stripped is None:  # guards the folder does not understand: ground them
-            task = st.grounder.ground([f for fs in st.certified.values() for f in fs] + sorted(st.collision_facts))
+            task = st.grounder.ground([f for fs in st.certified.values() for f in fs] + sorted(st.collision_facts),
+                                      deadline=self.time_limit())
         else:
             if st.folder is None:
-                st.folder = CollisionFolder(st.grounder.ground([f for fs in st.certified.values() for f in fs]), self.domain, self.guards)
+                st.folder = CollisionFolder(st.grounder.ground([f for fs in st.certified.values() for f in fs],
+                                                               deadline=self.time_limit()), self.domain, self.guards)
             task = st.folder.apply(sorted(st.collision_facts))
         st.last_task = task
         self.lap("ground", ts)
@@ -795,13 +805,17 @@ class TampLoop:
         ts = time.perf_counter()
         # period moves wherever the order is free: free-order E06, and E04 (its task has no fixed order)
         unordered = o.free_order or self.experiment == "E04"
+        end = self.work_deadline()
         try:
             improve_plan(inc, options=ImproveOptions(first_states=first, max_states=largest, polish_first=True,
                                                      period_moves=o.period_moves if unordered else 0,
                                                      gap_states=o.period_gap_states, seed=o.search_seed),
-                         deadline=self.work_deadline())
+                         deadline=end)
         finally:
             self.lap("improve", ts - inc.outside)
+        # the improvement returns at its deadline: cut (the reserve may have shrunk since, with a shorter plan)
+        if end is not None and time.perf_counter() >= end:
+            self.state.cut = True
         return inc.task, inc.plan, inc.cert
 
     def steer(self) -> int:
@@ -904,9 +918,12 @@ class TampLoop:
 
     def _run(self) -> TampResult:
         st = self.state
-        self.setup()
-        if self.prove_static():
-            return self.finish(TampStatus.UNSOLVABLE_PROVEN)
+        try:  # (G) setting up and the static proofs grow with the design: they look at the deadline too
+            self.setup()
+            if self.prove_static():
+                return self.finish(TampStatus.UNSOLVABLE_PROVEN)
+        except TimeLimitReached:
+            return self.finish(TampStatus.TIME_LIMIT)
         top = self.options.levels()
         try:
             while True:
@@ -937,21 +954,21 @@ class TampLoop:
                     task, plan, cert = self.improve(task, plan, cert)
                     rounds = self.options.steer_rounds
                     for _ in range(rounds if rounds is not None else (2 if self.experiment == "E04" else 0)):
-                        if self.out_of_time() or not self.steer():
+                        if st.cut or self.out_of_time() or not self.steer():
                             break
                         task = self.ground(st.grounded_problem)
                         task, plan, cert = self.improve(task, plan, cert)
                     if self.options.process_candidates:
                         # every plan kept was certified in full when it was found (process and clearances)
-                        if self.out_of_time():  # the improvement was cut by the deadline
+                        if st.cut or self.out_of_time():  # the improvement was cut by the deadline
                             st.cut = True
                             return self.finish(TampStatus.TIME_LIMIT, plan, cert)
                         return self.finish(TampStatus.SOLVED, plan, cert)
                     final = self.certify(task, plan)
                     if isinstance(final, Certificate):
-                        return self.finish(TampStatus.TIME_LIMIT if self.out_of_time() else TampStatus.SOLVED, plan, final)
+                        return self.finish(TampStatus.TIME_LIMIT if st.cut or self.out_of_time() else TampStatus.SOLVED, plan, final)
                     self.reject_process(final)
-        except _OutOfTime:
+        except (_OutOfTime, TimeLimitReached):  # (G) TimeLimitReached: grounding past the deadline
             best = st.best
             if best is not None and self.options.process_candidates:
                 # cut by the deadline with a plan certified in full: end with it (not solved: stopped early)

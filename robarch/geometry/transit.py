@@ -30,7 +30,8 @@ import numpy as np
 from robarch.geometry.collision import CollisionChecker
 from robarch.geometry.kinematics import Kinematics
 from robarch.geometry.motions import FailureReason, MotionFailure, MotionResult, Trajectory, transit_motion
-from robarch.geometry.sweep import SweepBound, certify_path, effective_clearance
+from robarch.geometry.contacts import certify_motion
+from robarch.geometry.sweep import CONTACT_TOLERANCE, SweepBound, effective_clearance
 
 
 @dataclass(frozen=True, slots=True)
@@ -164,9 +165,10 @@ class TransitPlanner:
         coarse = np.zeros(len(Q), dtype=bool)
         coarse[:: max(1, o.coarse)] = True
         coarse[-1] = True
-        free = not checker.colliding(Q[coarse], margin=c).any()
+        sm = min(c, -CONTACT_TOLERANCE)  # (G) self pairs: the robot's links are designed contacts (contacts.py)
+        free = not checker.colliding(Q[coarse], margin=c, self_margin=sm).any()
         if free and not coarse.all():
-            free = not checker.colliding(Q[~coarse], margin=c).any()
+            free = not checker.colliding(Q[~coarse], margin=c, self_margin=sm).any()
         self._seg_cache[key] = free
         return free
 
@@ -177,8 +179,8 @@ class TransitPlanner:
         self._memo(checker)
         key = (a.tobytes(), b.tobytes())
         if key not in self._seg_check:
-            self._seg_check[key] = certify_path(checker, self._sweep, np.stack([a, b]),
-                                                clearance=effective_clearance(self.options.clearance))
+            # (G) designed contacts (the robot's own links) at the contact tolerance, geometry/contacts.py
+            self._seg_check[key] = certify_motion(checker, self._sweep, np.stack([a, b]), clearance=self.options.clearance)
             if not self._seg_check[key].ok:
                 self._seg_cache[key] = False
         return self._seg_check[key].ok

@@ -12,7 +12,7 @@ Configurations (``search`` × ``heuristic``):
   (:mod:`robarch.search.lama`); the default ``lazy-gbfs`` without an explicit
   heuristic runs it on tasks the red-black heuristic has no black variable
   for, and hands over to it when the red-black search passes
-  ``LAMA_SWITCH_STATES`` states;
+  ``SearchOptions.lama_switch_states`` states;
 * ``gbfs`` — eager greedy best-first;
 * ``wastar`` / ``lazy-wastar`` — weighted A* (``weight``, default 2);
 * ``astar`` — A*; optimal with an admissible heuristic (``max``, ``lmcut``,
@@ -49,6 +49,7 @@ from robarch.search.engine import (
     relocate_blocks,
 )
 from robarch.search.heuristics import HEURISTICS
+from robarch.search.options import SearchOptions
 from robarch.search.result import SearchResult, Statistics, Status
 from robarch.search.validate import ValidationResult, validate_plan
 
@@ -57,39 +58,6 @@ SEARCHES = ("lazy-gbfs", "lama", "gbfs", "wastar", "lazy-wastar", "astar")
 BOUNDS = ("auto", "lmcut", "lp", "ip")
 DEFAULT_SEARCH = "lazy-gbfs"
 DEFAULT_HEURISTIC = "rb"
-#: plan neighbourhood graph search: first neighbourhood size, and the largest
-#: one tried without --anytime (deterministic); anytime doubles up to the cap
-PNGS_START = 1000
-PNGS_DEFAULT_MAX = 1000
-#: the same for unit-cost tasks, where action elimination and block relocation
-#: have already shortened the plan (1000 states never shortened a plan of the
-#: E01-E05 problems or of the unit-cost test tasks; 250 cost 5-8 ms on E05)
-PNGS_UNIT = 250
-PNGS_ANYTIME_MAX = 1_048_576
-#: the default lazy-gbfs(rb) hands over to LAMA's search (h_FF and landmarks,
-#: :mod:`robarch.search.lama`) after this many states: robarch's E01-E05 tasks
-#: need under 300, fixed-order E06 searches under 10 000 (docs/tamp.md); a task without a
-#: black variable (or with conditional effects or axioms) starts with LAMA
-LAMA_SWITCH_STATES = 20_000
-#: anytime restarts: lazy weighted A* weights, one per round (the last repeats),
-#: and the state budget of the first round (doubled every round)
-ANYTIME_WEIGHTS = (5.0, 3.0, 2.0, 1.5)
-ANYTIME_STATES = 10_000
-#: anytime window re-plans per round, and the first rounds' state budget per window
-ANYTIME_WINDOWS = 60
-ANYTIME_WINDOW_STATES = 5_000
-#: anytime windows over the black variable's visits (robarch.search.windows.improve_visit_windows):
-#: the first round's state budget per window for A* with h_max and for wA* with rb (doubled every
-#: round), and how many consecutive visits of one value a window spans
-ANYTIME_VISIT_STATES = 12_000
-ANYTIME_VISIT_RB_STATES = 1_000
-ANYTIME_VISITS = (2, 3)
-#: anytime period moves (robarch.search.periods.improve_periods): candidate
-#: skeletons in the first round (doubled every round), and the state budget of
-#: one gap between periods
-ANYTIME_PERIOD_MOVES = 1_000
-ANYTIME_GAP_STATES = 300
-
 __all__ = [
     "solve",
     "validate_plan",
@@ -100,6 +68,7 @@ __all__ = [
     "SEARCHES",
     "HEURISTICS",
     "InvalidPlanError",
+    "SearchOptions",
 ]
 
 
@@ -113,22 +82,22 @@ def _to_plan(task: Task, c: Compiled, ops: list[int], unit: bool) -> Plan:
 
 
 def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, deadline, sym, counters: Counters,
-                    note, seed: int) -> bool:
+                    note, seed: int, opts: SearchOptions) -> bool:
     """Improve the incumbent (``best()``, updated by ``record``) until the
     deadline; True when it is proven optimal.
 
     Round r (0, 1, ...): a restart of lazy weighted A* (weight
-    ``ANYTIME_WEIGHTS[r]``, preferred operators, duplicates detected on
+    ``opts.anytime_weights[r]``, preferred operators, duplicates detected on
     canonical states under ``sym``) that prunes every path not cheaper than
     the incumbent, within a state budget that doubles per round; then
-    ``ANYTIME_PERIOD_MOVES`` (doubling) candidate moves of work between the
+    ``opts.anytime_period_moves`` (doubling) candidate moves of work between the
     periods of the black variable (:mod:`robarch.search.periods`); then passes
     over the windows aligned to the black variable's visits
     (:func:`robarch.search.windows.improve_visit_windows`: every stretch
     spanning two or three visits of one value, planned again by weighted A*
     with the red-black heuristic and then by A* with h_max, bounded by the
     stretch's cost, budgets doubling per round, failures cached); then
-    ``ANYTIME_WINDOWS`` random window re-plans (:mod:`robarch.search.windows`) whose
+    ``opts.anytime_windows`` random window re-plans (:mod:`robarch.search.windows`) whose
     state budget grows every round; then plan neighbourhood graph search
     around the incumbent, doubling too. Restarts find plans far from the
     incumbent, windows re-route stretches of it, the neighbourhood search
@@ -159,8 +128,8 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
             return True
         cv, h, make_h = views[r % len(views)]
         cost = plan_cost(cv, best())
-        w = ANYTIME_WEIGHTS[min(r, len(ANYTIME_WEIGHTS) - 1)]
-        states = ANYTIME_STATES << r
+        w = opts.anytime_weights[min(r, len(opts.anytime_weights) - 1)]
+        states = opts.anytime_states << r
         note(f"anytime: restart lazy-wastar(w={w:g}) below cost {cost:g}, up to {states} states")
         try:
             out = lazy_greedy(cv, h, budget=Budget(deadline, states), counters=counters, weight=w, bound=cost, sym=sym)
@@ -172,15 +141,15 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
             if exc.kind == "time":
                 raise
         if var is not None:
-            moves = ANYTIME_PERIOD_MOVES << r
+            moves = opts.anytime_period_moves << r
             note(f"anytime: {moves} moves of work between the periods of the black variable, plan of cost {plan_cost(c, best()):g}")
             # in the first view, like the visit windows below: under durations the
             # walk on plan length reached Left's 425.4 min in 1.8 s, the walk on
             # durations stopped at 430.4 min after 1000 moves
             improve_periods(views[0][0], best(), var, budget=Budget(deadline, None), rng=rng, moves=moves,
-                            gap_states=ANYTIME_GAP_STATES, counters=counters, record=record, sym=sym)
-            size = ANYTIME_VISIT_STATES << r
-            rb_size = ANYTIME_VISIT_RB_STATES << r
+                            gap_states=opts.anytime_gap_states, counters=counters, record=record, sym=sym)
+            size = opts.anytime_visit_states << r
+            rb_size = opts.anytime_visit_rb_states << r
             note(f"anytime: windows over visits of the black variable, {rb_size} (rb) and {size} (h_max) states each, plan of cost {plan_cost(c, best()):g}")
             # always in the first view (unit costs under --costs): plan length
             # guides these bounded searches far better than durations, and
@@ -188,22 +157,18 @@ def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, dead
             uv, _, make_uh = views[0]
             improve_visit_windows(uv, best(), var, budget=Budget(deadline, None), max_states=size,
                                   rb_states=rb_size, record=keep, failed=failed, sym=sym,
-                                  images=images, counters=counters, make_rb=make_uh, visits=ANYTIME_VISITS)
-        size = ANYTIME_WINDOW_STATES << (r // 2)
+                                  images=images, counters=counters, make_rb=make_uh, visits=opts.anytime_visits)
+        size = opts.anytime_window_states << (r // 2)
         # windows regress the plan's suffix through STRIPS operators only
-        note(f"anytime: {ANYTIME_WINDOWS} windows re-planned within {size} states each, plan of cost {plan_cost(c, best()):g}")
-        for _ in range(ANYTIME_WINDOWS if not c.general else 0):
+        note(f"anytime: {opts.anytime_windows} windows re-planned within {size} states each, plan of cost {plan_cost(c, best()):g}")
+        for _ in range(opts.anytime_windows if not c.general else 0):
             new = improve_windows(cv, best(), make_h, var=var, budget=Budget(deadline, None), rng=rng, attempts=1,
                                   max_states=size, sym=sym, images=images, counters=counters)
             record(new)
-        size = min(PNGS_START << r, PNGS_ANYTIME_MAX)
+        size = min(opts.pngs_start << r, opts.pngs_anytime_max)
         note(f"anytime: neighbourhood of {size} states around a plan of cost {plan_cost(c, best()):g}")
         record(neighbourhood_search(c, best(), max_states=size, budget=Budget(deadline, None)))
         r += 1
-
-
-#: the most seconds the operator-counting bound may take (less when the run's --timeout leaves less)
-BOUND_TIME_LIMIT = 30.0
 
 
 def solve(
@@ -225,6 +190,7 @@ def solve(
     symmetry: bool = True,
     lookahead: bool = True,
     bound: str = "auto",
+    options: SearchOptions | None = None,
 ) -> SearchResult:
     """Search ``task`` for a plan; the result always carries a :class:`Status`.
 
@@ -242,7 +208,10 @@ def solve(
     ``anytime`` or ``optimal`` when HiGHS is installed, ``"lmcut"`` otherwise. ``on_plan`` is called with
     each new best plan as it is found (not yet validated; the final plan is),
     so a caller keeps its best plan when the search is interrupted.
+    ``options`` (:class:`SearchOptions`) holds the tunables: budgets of
+    the improvement phases, the hand-over to LAMA, the bound's time cap.
     """
+    opts = options if options is not None else SearchOptions()
     start = time.perf_counter()
     deadline = start + timeout if timeout is not None else None
     if costs is not None:
@@ -268,7 +237,9 @@ def solve(
     # greedy searches guide by plan length (as LAMA's first iteration does);
     # searches that add g use the real costs
     greedy_h = make(c, unit=True)
-    h = make(c) if (search in ("astar", "wastar", "lazy-wastar") or unit) else greedy_h
+    # one heuristic when both views are the same (unit costs): building a red-black
+    # heuristic finds the task's invariants (10-20 ms on E05)
+    h = make(c) if (search in ("astar", "wastar", "lazy-wastar") or unit) and not (unit and c.unit) else greedy_h
     rng = random.Random(seed) if seed else None
     counters = Counters()
     budget = Budget(deadline, max_states)
@@ -297,7 +268,8 @@ def solve(
             bound_method = "lmcut" if not c.has_cond else "hmax"
             return value
         # HiGHS stops at its node limit, or at the run's deadline when that comes first
-        left = BOUND_TIME_LIMIT if deadline is None else max(0.05, min(BOUND_TIME_LIMIT, deadline - time.perf_counter()))
+        cap = opts.bound_time_limit
+        left = cap if deadline is None else max(0.05, min(cap, deadline - time.perf_counter()))
         b = operator_counting_bound(c, integer=method == "ip", time_limit=left)
         bound_method = b.method if not c.has_cond else "hmax"
         return b.value
@@ -341,7 +313,7 @@ def solve(
                 # no lookahead: 0.1-0.5 s on E05), from which its improvement
                 # loop got further within 30 s (20 gripper actions per E05 box
                 # in two runs, against 22 from the lookahead plan)
-                cap = LAMA_SWITCH_STATES if auto else None
+                cap = opts.lama_switch_states if auto else None
                 first = Budget(deadline, cap if max_states is None else min(cap, max_states)) if cap else budget
                 try:
                     out = lazy_greedy(c, h, budget=first, counters=counters, rng=rng, preferred=preferred,
@@ -426,7 +398,7 @@ def solve(
                         # that shortens the first plan quickly
                         views.insert(0, (cu, greedy_h, sub_h(True)))
                     if _anytime_rounds(c, lambda: best, record, views, bound, var=var, deadline=deadline, sym=sym,
-                                       counters=counters, note=note, seed=seed):
+                                       counters=counters, note=note, seed=seed, opts=opts):
                         status = Status.SOLVED_OPTIMALLY
                 else:
                     from robarch.search.improve import ImproveOptions, PlanIncumbent, improve_plan
@@ -437,12 +409,26 @@ def solve(
                         improvements.append((time.perf_counter() - start, plan_cost(c, ops), len(ops)))
                         note(f"plan found: cost {plan_cost(c, ops):g}, {len(ops)} steps, {time.perf_counter() - start:.2f} s")
 
-                    size = PNGS_START if not unit else PNGS_UNIT
-                    largest = PNGS_DEFAULT_MAX if not unit else PNGS_UNIT
+                    if var is not None and opts.period_moves and not c.general:
+                        # a short period walk (work moved between the visits of the black
+                        # variable) with gaps planned on the goal count: each gap is a few
+                        # moves to a few target facts, so a candidate costs a fraction of a
+                        # millisecond where A* with h_add cost tens (docs/planner.md)
+                        from robarch.search.heuristics import GoalCount
+                        from robarch.search.periods import improve_periods
+
+                        # the walk's cheapest plan is polished once (action elimination and block
+                        # relocation cost as much as a few dozen candidates); its gap searches are not
+                        # counted in the statistics, as the neighbourhood search's states are not
+                        record(improve_periods(c, best, var, budget=Budget(deadline, None), rng=random.Random(seed),
+                                               moves=opts.period_moves, gap_states=opts.period_gap_states,
+                                               counters=Counters(), heuristic=GoalCount, patience=opts.period_patience))
+                    size = opts.pngs_start if not unit else opts.pngs_unit
+                    largest = opts.pngs_default_max if not unit else opts.pngs_unit
                     # the shared improvement pipeline (robarch.search.improve, also the TAMP loop's): neighbourhood
                     # search, then action elimination and block relocation, the neighbourhood doubling when a round
                     # finds nothing cheaper
-                    if improve_plan(PlanIncumbent(c, best, var, on_better=better),
+                    if size > 0 and improve_plan(PlanIncumbent(c, best, var, on_better=better),
                                     options=ImproveOptions(first_states=size, max_states=largest, polish_first=False),
                                     bound=bound, budget=budget):
                         status = Status.SOLVED_OPTIMALLY
@@ -465,7 +451,9 @@ def solve(
     stats = Statistics(counters.expanded, counters.generated, counters.evaluated, tuple(times), tuple(improvements), lower_bound,
                        bound_method, None if best is None else plan_cost(c, best))
     if anytime:
-        config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in ANYTIME_WEIGHTS)}, bounded)+periods+visit-windows+windows+pngs+ae+reloc]"
+        config = f"anytime[{config}, then restarts lazy-wastar(w={','.join('%g' % w for w in opts.anytime_weights)}, bounded)+periods+visit-windows+windows+pngs+ae+reloc]"
     elif improve and search != "astar":
-        config = f"{config}+ae+reloc+pngs({PNGS_UNIT if unit else PNGS_DEFAULT_MAX})"
+        walk = f"+periods({opts.period_moves})" if var is not None and opts.period_moves and not c.general else ""
+        size = opts.pngs_unit if unit else opts.pngs_default_max
+        config = f"{config}+ae+reloc{walk}" + (f"+pngs({size})" if size and (opts.pngs_unit if unit else opts.pngs_start) else "")
     return SearchResult(status, plan, stats, config)

@@ -102,6 +102,7 @@ def eager(
     """
     cost = c.cost
     keep, addm = c.keep_mask, c.add_mask
+    general = c.general  # read once, not per successor
     astar = not greedy and weight == 1.0
     s0 = c.init
     canon = sym.canon if sym else None
@@ -147,7 +148,7 @@ def eager(
                 exc.lower_bound = best_f if astar else None
                 raise
         for o in _successors(c, s, rng):
-            t = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
+            t = (c.apply(s, o) if general else (s & keep[o]) | addm[o])
             counters.generated += 1
             g2 = gs + cost[o]
             if g2 >= bound:
@@ -195,6 +196,7 @@ def lookahead(c: Compiled, s: int, plan: list[int], changes=None) -> tuple[int, 
     Returns the state reached and the operators applied, a real path from
     ``s``; empty when no operator of the plan is applicable."""
     pm, nm, keep, addm = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask
+    general = c.general  # read once, not per successor
     todo = list(plan)
     path: list[int] = []
     i = 0
@@ -207,7 +209,7 @@ def lookahead(c: Compiled, s: int, plan: list[int], changes=None) -> tuple[int, 
             continue
         p = pm[o]
         if s & p == p and not s & nm[o]:
-            t = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
+            t = (c.apply(s, o) if general else (s & keep[o]) | addm[o])
             del todo[i]
             if t != s:
                 s = t
@@ -272,6 +274,7 @@ def lazy_greedy(
     turn = 0
     push, pop = heapq.heappush, heapq.heappop
     keep, addm = c.keep_mask, c.add_mask
+    general = c.general  # read once, not per successor
     ordered = getattr(h, "ordered", False) and rng is None
     look = look and hasattr(h, "last_plan")
     changes = None
@@ -328,7 +331,7 @@ def lazy_greedy(
                     # goes first (lowest key, before every sibling)
                     prev, r, g3 = sid, s, gs
                     for o in path:
-                        r = (c.apply(r, o) if c.general else (r & keep[o]) | addm[o])
+                        r = (c.apply(r, o) if general else (r & keep[o]) | addm[o])
                         g3 += cost[o]
                         states.append(r)
                         g.append(g3)
@@ -339,7 +342,7 @@ def lazy_greedy(
                     push(open_pref, (-INF, -tick, prev))
                     tick += 1
         for o in succ:
-            t = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
+            t = (c.apply(s, o) if general else (s & keep[o]) | addm[o])
             g2 = gs + cost[o]
             if g2 >= bound:
                 continue
@@ -389,6 +392,7 @@ def eliminate_actions(c: Compiled, ops: list[int]) -> list[int]:
     becomes inapplicable whenever the rest still reaches the goal more cheaply."""
     ops = list(ops)
     pm, nm, keep, addm, cost = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask, c.cost
+    general = c.general  # read once, not per successor
     changed = True
     while changed:
         changed = False
@@ -402,14 +406,14 @@ def eliminate_actions(c: Compiled, ops: list[int]) -> list[int]:
                 p = pm[o]
                 if s & p == p and not s & nm[o]:
                     kept.append(o)
-                    s = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
+                    s = (c.apply(s, o) if general else (s & keep[o]) | addm[o])
                 else:
                     removed_cost += cost[o]
             if c.is_goal(s) and (removed_cost > 0 or len(kept) < len(ops) - i - 1):
                 ops = ops[:i] + kept
                 changed = True
             else:
-                before = (c.apply(before, ops[i]) if c.general else (before & keep[ops[i]]) | addm[ops[i]])
+                before = (c.apply(before, ops[i]) if general else (before & keep[ops[i]]) | addm[ops[i]])
                 i += 1
     return ops
 
@@ -433,11 +437,12 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
     budget covers every orbit once (a wider neighbourhood).
     """
     keep, addm, cost = c.keep_mask, c.add_mask, c.cost
+    general = c.general  # read once, not per successor
     canon = sym.canon if sym else None
     s = c.init
     plan_states = [s]
     for o in ops:
-        s = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
+        s = (c.apply(s, o) if general else (s & keep[o]) | addm[o])
         plan_states.append(s)
     # canonical key -> a real state of that orbit
     visited: dict[int, int] = {}
@@ -453,7 +458,7 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
         r = visited[k]
         out = []
         for o in applicable(r):
-            t = (c.apply(r, o) if c.general else (r & keep[o]) | addm[o])
+            t = (c.apply(r, o) if general else (r & keep[o]) | addm[o])
             kt = canon(t) if canon else t
             if kt not in visited:
                 visited[kt] = t
@@ -504,7 +509,7 @@ def neighbourhood_search(c: Compiled, ops: list[int], *, max_states: int, budget
         if edges is None:
             edges = []
             for o in applicable(r):
-                t = (c.apply(r, o) if c.general else (r & keep[o]) | addm[o])
+                t = (c.apply(r, o) if general else (r & keep[o]) | addm[o])
                 edges.append((o, canon(t) if canon else t))
         for o, kt in edges:
             if kt not in visited:
@@ -641,9 +646,10 @@ def _swap_and_trim(c, ops, states, x, b, y, bpre, bpost):
 def _run(c: Compiled, ops: list[int], s: int) -> int | None:
     """The state ``ops`` reach from ``s``, None when one is not applicable on the way."""
     pm, nm, keep, addm = c.pre_mask, c.neg_mask, c.keep_mask, c.add_mask
+    general = c.general  # read once, not per successor
     for o in ops:
         p = pm[o]
         if s & p != p or s & nm[o]:
             return None
-        s = (c.apply(s, o) if c.general else (s & keep[o]) | addm[o])
+        s = (c.apply(s, o) if general else (s & keep[o]) | addm[o])
     return s

@@ -337,6 +337,22 @@ class Blind:
         return (0 if self.c.is_goal(s) else self.min_cost), []
 
 
+class GoalCount:
+    """The number of goal facts not yet right (true ones missing, false ones
+    present): no exploration at all, so an evaluation costs one popcount.
+    The period walk plans its gaps with it (a gap's target is a handful of
+    facts, each usually one action away); not admissible."""
+
+    name = "goalcount"
+
+    def __init__(self, c: Compiled):
+        self.pos = c.goal_mask
+        self.neg = c.goal_neg_mask
+
+    def __call__(self, s: int):
+        return (self.pos & ~s).bit_count() + (self.neg & s).bit_count(), []
+
+
 #: heuristic name -> (constructor, admissible)
 HEURISTICS = {
     "ff": (lambda c, unit=False: Relaxed(c, "ff", unit=unit), False),

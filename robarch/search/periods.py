@@ -247,9 +247,13 @@ def improve_periods(
     record=None,
     sym=None,
     heuristic=None,
+    patience: int | None = None,
 ) -> list[int]:
     """Up to ``moves`` candidate skeletons around the skeleton of ``ops``;
     returns the cheapest plan found (``ops`` itself when none is cheaper).
+    With ``patience`` the walk also stops after that many candidates in a
+    row that could not be turned into a plan (a task whose gaps the
+    heuristic cannot plan within ``gap_states`` stops early).
     Every plan cheaper than all before goes to ``record`` when given; the
     walk stops when ``record`` returns a true value. Gaps are planned by A* with
     ``heuristic(sub)`` (default h_add) within ``gap_states`` states, on
@@ -266,6 +270,7 @@ def improve_periods(
     cur = _from_plan(c, ops, periods)
     best_ops, best_cost = ops, cur.cost
     score = (cur.cost, -_spread(cur.periods))
+    failed = 0
     for _ in range(moves):
         budget.check(0)
         cand = _neighbour(cur.periods, rng)
@@ -274,7 +279,11 @@ def improve_periods(
         new, at = cand
         built = _build(c, gaps, new, cur, at)
         if built is None:
+            failed += 1
+            if patience is not None and failed >= patience:
+                break
             continue
+        failed = 0
         sc = (built.cost, -_spread(built.periods))
         if sc <= score:
             cur, score = built, sc

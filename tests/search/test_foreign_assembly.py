@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from robarch.pddl import ground, parse_domain, parse_domain_file, parse_problem
-from robarch.search import solve, validate_plan
+from robarch.search import SearchOptions, solve, validate_plan
 from robarch.search.compiled import Compiled
 from robarch.search.engine import Budget, Counters
 from robarch.search.invariants import black_variable
@@ -80,10 +80,27 @@ def test_composite_domain_black_variable_is_what_the_arm_holds():
     assert sorted(t.facts[f] for f in var.facts) == ["(arm-free)", "(hand-held g1)", "(hand-held g2)", "(hand-held g3)"]
 
 
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_composite_domain_default_run_gathers_work_into_few_hand_periods(n):
+    """The default run's short period walk (gaps planned on the goal count):
+    at most 22 hand actions on each box (FD lama-first: 22 / 26 / 22, bench/symbolic.py
+    --foreign); without it the default plans had 28 / 30 / 26."""
+    d, p, t = _composite(n)
+    r = solve(t)
+    assert r.solved and "periods(" in r.configuration
+    assert validate_plan((d, p), r.plan).valid
+    hands = [a for a in r.plan.actions if a.name in ("take_hand", "return_hand")]
+    assert len(hands) % 2 == 0 and len(hands) <= 22
+    off = solve(t, options=SearchOptions(period_moves=0))
+    assert "periods(" not in off.configuration
+    assert len(r.plan) < len(off.plan)
+    assert solve(t).plan == r.plan  # deterministic
+
+
 @pytest.mark.slow
 def test_composite_domain_solved_improved_and_validated():
     d, p, t = _composite(3)
-    r = solve(t)
+    r = solve(t, options=SearchOptions(period_moves=0))
     assert r.solved and "rb" in r.configuration
     assert validate_plan((d, p), r.plan).valid
     hands = [a for a in r.plan.actions if a.name in ("take_hand", "return_hand")]

@@ -16,7 +16,11 @@ holds, a placed beam sits on the beams it is joined to. robarch names them in tw
   (1 mm) is not, anywhere along the motion. They are
 
   - the clamp a clamp motion carries with the two beams of its joint (:func:`clamp_contacts`): its guides
-    slide about 2 mm from them by the clamp model's design;
+    slide about 2 mm from them by the clamp model's design; and with the platform where one of those beams
+    rests on it (the clamp closes around a beam lying on the platform);
+  - the gripper holding a beam (placing it, the retract after letting go) with the platform where that beam
+    rests on it, and with the pickup table at the pick-up (:func:`gripper_contacts`): its fingers hold the beam
+    down to near the face it rests on;
   - the robot's own links with each other (the self-collision pairs of the robot model, not the carried
     tool or beam): the arm's design keeps them apart, and their boxes, which enclose the real links, come
     within a few mm of each other at the wrist (``link_4`` and ``link_6`` 4.6 mm apart on CantiBoxMid's
@@ -38,16 +42,42 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from robarch.geometry.collision import CollisionChecker
-from robarch.geometry.scene import Scene
+from robarch.geometry.scene import Scene, beam_pose
 from robarch.geometry.sweep import CONTACT_TOLERANCE, PathCheck, SweepBound, certify_path, effective_clearance
 
 #: the cap (mm) of the achieved clearance: a motion farther than this from everything reports this value
 ACHIEVED_CAP = 200.0
 
 
-def clamp_contacts(clamp_id: str, joint: Sequence[str]) -> tuple[tuple[str, str], ...]:
-    """The designed contacts of a clamp motion: the carried clamp with each beam of its joint."""
-    return tuple((clamp_id, b) for b in joint)
+#: a beam whose lowest corner is at most this high (mm) rests on the platform (z = 0)
+ON_PLATFORM_MM = 10.0
+
+
+def rests_on_platform(design, beam_id: str, *, tolerance: float = ON_PLATFORM_MM) -> bool:
+    """Whether ``beam_id``'s final box reaches down to within ``tolerance`` of the platform top (z = 0)."""
+    b = design.beam(beam_id)
+    T = beam_pose(b)
+    lowest = T[2, 3] - float(np.abs(T[2, :3]) @ (np.asarray(b.extents, float) / 2))
+    return lowest <= tolerance
+
+
+def clamp_contacts(clamp_id: str, joint: Sequence[str], design=None) -> tuple[tuple[str, str], ...]:
+    """The designed contacts of a clamp motion: the carried clamp with each beam of its joint, and with the
+    platform where one of them rests on it (the clamp closes around a beam lying on the platform; ``design``
+    given)."""
+    out = tuple((clamp_id, b) for b in joint)
+    if design is not None and any(rests_on_platform(design, b) for b in joint):
+        out += ((clamp_id, "platform"),)
+    return out
+
+
+def gripper_contacts(gripper_id: str, beam_id: str, design, *, at_pickup: bool = False) -> tuple[tuple[str, str], ...]:
+    """The designed contacts of a gripper holding ``beam_id`` (placing it, or the retract after): the gripper with
+    the platform where the beam rests on it; at the pickup station (``at_pickup``) with the pickup table. Its
+    fingers hold the beam down to near the face the beam rests on."""
+    if at_pickup:
+        return ((gripper_id, "pickup_table"),)
+    return ((gripper_id, "platform"),) if rests_on_platform(design, beam_id) else ()
 
 
 def robot_self_contacts(model) -> tuple[tuple[str, str], ...]:
@@ -113,4 +143,5 @@ def certify_motion(checker: CollisionChecker, sweep: SweepBound, Q: np.ndarray, 
     return pc
 
 
-__all__ = ["ACHIEVED_CAP", "achieved_clearance", "certify_motion", "clamp_contacts", "clearance_checker", "robot_self_contacts"]
+__all__ = ["ACHIEVED_CAP", "ON_PLATFORM_MM", "achieved_clearance", "certify_motion", "clamp_contacts", "clearance_checker",
+           "gripper_contacts", "rests_on_platform", "robot_self_contacts"]

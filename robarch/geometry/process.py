@@ -39,7 +39,7 @@ from robarch.geometry.motions import (
     MotionFailure, MotionResult, assembly_approach, clamp_attach, clamp_detach, flange_for_interface, linear_motion,
     polyline_waypoints,
 )
-from robarch.geometry.contacts import achieved_clearance, certify_motion
+from robarch.geometry.contacts import achieved_clearance, certify_motion, gripper_contacts
 from robarch.geometry.sweep import SweepBound
 from robarch.geometry.transforms import frame_matrix, inverse, pose, rot_x, translation
 from robarch.geometry.transit import TransitOptions, TransitPlanner
@@ -362,7 +362,7 @@ class RobotProcess:
         blame = (self.q_traj or None) if r.at == "start" else (self.goal_traj or self.q_traj or None)
         raise self.fail(f"free move '{tag}': {r.reason.value}: {r.message}{where}{cause}", r, blame=blame)
 
-    def _computed(self, kind: str, fn, checker: CollisionChecker | None = None):
+    def _computed(self, kind: str, fn, checker: CollisionChecker | None = None, contacts=()):
         """``fn()`` — a motion this process computes (a path, or None for a motion left out) — or,
         replaying, the next recorded motion of this plan step, which must be of the same ``kind``.
         Computed with a ``checker``, the path is certified along its whole length at the clearance
@@ -377,13 +377,14 @@ class RobotProcess:
                              achieved=achieved_clearance(checker, np.asarray(out, dtype=float), self.opt.clearance))
             elif out is not None and checker is not None and len(out) > 1:
                 pc = certify_motion(checker, SweepBound(self.model, checker.attached), np.asarray(out, dtype=float),
-                                    clearance=self.opt.clearance)
+                                    clearance=self.opt.clearance, contacts=contacts)
                 if not pc.ok:
                     where = f"{pc.hit}, {pc.distance:.1f} mm" if pc.hit is not None and pc.distance is not None else "too many points"
                     raise self.fail(f"{kind} motion: between waypoints {pc.index + 1} and {pc.index + 2} ({pc.t:.0%}) closer than the "
                                     f"clearance of {self.opt.clearance:g} mm: {where}")
                 entry.update(bound=pc.bound, checked=pc.waypoints, clearance=float(self.opt.clearance),
-                             achieved=achieved_clearance(checker, np.asarray(out, dtype=float), self.opt.clearance))
+                             achieved=achieved_clearance(checker, np.asarray(out, dtype=float), self.opt.clearance,
+                                                         contacts=contacts))
             self.record[rec].append(entry)
             return out
         items = self.recorded[rec] if rec < len(self.recorded) else ()
@@ -762,7 +763,7 @@ class RobotProcess:
                 return np.asarray(known, float)
             return self.linear(pickup_segment(self.cell, beam_id, grasp, self.rng, checker, n_gantry=self.opt.n_gantry), f"pick up {beam_id}")
 
-        pick_path = self._computed("pickup", compute, checker)
+        pick_path = self._computed("pickup", compute, checker, gripper_contacts(g, beam_id, self.design, at_pickup=True))
         mv = self.begin("LoadBeam", f"Operator load {blabel} for pickup")
         face = grasp.face
         mv.append(self.step_mv("operator", f"Operator load {blabel} to pickup location",
@@ -827,7 +828,7 @@ class RobotProcess:
         mv.append(self.step_mv("set_payload", "Set workpiece weight to zero", payload=0.0))
         tag = f"Linear retract after placing {blabel}"
         back = self._computed("retract", lambda: self.clear_retract(path[::-1], released=beam_id, what=f"'{tag}'"),
-                              self.released_checker(beam_id))
+                              self.released_checker(beam_id), gripper_contacts(g, beam_id, self.design))
         self.run(mv, "linear", tag, back, "approach", source=self.source(traj, backwards=True))
         # back up the way in where the whole approach was retracted and that way is clear with the beam in place
         if entry is not None and len(back) == len(path):

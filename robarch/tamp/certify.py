@@ -26,7 +26,7 @@ import numpy as np
 from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.geometry import Attached, CollisionChecker, Scene
 from robarch.geometry.collision import allowed_mask, obb_penetration
-from robarch.geometry.contacts import certify_motion, clamp_contacts, clearance_checker
+from robarch.geometry.contacts import certify_motion, clamp_contacts, clearance_checker, gripper_contacts
 from robarch.geometry.sweep import SweepBound, effective_clearance
 from robarch.pddl.ast import Domain
 from robarch.plans import Plan
@@ -336,13 +336,18 @@ def replay(geo: GeometryStreams, domain: Domain, plan: Plan):
             on_robot = None
 
 
-def _contacts(st: Step) -> tuple[tuple[str, str], ...]:
-    """The designed contacts of a step's motion (geometry/contacts.py): a clamp motion's clamp with its joint's beams."""
+def _contacts(st: Step, design) -> tuple[tuple[str, str], ...]:
+    """The designed contacts of a step's motion (geometry/contacts.py): a clamp motion's clamp with its joint's
+    beams (and the platform a joint beam rests on); an approach's gripper with the platform its beam rests on."""
     m = st.motion
-    if m.joint is None or m.kind not in ("attach", "detach"):
+    tool = next((a.id for a in st.attached if a.kind == "tool"), None)
+    if tool is None:
         return ()
-    clamp = next((a.id for a in st.attached if a.kind == "tool"), None)
-    return clamp_contacts(clamp, m.joint) if clamp is not None else ()
+    if m.joint is not None and m.kind in ("attach", "detach"):
+        return clamp_contacts(tool, m.joint, design)
+    if m.beam is not None and m.kind == "assemble":
+        return gripper_contacts(tool, m.beam, design)
+    return ()
 
 
 def plan_trajectories(geo: GeometryStreams, domain: Domain, plan: Plan) -> list[dict | None]:
@@ -415,7 +420,7 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
             # every point of the joint-space motion, not only its waypoints (geometry/sweep.py): each
             # non-allowed pair at least c_mm apart, the bound between checked points below the slack
             checker = CollisionChecker(cell.model, st.scene, attached=st.attached, allowed=st.allowed)
-            pc = certify_motion(checker, SweepBound(cell.model, st.attached), Q, clearance=c_mm, contacts=_contacts(st))
+            pc = certify_motion(checker, SweepBound(cell.model, st.attached), Q, clearance=c_mm, contacts=_contacts(st, cell.design))
             n_checked, b_max = pc.waypoints, pc.bound
             geo.counters.waypoint_checks += pc.waypoints
             if not pc.ok:
@@ -446,7 +451,7 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
         bound = max(bound, b_max)
         if not clearance:
             continue
-        contacts = _contacts(st)
+        contacts = _contacts(st, cell.design)
         # every robot part that may not touch an object, the designed contacts left out (listed on their own below)
         clear = _clearance(cell.model, st.attached, m.trajectory.q, st.scene, st.allowed + contacts)
         allowed_objs = {x for p in st.allowed for x in p}

@@ -44,7 +44,7 @@ from robarch.design.model import Design
 from robarch.errors import InputError, Problem
 from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.geometry import Attached, CollisionChecker, Scene, SceneObject, Workcell, attach_beam, attach_tool
-from robarch.geometry.contacts import certify_motion, clamp_contacts
+from robarch.geometry.contacts import certify_motion, clamp_contacts, gripper_contacts
 from robarch.geometry.motions import (
     FailureReason, MotionFailure, MotionResult, Trajectory, approach_way_in, clamp_attach, clamp_detach, flange_for_interface,
     linear_motion,
@@ -434,7 +434,7 @@ class GeometryStreams:
                 if hits:
                     h = hits[0]
                     return MotionFailure(FailureReason.COLLISION, f"start of the {distance:g} mm approach still in collision: {h}", label, h.robot, h.obstacle)
-            return self._between(r, checker, att, label)
+            return self._between(r, checker, att, label, gripper_contacts(gid, beam_id, design))
 
         return _SamplerPrep(label, "assemble", tuple(allowed), attached, attempt, beam_id, None, extra, req, 0)
 
@@ -468,7 +468,7 @@ class GeometryStreams:
                 between = CollisionChecker(cell.model, cell.scene(assembled=assembled, clamps={}, on_robot=[cid]), attached=att)
             return self._between(fn(cell, key, rng, clamp_id=cid, placement=pl, assembled=assembled, other_clamps={},
                       distance=distance, step=step, n_gantry=n, extra_gantry=0, escape=escape, escape_prefer=prefer),
-                                 between, att, label, clamp_contacts(cid, key))
+                                 between, att, label, clamp_contacts(cid, key, cell.design))
 
         return _SamplerPrep(label, verb, (), [att], attempt, None, joint.key,
                             [{"clamp": cid, "side": pl.side, "joint": list(joint.key)}], req, -1 if detach else 0)

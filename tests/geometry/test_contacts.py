@@ -110,3 +110,20 @@ def test_a_plan_at_clearance_10_keeps_every_certified_distance(tmp_path):
     assert len(per) == proc["motions"]
     assert {m["kind"] for m in per} >= {"free", "pickup", "storage", "retract"}
     assert all(m["clearance_mm"] == 10.0 and m["achieved_mm"] >= 10.0 for m in per)
+
+
+def test_designed_contacts_with_the_platform_only_where_the_beam_rests_on_it():
+    from robarch.design import load_design
+    from robarch.geometry.contacts import clamp_contacts, gripper_contacts, rests_on_platform
+    from tests.fuzz.harness import ROOT
+
+    left = load_design(ROOT / "fixtures" / "designs" / "CantiBoxLeft.json")
+    on = [b.id for b in left.beams if rests_on_platform(left, b.id)]
+    off = [b.id for b in left.beams if not rests_on_platform(left, b.id)]
+    assert on and off
+    j = next(j for j in left.clamped_joints() if j.earlier in on or j.later in on)
+    assert ("c1", "platform") in clamp_contacts("c1", j.key, left)
+    assert clamp_contacts("c1", j.key) == (("c1", j.earlier), ("c1", j.later))  # without the design: the beams only
+    assert gripper_contacts("g3", on[0], left) == (("g3", "platform"),)
+    assert gripper_contacts("g3", off[0], left) == ()
+    assert gripper_contacts("g3", off[0], left, at_pickup=True) == (("g3", "pickup_table"),)

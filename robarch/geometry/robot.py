@@ -243,7 +243,73 @@ def builtin_robot(name: str = "gantry-irb4600") -> RobotModel:
 
 @lru_cache(maxsize=4)
 def _builtin(name: str) -> RobotModel:
-    return load_robot(builtin_urdf_path(name), name=name)
+    return load_robot(builtin_urdf_path(name), name=name, reader=_read_own_urdf)
+
+
+def _read_own_urdf(path: Path):
+    """The project's own URDF (boxes, no meshes) read with the standard library, as yourdfpy reads it
+    (the same numbers, to the bit: tests/geometry/test_fast_certify.py). yourdfpy pulls in trimesh,
+    scipy and networkx, about half a second of every command's start-up; user URDFs still go through it."""
+    import xml.etree.ElementTree as ET
+    from types import SimpleNamespace as NS
+
+    def origin(el):
+        if el is None:
+            return None
+        xyz = np.array(list(map(float, el.get("xyz", "0 0 0").split())))
+        rpy = np.array(list(map(float, el.get("rpy", "0 0 0").split())))
+        T = np.identity(4)
+        T[:3, 3] = xyz[:3]
+        return np.dot(np.dot(np.identity(4), T), _euler_sxyz(rpy[0], rpy[1], rpy[2]))
+
+    def num(v):
+        return None if v is None else float(v)
+
+    root = ET.parse(path).getroot()
+    links = []
+    for lk in root.findall("link"):
+        cols = []
+        for c in lk.findall("collision"):
+            g = c.find("geometry")[0]
+            if g.tag != "box":
+                raise ValueError(f"{path}: the built-in reader takes boxes only, found {g.tag}")
+            cols.append(NS(geometry=NS(box=NS(size=np.array(g.attrib["size"].replace(",", " ").split(), dtype=np.float64)),
+                                       cylinder=None, sphere=None, mesh=None),
+                           origin=origin(c.find("origin"))))
+        links.append(NS(name=lk.attrib["name"], collisions=cols))
+    joints = []
+    for j in root.findall("joint"):
+        ax = j.find("axis")
+        lim = j.find("limit")
+        if j.find("mimic") is not None:
+            raise ValueError(f"{path}: the built-in reader takes no mimic joints")
+        joints.append(NS(name=j.attrib["name"], type=j.get("type"), parent=j.find("parent").get("link"),
+                         child=j.find("child").get("link"), origin=origin(j.find("origin")),
+                         axis=np.array([1.0, 0, 0]) if ax is None else np.array(list(map(float, ax.get("xyz", "1 0 0").split()))),
+                         limit=None if lim is None else NS(lower=num(lim.get("lower")), upper=num(lim.get("upper"))),
+                         mimic=None))
+    return NS(robot=NS(name=root.get("name"), links=links, joints=joints),
+              actuated_joint_names=[j.name for j in joints if j.type != "fixed"])
+
+
+def _euler_sxyz(ai, aj, ak) -> np.ndarray:
+    """Rotation about static x, y, z by ``ai``, ``aj``, ``ak`` (trimesh.transformations.euler_matrix 'sxyz', the
+    same arithmetic)."""
+    si, sj, sk = np.sin(ai), np.sin(aj), np.sin(ak)
+    ci, cj, ck = np.cos(ai), np.cos(aj), np.cos(ak)
+    cc, cs = ci * ck, ci * sk
+    sc, ss = si * ck, si * sk
+    M = np.eye(4)
+    M[0, 0] = cj * ck
+    M[0, 1] = sj * sc - cs
+    M[0, 2] = sj * cc + ss
+    M[1, 0] = cj * sk
+    M[1, 1] = sj * ss + cc
+    M[1, 2] = sj * cs - sc
+    M[2, 0] = -sj
+    M[2, 1] = cj * si
+    M[2, 2] = cj * ci
+    return M
 
 
 def robot_for_design(design) -> RobotModel:
@@ -323,6 +389,7 @@ def load_robot(
     tool_interface: str = "tool_interface",
     arm: str | None = None,
     text: str | None = None,
+    reader=None,
 ) -> RobotModel:
     """Load any URDF with yourdfpy into a :class:`RobotModel` (lengths × ``scale``).
 
@@ -336,11 +403,9 @@ def load_robot(
     the links fixed to the root in the URDF (the hall: floor, columns, rails)
     get no collision shapes, the design's own cell stands in for them.
     ``text``: the URDF itself (``path`` then only names it and anchors relative
-    mesh paths).
+    mesh paths). ``reader``: reads ``path`` in yourdfpy's place (the built-in cell's own reader).
     """
     import io
-
-    import yourdfpy
 
     path = Path(path)
     if text is None and not path.exists():
@@ -351,8 +416,13 @@ def load_robot(
         return str(resolve_package_path(fname, urdf_dir=urdf_dir, package_dirs=package_dirs))
 
     try:
-        source = io.StringIO(text) if text is not None else str(path)
-        urdf = yourdfpy.URDF.load(source, build_scene_graph=False, load_meshes=False, filename_handler=handler)
+        if reader is not None and text is None:
+            urdf = reader(path)
+        else:
+            import yourdfpy
+
+            source = io.StringIO(text) if text is not None else str(path)
+            urdf = yourdfpy.URDF.load(source, build_scene_graph=False, load_meshes=False, filename_handler=handler)
     except InputError:
         raise
     except Exception as exc:  # yourdfpy raises assorted errors on malformed files

@@ -110,3 +110,47 @@ def test_a_mesh_arm_motion_is_certified_without_halving_to_the_floor_and_a_clipp
     post = Scene((SceneObject("post", "env", "static", T, (Box("post", np.full(3, 80.0), np.eye(4)),)),))
     r = certify_path(CollisionChecker(m, post), sweep, np.stack([a, b]), clearance=-1.0)
     assert not r.ok and r.hit is not None and r.hit.obstacle == "post"
+
+
+def test_the_builtin_cell_read_without_yourdfpy_is_the_model_yourdfpy_reads():
+    from robarch.geometry.robot import builtin_urdf_path
+
+    own = builtin_robot()
+    ref = load_robot(builtin_urdf_path("gantry-irb4600"), name="gantry-irb4600")  # through yourdfpy
+    for f in ("link_names", "joint_names", "flange", "tool_interface", "self_pairs", "name"):
+        assert getattr(own, f) == getattr(ref, f), f
+    for f in ("link_parent", "link_origin", "link_joint", "link_axis", "link_prismatic", "joint_prismatic", "lower", "upper"):
+        assert np.array_equal(getattr(own, f), getattr(ref, f)), f
+    assert len(own.shapes) == len(ref.shapes)
+    for a, b in zip(own.shapes, ref.shapes):
+        assert (a.link, a.link_index, a.kind) == (b.link, b.link_index, b.kind)
+        assert np.array_equal(a.extents, b.extents) and np.array_equal(a.local, b.local)
+
+
+def test_checkers_of_the_same_content_share_a_key_and_free_move_results(monkeypatch):
+    from robarch.geometry.kinematics import Kinematics
+    from robarch.geometry.transit import TransitPlanner
+
+    m = builtin_robot()
+    a = np.clip(np.zeros(m.dof), m.lower, m.upper)
+    a[:3] = [2000.0, 1000.0, 4000.0]
+    b = a.copy()
+    b[:3] = [6000.0, 3000.0, 5000.0]
+    c1, c2 = CollisionChecker(m, _platform()), CollisionChecker(m, _platform())
+    assert c1.key == c2.key
+    assert CollisionChecker(m, _platform(z_top=10.0)).key != c1.key
+    assert CollisionChecker(m, _platform(), allowed=[("link_6", "platform")]).key != c1.key
+    tp = TransitPlanner(Kinematics.from_model(m), np.random.default_rng(0))
+    assert tp.segment_free(a, b, c1) and tp.certify_segment(a, b, c1)
+    calls = []
+    plain = CollisionChecker.colliding
+
+    def counted(self, *x, **k):
+        calls.append(1)
+        return plain(self, *x, **k)
+
+    monkeypatch.setattr(CollisionChecker, "colliding", counted)
+    tp2 = TransitPlanner(Kinematics.from_model(m), np.random.default_rng(1))  # a later process, a new checker
+    assert tp2.segment_free(a, b, c2) and tp2.certify_segment(a, b, c2) and not calls
+    tp2.segment_free(a, b, CollisionChecker(m, _platform(z_top=10.0)))  # other content: computed
+    assert calls

@@ -38,9 +38,11 @@ from robarch.pddl.ground import Task
 from robarch.plans import Action, Plan
 from robarch.search.compiled import Compiled
 from robarch.search.engine import (
+    INF,
     Budget,
     Counters,
     Limit,
+    Outcome,
     eager,
     eliminate_actions,
     lazy_greedy,
@@ -79,6 +81,26 @@ class InvalidPlanError(InternalError):
 def _to_plan(task: Task, c: Compiled, ops: list[int], unit: bool) -> Plan:
     actions = tuple(Action(task.operators[o].name, task.operators[o].args) for o in ops if not task.operators[o].artificial)
     return Plan(actions, None if unit else plan_cost(c, ops))
+
+
+def _incumbent(c: Compiled, deadline: float | None, opts: SearchOptions, counters: Counters) -> list[int] | None:
+    """A first plan for ``--optimal``: lazy GBFS with the red-black heuristic and lookahead (h_FF
+    on tasks without a black variable), within ``opts.lama_switch_states`` states, polished by
+    action elimination and block relocation; None when it finds none within that budget."""
+    from robarch.search.heuristics import RedBlack
+
+    h = RedBlack(c, unit=True)
+    try:
+        out = lazy_greedy(c, h, budget=Budget(deadline, opts.lama_switch_states), counters=counters, look=True)
+    except Limit as exc:
+        if exc.kind == "time":
+            raise
+        return None
+    if out.ops is None:
+        return None
+    ops = eliminate_actions(c, out.ops)
+    var = getattr(h, "var", None)
+    return relocate_blocks(c, ops, var, budget=Budget(deadline, None)) if var is not None else ops
 
 
 def _anytime_rounds(c: Compiled, best, record, views, bound: float, *, var, deadline, sym, counters: Counters,
@@ -353,9 +375,52 @@ def solve(
                     if sym is not None:
                         note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
                         config += f"+symmetry({sym.order})"
-                out = eager(c, h, weight=weight, budget=budget, counters=counters, rng=rng, sym=sym)
+                upper = INF
+                out = None
+                if optimal and proven_optimal and improve:
+                    # an incumbent first (the default greedy search, a fraction of a second on
+                    # E05): A* then prunes every path not cheaper than it, an exhausted search
+                    # proves it optimal, and at a time or state limit it is the answer, with
+                    # the bound and the gap
+                    incumbent = _incumbent(c, deadline, opts, counters)
+                    if incumbent is not None:
+                        best = incumbent
+                        improvements.append((time.perf_counter() - start, plan_cost(c, best), len(best)))
+                        config += "+incumbent"
+                        if on_plan is not None:
+                            on_plan(_to_plan(task, c, best, unit))
+                        share = opts.optimal_improve_share
+                        if deadline is not None and share > 0 and plan_cost(c, best) > lower_bound + 1e-9:
+                            # part of the time limit improves the incumbent (the anytime rounds, with
+                            # the red-black heuristic): the tighter it is, the more A* prunes, and it
+                            # is the answer when A* does not finish
+                            from robarch.search.heuristics import RedBlack
+
+                            rbh = RedBlack(c, unit=True)
+                            var = rbh.var
+                            iviews: list = [(c, rbh if unit else RedBlack(c), lambda sub, u=unit: RedBlack(sub, unit=u, variable=var))]
+                            if not unit:
+                                cu = Compiled(task, [0.0 if op.artificial else 1.0 for op in task.operators])
+                                iviews.insert(0, (cu, rbh, lambda sub: RedBlack(sub, unit=True, variable=var)))
+                            until = time.perf_counter() + share * (deadline - time.perf_counter())
+                            note(f"incumbent: cost {plan_cost(c, best):g}; improving it for {until - time.perf_counter():.1f} s")
+                            try:
+                                if _anytime_rounds(c, lambda: best, record, iviews, lower_bound, var=var, deadline=until,
+                                                   sym=sym, counters=Counters(), note=note, seed=seed, opts=opts):
+                                    out = Outcome(None, True)  # the incumbent met the bound
+                            except Limit as exc:
+                                if exc.kind == "time" and time.perf_counter() >= deadline:
+                                    raise
+                            config += f"+improved({share:g} of the time)"
+                        upper = plan_cost(c, best)
+                        note(f"incumbent: cost {upper:g}, {len(best)} steps; A* below it")
+                if out is None:
+                    out = eager(c, h, weight=weight, budget=budget, counters=counters, rng=rng, sym=sym, bound=upper)
             if out.ops is None:
-                status = Status.UNSOLVABLE
+                if proven_optimal and best is not None:
+                    status = Status.SOLVED_OPTIMALLY  # nothing cheaper than the incumbent exists
+                else:
+                    status = Status.UNSOLVABLE
             else:
                 if proven_optimal:
                     best = out.ops
@@ -372,7 +437,9 @@ def solve(
             if exc.lower_bound is not None and (lower_bound is None or exc.lower_bound > lower_bound):
                 lower_bound = exc.lower_bound
                 bound_method = "astar"
-        if status is Status.SOLVED and (improve or anytime):
+            if proven_optimal and best is not None:
+                status = Status.SOLVED  # the incumbent, with the bound proven so far
+        if status is Status.SOLVED and (improve or anytime) and not proven_optimal:
             # an admissible bound at the initial state: a plan that meets it is
             # optimal, and the gap to it is reported with the plan
             bound = lower_bound = initial_bound()

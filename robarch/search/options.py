@@ -55,6 +55,9 @@ class SearchOptions:
     #: round), and the state budget of one gap between periods (A* with h_add)
     anytime_period_moves: int = 1_000
     anytime_gap_states: int = 300
+    #: with ``optimal`` and a timeout: the share of the time left after the first plan that
+    #: the anytime rounds spend improving it before A* searches below its cost
+    optimal_improve_share: float = 0.25
     #: the most seconds the operator-counting bound may take (less when the run's
     #: timeout leaves less)
     bound_time_limit: float = 30.0
@@ -71,6 +74,8 @@ class SearchOptions:
             raise ValueError(f"SearchOptions.anytime_weights: expected weights >= 1, found {self.anytime_weights!r}")
         if not self.anytime_visits or any(v < 1 for v in self.anytime_visits):
             raise ValueError(f"SearchOptions.anytime_visits: expected counts >= 1, found {self.anytime_visits!r}")
+        if not (0.0 <= self.optimal_improve_share <= 1.0):
+            raise ValueError(f"SearchOptions.optimal_improve_share: expected a share in [0, 1], found {self.optimal_improve_share!r}")
         if not (self.bound_time_limit > 0):
             raise ValueError(f"SearchOptions.bound_time_limit: expected a positive number, found {self.bound_time_limit!r}")
 

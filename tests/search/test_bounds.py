@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 
 from robarch.pddl import ground, parse_domain_file, parse_problem_file
-from robarch.search import Status, solve
+from robarch.search import Status, solve, validate_plan
 from robarch.search.bounds import highs_available, operator_counting_bound
 from robarch.search.compiled import Compiled
 from tests.search.test_search import _dijkstra, random_tasks
@@ -59,10 +59,38 @@ def test_default_reports_lmcut_and_a_plan_meeting_its_bound_is_optimal():
 def test_optimal_time_limit_keeps_the_bound():
     d = parse_domain_file(DATA / "clamps_domain.pddl")
     t = ground(d, parse_problem_file(DATA / "cantibox_left_e05.pddl", domain=d))
-    r = solve(t, optimal=True, max_states=300)
+    r = solve(t, optimal=True, max_states=300, improve=False)
     assert r.status is Status.MEMORY_LIMIT and r.plan is None
     assert r.statistics.lower_bound is not None and math.isfinite(r.statistics.lower_bound)
     assert r.statistics.bound_method in ("ip", "lmcut", "astar")
+
+
+def test_optimal_at_a_limit_answers_with_its_incumbent_bound_and_gap():
+    """--optimal starts from the default search's plan: at the state limit that plan is
+    the answer (solved, not optimal), with the proven bound and the gap to it."""
+    d = parse_domain_file(DATA / "clamps_domain.pddl")
+    t = ground(d, parse_problem_file(DATA / "cantibox_left_e05.pddl", domain=d))
+    r = solve(t, optimal=True, max_states=300)
+    assert r.status is Status.SOLVED and r.plan is not None and "+incumbent" in r.configuration
+    assert validate_plan((d, parse_problem_file(DATA / "cantibox_left_e05.pddl", domain=d)), r.plan).valid
+    s = r.statistics
+    assert s.lower_bound is not None and s.lower_bound < len(r.plan)
+    assert s.gap == pytest.approx(100 * (len(r.plan) - s.lower_bound) / len(r.plan))
+
+
+@settings(max_examples=150, deadline=None)
+@given(random_tasks())
+def test_optimal_below_an_incumbent_is_still_optimal(task):
+    """A* pruned by the incumbent's cost: the same optimum as Dijkstra, whether the
+    incumbent was optimal (A* exhausts) or not (A* finds a cheaper plan)."""
+    best = _dijkstra(task)
+    r = solve(task, optimal=True)
+    if best is None:
+        assert r.plan is None
+        return
+    assert r.status is Status.SOLVED_OPTIMALLY
+    assert validate_plan(task, r.plan).valid
+    assert (r.plan.cost if r.plan.cost is not None else len(r.plan)) == pytest.approx(best)
 
 
 @settings(max_examples=300, deadline=None)

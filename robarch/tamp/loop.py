@@ -220,10 +220,14 @@ class TampOptions:
     #: under the previous one (:func:`robarch.tamp.order.order_hints`) before the free-order task is searched
     order_repairs: int = 2
     #: free order under a derived order (not the design's): a full search gives up after this many states (the
-    #: order is a guess; a level that finds nothing then lets the next order be tried); None: no limit
+    #: order is a guess; a level that finds nothing then lets the next order be tried: 20000 states took 14–26 s
+    #: on CantiBox); None: no limit
     warm_search_states: int | None = 20_000
     #: set by :func:`robarch.tamp.order.plan_free_order` on the runs under a derived order
     derived_order: bool = False
+    #: sampling levels a derived order gets (a robot process that fails on the first plan rejects a motion; the
+    #: next level samples another: CantiBoxRight without an order)
+    derived_levels: int = 2
     #: a search on from the prefix of a rejected plan gives up after this many states (then: a full search)
     repair_states: int = 2000
     #: the symbolic planner's lookahead along red-black plans: off here (on the collision-folded E06 tasks it

@@ -182,7 +182,8 @@ def order_hints(design: Design, result: TampResult, order: tuple[str, ...]) -> d
     A sampler without a motion whose best failure is a collision with a beam built before it under
     ``order`` (an approach hitting an earlier beam, a clamp of a joint running into one), or one each of
     whose motions a collision test found blocked by beams built before it, asks for the element's beam
-    (a joint's later beam) before those beams — unless the joints put them first."""
+    (a joint's later beam) before those beams — unless the joints put them first. Where no element is
+    that stuck, the beams that blocked some of an element's motions are the (weaker) hint."""
     if result.diagnosis is None:
         return {}
     ids = {b.id.lower(): b.id for b in design.beams}
@@ -199,6 +200,7 @@ def order_hints(design: Design, result: TampResult, order: tuple[str, ...]) -> d
         out.setdefault(b, set()).add(x)
     # every motion sampled for an element was found blocked by beams built before it under ``order``
     geo = result.geometry
+    some: dict[str, set[str]] = {}
     if geo is not None:
         hit: dict[str, set[str]] = {}
         for traj, key, _ in result.blocked:
@@ -215,7 +217,10 @@ def order_hints(design: Design, result: TampResult, order: tuple[str, ...]) -> d
             per = [{x for x in hit.get(n, ()) if pos[x] < pos[b] and x not in forced[b] and x != b} for n in names]
             if per and all(per):
                 out.setdefault(b, set()).update(set().union(*per))
-    return {b: frozenset(v) for b, v in out.items()}
+            elif per and any(per):
+                some.setdefault(b, set()).update(set().union(*per))
+    # none of whose motions all are blocked: the beams that blocked some motion (a weaker hint, tried only then)
+    return {b: frozenset(v) for b, v in (out or some).items()}
 
 
 def _topological(ids, before: dict[str, set[str]], rank, kind=None) -> tuple[list[str] | None, set[str]]:
@@ -258,8 +263,9 @@ def plan_free_order(design: Design, experiment: str, *, rng: np.random.Generator
     last: TampResult | None = None
 
     def attempt(order: tuple[str, ...] | None, *, final: bool, derived: bool = False) -> TampResult:
+        levels = options.derived_levels if derived else options.warm_levels
         opts = replace(options, timeout=left(), warm_order=order, warm_start=order is not None, derived_order=derived,
-                       max_level=options.max_level if final else min(options.warm_levels, options.levels()))
+                       max_level=options.max_level if final else min(levels, options.levels()))
         loop = TampLoop(design, experiment, rng=rng, options=opts, cell=cell, progress=progress, on_plan=on_plan, memo=memo)
         return loop.run()
 
@@ -276,33 +282,42 @@ def plan_free_order(design: Design, experiment: str, *, rng: np.random.Generator
         # out of time before (or after) the design's order: the run's own time-limit result, never None
         return last if last is not None else attempt(None, final=True)
     ts = time.perf_counter()
-    blocks = order_blocks(design, cell, np.random.default_rng(rng.integers(0, 2**63)), stream_options=options.stream_options)
-    must: dict[str, frozenset[str]] = {}
-    derived = order_from_blocks(design, blocks) or tuple(b.id for b in design.beams)
-    if progress is not None:
-        progress(Progress("order", 0, 0, 0, 0, time.perf_counter() - t0,
-                          f"order from the blocking graph ({time.perf_counter() - ts:.2f} s): {' '.join(derived)}"))
-    for repair in range(options.order_repairs + 1):
-        if derived in tried:
-            break
-        tried.append(derived)
-        last = attempt(derived, final=False, derived=True)
-        if ends(last) or repair == options.order_repairs or (left() is not None and left() <= 1e-3):
+    geo = _order_streams(design, cell, np.random.default_rng(rng.integers(0, 2**63)), options.stream_options)
+    approach = blocking_graph(design, cell, rng, geo=geo)
+    clamps = clamp_blockers(design, cell, rng, geo=geo)
+    # the graph with the clamps' motions first, then the approaches' alone (each a guess the samplers then test)
+    graphs = []
+    for with_clamps in (True, False):
+        graphs.append({b.id: min(approach.get(b.id) or [frozenset()], key=len)
+                       | (clamps.get(b.id, frozenset()) if with_clamps else frozenset()) for b in design.beams})
+    said = f"({time.perf_counter() - ts:.2f} s)"
+    for blocks in graphs:
+        must: dict[str, frozenset[str]] = {}
+        derived = order_from_blocks(design, blocks) or tuple(b.id for b in design.beams)
+        if progress is not None and derived not in tried:
+            progress(Progress("order", 0, 0, 0, 0, time.perf_counter() - t0, f"order from the blocking graph {said}: {' '.join(derived)}"))
+        for repair in range(options.order_repairs + 1):
+            if derived in tried or (left() is not None and left() <= 1e-3):
+                break
+            tried.append(derived)
+            last = attempt(derived, final=False, derived=True)
             if ends(last):
                 return last
-            break
-        # the samplers found beams in the way under this order: those go after, and the order is derived again
-        hints = order_hints(design, last, derived)
-        if not hints:
-            break
-        merged = {b: must.get(b, frozenset()) | hints.get(b, frozenset()) for b in set(must) | set(hints)}
-        again = order_from_blocks(design, blocks, must=merged)
-        if again is None:
-            break
-        must, derived = merged, again
-        if progress is not None:
-            said = "; ".join(f"{b} before {' '.join(sorted(xs))}" for b, xs in sorted(hints.items()))
-            progress(Progress("order", 0, 0, 0, 0, time.perf_counter() - t0, f"order again ({said}): {' '.join(derived)}"))
+            # the samplers found beams in the way under this order: those go after, and the order is derived again
+            hints = order_hints(design, last, derived)
+            if not hints or repair == options.order_repairs:
+                break
+            merged = {b: must.get(b, frozenset()) | hints.get(b, frozenset()) for b in set(must) | set(hints)}
+            again = order_from_blocks(design, blocks, must=merged)
+            if again is None:
+                break
+            must, derived = merged, again
+            if progress is not None:
+                why = "; ".join(f"{b} before {' '.join(sorted(xs))}" for b, xs in sorted(hints.items()))
+                progress(Progress("order", 0, 0, 0, 0, time.perf_counter() - t0, f"order again ({why}): {' '.join(derived)}"))
+        said = "(approaches only)"
+    if left() is not None and left() <= 1e-3 and last is not None:
+        return last
     return attempt(None, final=True)
 
 

@@ -108,3 +108,46 @@ def test_required_before_a_5000_beam_chain_needs_no_recursion():
     joints = [SimpleNamespace(earlier=f"b{k}", later=f"b{k + 1}") for k in range(n - 1)]
     out = required_before(SimpleNamespace(beams=beams, joints=joints, assembly_order=None), fixed_order=False)
     assert len(out[f"b{n - 1}"]) == n - 1 and out["b0"] == frozenset()
+
+
+def _trapped_y_first():
+    d = trapped_clamp_dict()
+    d["beams"][3]["start"], d["beams"][3]["end"] = [600, -172, 430], [1400, -172, 430]  # through the clamp on b0-x
+    del d["assembly_order"]
+    d["beams"] = [d["beams"][0], d["beams"][1], d["beams"][3], d["beams"][2]]  # y listed before x
+    return build_design(d, "trapped.json")
+
+
+def test_the_blocking_graph_includes_the_clamps_motions():
+    """y lies where the clamp on b0-x sits: the approaches alone leave y before x (the design's beam order
+    breaks the tie), the clamps' motions put x — whose clamp runs into y — first."""
+    from robarch.geometry import Workcell
+    from robarch.tamp.order import clamp_blockers, geometric_order
+
+    design = _trapped_y_first()
+    cell = Workcell.from_design(design)
+    assert "y" in clamp_blockers(design, cell, np.random.default_rng(0))["x"]
+    plain = geometric_order(design, cell, np.random.default_rng(0), clamp_motions=False)
+    assert plain.index("y") < plain.index("x")
+    order = geometric_order(design, cell, np.random.default_rng(0))
+    assert order.index("x") < order.index("y")
+
+
+def test_a_sampler_blocked_by_an_earlier_beam_hints_the_order_that_follows():
+    """A run under b0 b1 y x whose clamp detach on b0-x found no motion because it runs into y (built
+    before x there) hints x before y; a blocker the joints put first (b0) or one built later hints nothing."""
+    from robarch.tamp.diagnose import Diagnosis, MissingMotion
+    from robarch.tamp.loop import TampResult, TampStatistics
+    from robarch.tamp.order import order_hints
+
+    design = _trapped_y_first()
+
+    def result(*missing):
+        diag = Diagnosis("unsolvable at the sampling budget", tuple(missing), (), 1, 0, "")
+        return TampResult(TampStatus.UNSOLVABLE_INCOMPLETE, None, {}, None, diag, TampStatistics(), design.name, "E06", True)
+
+    stuck = MissingMotion("b0-x", "detach clamp b0-x", "collision", "…", "c1", "y", 3)
+    assert order_hints(design, result(stuck), ("b0", "b1", "y", "x")) == {"x": frozenset({"y"})}
+    assert order_hints(design, result(stuck), ("b0", "b1", "x", "y")) == {}  # y comes later already
+    forced = MissingMotion("x", "assemble x", "collision", "…", "link_6", "b0", 3)
+    assert order_hints(design, result(forced), ("b0", "b1", "y", "x")) == {}  # the joint puts b0 first

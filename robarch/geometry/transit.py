@@ -51,6 +51,9 @@ class TransitOptions:
     #: every straight segment is certified (:func:`~robarch.geometry.sweep.certify_path`): each non-allowed
     #: pair at least ``clearance`` mm apart along the whole joint-space segment, not only at its samples
     clearance: float = 0.0
+    #: points of a straight segment's check that the slack at its coarse points proves free are not checked
+    #: (TransitPlanner._proven: the same answer, cheaper far from obstacles; False checks every point)
+    prove: bool = True
 
 
 class TransitPlanner:
@@ -168,9 +171,49 @@ class TransitPlanner:
         sm = min(c, -CONTACT_TOLERANCE)  # (G) self pairs: the robot's links are designed contacts (contacts.py)
         free = not checker.colliding(Q[coarse], margin=c, self_margin=sm).any()
         if free and not coarse.all():
-            free = not checker.colliding(Q[~coarse], margin=c, self_margin=sm).any()
+            rest = ~coarse
+            if o.prove and c <= 0 and sm == c and not checker.inexact:
+                rest &= ~self._proven(Q, coarse, a, b, checker, c)
+            free = not rest.any() or not checker.colliding(Q[rest], margin=c, self_margin=sm).any()
         self._seg_cache[key] = free
         return free
+
+    #: mm beyond the clearance the proof of :meth:`_proven` asks for (rounding in the separating-axis arithmetic)
+    PROOF_MARGIN = 1e-4
+    #: the largest slack (mm) :meth:`_proven` measures (the broad phase reaches this far)
+    PROOF_CAP = 300.0
+
+    def _proven(self, Q: np.ndarray, coarse: np.ndarray, a: np.ndarray, b: np.ndarray, checker: CollisionChecker,
+                c: float) -> np.ndarray:
+        """(len(Q),) which points of the segment's sampled check are free for sure without checking them: the
+        coarse points' slack (:meth:`CollisionChecker.slack`, a lower bound of every pair's distance less
+        ``c``, weighed by how fast the pair closes along the segment, as certify_path does) less the swept-distance bound to the point
+        (:class:`~robarch.geometry.sweep.SweepBound`) still above :attr:`PROOF_MARGIN`. Such a point keeps
+        every pair at least ``c`` apart; at ``c <= 0`` the check calls a point colliding where two boxes
+        penetrate deeper than ``-c``, which the separating-axis test measures exactly, so the check would
+        find it free: the segment's answer is the same with or without the proof (boxes only: other shapes
+        are decided by FCL in the check)."""
+        idx = np.flatnonzero(coarse)
+        sweep = self._sweep
+        assert sweep is not None
+        dq = np.abs(b - a)
+        full = float(sweep.delta(dq))
+        step = full / (len(Q) - 1)  # bound between neighbouring points
+        cap = float(min(self.PROOF_CAP, (self.options.coarse / 2 + 1) * step + 1.0))
+        if step + self.PROOF_MARGIN >= self.PROOF_CAP:  # no point is that far from trouble: nothing to prove
+            return np.zeros(len(Q), dtype=bool)
+        # each pair's slack in units of the fastest body's motion (how fast it closes along this segment;
+        # 0: it does not, e.g. the arm's own parts while the gantry alone moves), as certify_path weighs them
+        sa, sb = checker.self_pairs
+        top = max(full, 1e-12)
+        w_body = np.broadcast_to((dq @ sweep.rho.T) / top, (len(idx), sweep.rho.shape[0]))
+        w_pair = np.broadcast_to((dq @ sweep.pair_rho(sa, sb).T) / top, (len(idx), len(sa)))
+        e = checker.slack(Q[idx], clearance=c, cap=cap, weights=(w_body, w_pair))
+        pos = np.arange(len(Q))
+        j = np.clip(np.searchsorted(idx, pos, side="right") - 1, 0, len(idx) - 2)
+        near_a = e[j] >= (pos - idx[j]) * step + self.PROOF_MARGIN
+        near_b = e[j + 1] >= (idx[j + 1] - pos) * step + self.PROOF_MARGIN
+        return near_a | near_b
 
     def certify_segment(self, a: np.ndarray, b: np.ndarray, checker: CollisionChecker) -> bool:
         """Whether the segment a→b keeps every non-allowed pair :attr:`TransitOptions.clearance` apart at every

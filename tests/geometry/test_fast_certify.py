@@ -154,3 +154,37 @@ def test_checkers_of_the_same_content_share_a_key_and_free_move_results(monkeypa
     assert tp2.segment_free(a, b, c2) and tp2.certify_segment(a, b, c2) and not calls
     tp2.segment_free(a, b, CollisionChecker(m, _platform(z_top=10.0)))  # other content: computed
     assert calls
+
+
+def test_segments_proven_free_by_the_slack_give_the_answers_of_checking_every_point():
+    from robarch.geometry.kinematics import Kinematics
+    from robarch.geometry.transit import TransitOptions, TransitPlanner
+
+    m = builtin_robot()
+    rng = np.random.default_rng(11)
+    objs = []
+    for i in range(12):  # posts and beams in the gantry's working space
+        T = np.eye(4)
+        T[:3, 3] = rng.uniform([0, -1000, 0], [8000, 5000, 3000])
+        objs.append(SceneObject(f"o{i}", "env", "static", T, (Box("b", rng.uniform(100, 1500, 3), np.eye(4)),)))
+    checker = CollisionChecker(m, Scene(tuple(objs)))
+    lo, hi = m.lower.copy(), m.upper.copy()
+    lo[2] = 3000.0
+    kin = Kinematics.from_model(m)
+    answers = {}
+    for prove in (True, False):
+        m.segment_memo.clear()
+        tp = TransitPlanner(kin, np.random.default_rng(0), TransitOptions(prove=prove))
+        r = np.random.default_rng(2)
+        out = []
+        for _ in range(120):
+            a = r.uniform(lo, hi)
+            b = a.copy()
+            if r.random() < 0.5:  # the gantry alone, as most staged free-move segments
+                b[:3] = r.uniform(lo[:3], hi[:3])
+            else:
+                b = np.clip(a + r.normal(scale=[300, 300, 300, .4, .4, .4, .4, .4, .4]), lo, hi)
+            out.append(tp.segment_free(a, b, checker))
+        answers[prove] = out
+    assert answers[True] == answers[False]
+    assert 10 < sum(answers[True]) < 110  # both kinds of answer occur

@@ -192,6 +192,20 @@ class Kinematics:
         """Largest shoulder-to-wrist-centre distance (mm)."""
         return self.upper_arm[0] + self.forearm[0]
 
+    @property
+    def lift_joints(self) -> tuple[tuple[int, float], ...]:
+        """The gantry's vertical axes: (q index, +1.0 or -1.0, the sign of a value change that raises the arm
+        base), for the gantry joints whose world displacement is mostly vertical. A URDF's own convention
+        decides the sign: robarch's gantry_z rises with its value, the RFL's ``robotNN_joint_EA_Z`` (axis
+        -z, limits -4.915 .. -1.005 m) with a decreasing one."""
+        out = []
+        for k, j in enumerate(self.gantry_joints):
+            d = self.base_jacobian[:, k]
+            n = float(np.linalg.norm(d))
+            if n > 0.0 and abs(float(d[2])) > 0.9 * n:
+                out.append((j, 1.0 if d[2] > 0 else -1.0))
+        return tuple(out)
+
     def base_pose(self, gantry_q: np.ndarray) -> np.ndarray:
         """Arm base poses (N, 4, 4) for gantry values (N, G)."""
         g = np.atleast_2d(np.asarray(gantry_q, dtype=float))

@@ -303,16 +303,17 @@ class TransitPlanner:
         """Up, across, down: the gantry raised above both ends, moved across (all joints together,
         else the gantry before the arm, else the arm before the gantry) and lowered; the lowest
         lift whose segments are all free; ``None`` if none is."""
-        gz = [j for j in self.kin.gantry_joints if self.model.joint_names[j].endswith("z")]
+        gz = self.kin.lift_joints  # (R) the vertical gantry axes and which way is up (any URDF's names and signs)
         if not gz:
             return None
-        top = {j: self.model.upper[j] - 1.0 for j in gz}
+        top = {j: self.model.upper[j] - 1.0 if up > 0 else self.model.lower[j] + 1.0 for j, up in gz}
         gantry = np.zeros(self.model.dof, dtype=bool)
         gantry[list(self.kin.gantry_joints)] = True
         for lift in self.options.lifts:
             a1, b1 = a.copy(), b.copy()
-            for j in gz:
-                a1[j] = b1[j] = top[j] if lift is None else min(top[j], max(a[j], b[j]) + lift)
+            for j, up in gz:
+                a1[j] = b1[j] = (top[j] if lift is None else min(top[j], max(a[j], b[j]) + lift) if up > 0
+                                 else max(top[j], min(a[j], b[j]) - lift))
             for across in ([], [np.where(gantry, b1, a1)], [np.where(gantry, a1, b1)]):
                 path = np.stack([a, a1, *across, b1, b])
                 if self.path_free(path, checker):
@@ -336,9 +337,9 @@ class TransitPlanner:
     def home_for(self, q_first: np.ndarray, checker) -> np.ndarray:
         """Home: ``q_first`` with the gantry raised to the top of its travel, if that is free."""
         home = np.asarray(q_first, float).copy()
-        gz = [j for j in self.kin.gantry_joints if self.model.joint_names[j].endswith("z")]
-        for j in gz:
-            home[j] = self.model.upper[j] - 1.0
+        gz = self.kin.lift_joints  # (R)
+        for j, up in gz:
+            home[j] = self.model.upper[j] - 1.0 if up > 0 else self.model.lower[j] + 1.0
         if gz and not checker.colliding(home[None])[0] and self.model.within_limits(home):
             return home
         return np.asarray(q_first, float).copy()

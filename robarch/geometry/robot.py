@@ -25,7 +25,10 @@ from robarch.errors import InputError, Problem
 
 BUILTIN_ROBOTS = {"gantry-irb4600": "gantry_irb4600.urdf"}
 #: RobotModel fields that are caches, not inputs (not pickled)
-_CACHES = ("fk_cache", "fcl_cache", "segment_memo")
+_CACHES = ("fk_cache", "fk_memo", "fcl_cache", "segment_memo")
+#: FK answers remembered: calls of at most this many configurations, this many calls
+FK_MEMO_POINTS = 64
+FK_MEMO_CALLS = 64
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -92,6 +95,8 @@ class RobotModel:
     axis_code: tuple[int, ...] = field(default=(), repr=False)
     #: the FK's per-link plan (built on first use; not an input: a copy made with ``replace`` builds its own)
     fk_cache: list = field(default_factory=list, init=False, repr=False, compare=False)
+    #: the last few small FK answers by their configurations (oldest dropped first)
+    fk_memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
     #: FCL geometries of the shapes by shape index (collision.py builds them on first use, once per model)
     fcl_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
     #: free-move segment results by checker content (geometry/transit.py; pure functions of their keys)
@@ -110,6 +115,7 @@ class RobotModel:
         for name, value in zip(names, state):
             object.__setattr__(self, name, value)
         object.__setattr__(self, "fk_cache", [])
+        object.__setattr__(self, "fk_memo", {})
         object.__setattr__(self, "fcl_cache", {})
         object.__setattr__(self, "segment_memo", {})
 
@@ -145,6 +151,10 @@ class RobotModel:
         single = q.ndim == 1
         Q = q[None] if single else q
         n = Q.shape[0]
+        memo = self.fk_memo
+        key = (q.shape, q.tobytes()) if n <= FK_MEMO_POINTS else None
+        if key is not None and (hit := memo.get(key)) is not None:
+            return hit.copy()
         L = len(self.link_names)
         plan = self._fk_plan()
         M = np.zeros((n, len(plan.moving), 4, 4))
@@ -169,7 +179,12 @@ class RobotModel:
         for i, p, k in plan.links:
             base = self.link_origin[i] if p < 0 else T[:, p] @ self.link_origin[i]
             T[:, i] = base if k < 0 else base @ M[:, k]
-        return T[0] if single else T
+        out = T[0] if single else T
+        if key is not None:  # the same few configurations are asked for again and again (a segment's ends, a coarse pass)
+            if len(memo) >= FK_MEMO_CALLS:
+                del memo[next(iter(memo))]
+            memo[key] = out.copy()
+        return out
 
     def _fk_plan(self) -> _FkPlan:
         plan = self.fk_cache

@@ -36,7 +36,7 @@ class SearchOptions:
     #: (0 turns the walk off)
     period_moves: int = 100
     period_gap_states: int = 50
-    period_patience: int = 25
+    period_patience: int = 10
     #: anytime restarts: lazy weighted A* weights, one per round (the last repeats), and
     #: the state budget of the first round (doubled every round)
     anytime_weights: tuple[float, ...] = (5.0, 3.0, 2.0, 1.5)

@@ -98,7 +98,7 @@ class CollisionChecker:
         "model", "scene", "attached", "tolerance", "self_collision", "_allowed",
         "_m_link", "_m_local", "_m_half", "_m_part", "_m_name", "_m_exact", "_m_geom",
         "_s_centre", "_s_rot", "_s_half", "_s_aabb", "_s_obj", "_s_name",
-        "_env_mask", "_self_a", "_self_b", "_groups", "_s_fcl", "_n_links", "_inexact", "_key", "_w_memo",
+        "_env_mask", "_self_a", "_self_b", "_groups", "_s_fcl", "_n_links", "_inexact", "_key",
     )
 
     def __init__(
@@ -153,7 +153,6 @@ class CollisionChecker:
         self._s_aabb = np.einsum("sij,sj->si", np.abs(self._s_rot), self._s_half)
         self._s_fcl: list = [None] * len(self._s_obj)  # FCL objects of the (static) scene boxes, built on first use
         self._key: bytes | None = None
-        self._w_memo: dict = {}  # the last few small _robot_boxes answers by configurations
         self._env_mask = ~allowed_mask(part, self._s_obj, self._allowed)
         of_link = {li: _structural(model, li) for li in set(link)}
         structural = np.array([of_link[li] for li in link], dtype=bool)
@@ -178,16 +177,8 @@ class CollisionChecker:
 
     # -- world boxes of the robot
     def _robot_boxes(self, Q: np.ndarray) -> np.ndarray:
-        key = Q.tobytes() if Q.shape[0] <= 64 else None
-        if key is not None and (hit := self._w_memo.get(key)) is not None:
-            return hit  # callers only read it
-        T = self.model.fk(Q)
-        W = T[:, self._m_link] @ self._m_local[None]
-        if key is not None:
-            if len(self._w_memo) >= 8:
-                del self._w_memo[next(iter(self._w_memo))]
-            self._w_memo[key] = W
-        return W
+        T = self.model.fk(Q)  # (the model remembers its last few small answers)
+        return T[:, self._m_link] @ self._m_local[None]
 
     # -- fast path
     def colliding(self, Q: np.ndarray, *, margin: float | None = None, self_margin: float | None = None) -> np.ndarray:

@@ -180,3 +180,34 @@ def test_period_moves_with_symmetries_return_valid_plans_on_gripper(seed):
     ops = _one_ball_at_a_time(t)
     new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(seed), moves=40, sym=sym)
     assert replay(c, new)[0] and plan_cost(c, new) <= plan_cost(c, ops)
+
+
+def test_goal_count_gaps_gather_the_work_too():
+    """The default run's walk: gaps planned by A* on the goal count."""
+    from robarch.search.heuristics import GoalCount
+
+    t = _tools_task(False)
+    c = Compiled(t)
+    var = black_variable(c)
+    new = improve_periods(c, _wasteful(t), var, budget=Budget(None, None), rng=random.Random(0), moves=200,
+                          heuristic=GoalCount, gap_states=50)
+    assert replay(c, new)[0] and plan_cost(c, new) == 7
+    h = GoalCount(c)
+    assert h(c.goal_mask)[0] == 0 and h(c.init)[0] == (c.goal_mask & ~c.init).bit_count() + (c.goal_neg_mask & c.init).bit_count()
+
+
+def test_patience_stops_a_walk_whose_candidates_never_become_plans(monkeypatch):
+    import robarch.search.periods as periods
+
+    t = _tools_task(True)  # job 3 needs job 2 (tool B) done, job 2 needs job 1 (tool A)
+    c = Compiled(t)
+    var = black_variable(c)
+    ops = _wasteful(t)
+    built = []
+    real = periods._build
+    monkeypatch.setattr(periods, "_build", lambda *a: built.append(real(*a)) or built[-1])
+    new = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(0), moves=500, patience=3)
+    assert replay(c, new)[0] and plan_cost(c, new) <= plan_cost(c, ops)
+    # it stopped at the first three failures in a row, long before 500 candidates
+    assert len(built) < 500
+    assert built[-3:] == [None, None, None]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import math
 import re
 from dataclasses import dataclass
@@ -41,6 +42,15 @@ class IdentifierRule:
         if not re.fullmatch(self.pattern, name):
             return f"identifier '{name}' is not a valid {self.language} name (a letter, then letters, digits or '_')"
         return None
+
+    def fit(self, name: str) -> str:
+        """``name`` if it is short enough, else its first characters, '_' and 6 hex digits of its SHA-1: a
+        deterministic identifier within the language's length that stays distinct for distinct long names
+        (design names and beam ids have no length limit; controller identifiers do)."""
+        if len(name) <= self.max_length:
+            return name
+        digest = hashlib.sha1(name.encode("utf-8")).hexdigest()[:6]
+        return f"{name[: self.max_length - 7]}_{digest}"
 
 
 def code_name(name: str) -> str:

@@ -68,7 +68,7 @@ def _io(events) -> list[str]:
 def write_krl(program: Program, *, name: str | None = None) -> dict[str, str]:
     if len(program.gantry_joints) > MAX_EXTERNAL:
         raise UnsupportedRobot(f"KRL: robot {program.robot} has {len(program.gantry_joints)} external axes, E1-E{MAX_EXTERNAL} are available")
-    stem = name or f"robarch_{code_name(program.design)}"
+    stem = name or KRL_IDS.fit(f"robarch_{code_name(program.design)}")
     ids = [("program", stem)]
     for a, m in program.movements():
         if m.q is not None:

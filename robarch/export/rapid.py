@@ -61,7 +61,12 @@ def proc_name(action) -> str:
 
 
 def load_name(beam: str) -> str:
-    return f"ld_{beam}"
+    return RAPID_IDS.fit(f"ld_{beam}")
+
+
+def module_name(design: str, suffix: str) -> str:
+    """The module of a design (``suffix`` 'main') or of one of its beams, within RAPID's 32 characters."""
+    return RAPID_IDS.fit(f"{code_name(design)}_{suffix}")
 
 
 def _io(events) -> list[str]:
@@ -82,9 +87,9 @@ def _held_beam(program: Program, m: Movement) -> str | None:
 
 
 def _identifiers(program: Program, split: bool) -> list[tuple[str, str]]:
-    ids = [("module", f"{code_name(program.design)}_main")]
+    ids = [("module", module_name(program.design, "main"))]
     if split:
-        ids += [(f"beam {b}", f"{code_name(program.design)}_{b}") for b in program.beams]
+        ids += [(f"beam {b}", module_name(program.design, b)) for b in program.beams]
     for a, m in program.movements():
         ids.append((a.id, proc_name(a)))
         if m.q is not None:
@@ -149,7 +154,7 @@ def write_rapid(program: Program, *, name: str | None = None, split: bool | None
     n_points = sum(len(m.q) for _, m in program.movements() if m.q is not None)
     split = n_points > SPLIT_WAYPOINTS if split is None else split
     validate(program, identifiers=_identifiers(program, split), rule=RAPID_IDS)
-    main_title = f"{code_name(program.design)}_main"
+    main_title = module_name(program.design, "main")
     signals = program.signals()
     common = [
         "    ! signals used (configure in EIO): " + (", ".join(signals) if signals else "none"),
@@ -180,7 +185,7 @@ def write_rapid(program: Program, *, name: str | None = None, split: bool | None
         for b in program.beams:
             if b not in groups:
                 continue
-            title = f"{code_name(program.design)}_{b}"
+            title = module_name(program.design, b)
             body = _header(program, title) + [f"    ! robot actions of beam {b}"]
             body += ["    " + s for s in decls[b]] + [""] + ["    " + s if s else "" for s in groups[b]]
             body.append("ENDMODULE")

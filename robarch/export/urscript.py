@@ -41,7 +41,7 @@ def check_robot(model, kin) -> None:
 
 def write_urscript(program: Program, *, name: str | None = None) -> dict[str, str]:
     check_robot(program.model, program.kin)
-    stem = name or f"robarch_{code_name(program.design)}"
+    stem = name or URSCRIPT_IDS.fit(f"robarch_{code_name(program.design)}")
     signals = program.signals()
     outs = [s for s in signals if not s.startswith("di")]
     ins = [s for s in signals if s.startswith("di")]

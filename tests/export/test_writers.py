@@ -166,3 +166,26 @@ def test_design_names_with_hyphens_make_valid_controller_names(mini_program):
     assert "MODULE synth_wall_5_main" in next(iter(rapid.values()))
     krl = WRITERS["krl"](prog)
     assert any("DEF robarch_synth_wall_5()" in text for text in krl.values())
+
+
+def test_long_design_names_and_beam_ids_fit_every_controller(mini_program):
+    """Design names and beam ids have no length limit; the identifiers made from them are cut to the
+    language's length with a hash, so a plan of a design named like the generator's corpus exports."""
+    import dataclasses
+
+    from robarch.export.fmt import KRL_IDS, RAPID_IDS, URSCRIPT_IDS
+    from robarch.export.rapid import load_name, module_name
+
+    long = "synth_portal_grid_100_beams_seed_0_variant_b_with_a_name_longer_than_URScript_allows"
+    prog = dataclasses.replace(mini_program, design=long)
+    krl = WRITERS["krl"](prog)
+    assert any(f"DEF {KRL_IDS.fit('robarch_' + long)}()" in text for text in krl.values())
+    rapid = WRITERS["rapid"](prog)
+    assert f"MODULE {module_name(long, 'main')}" in next(iter(rapid.values()))
+    for rule in (KRL_IDS, RAPID_IDS, URSCRIPT_IDS):
+        fitted = rule.fit("robarch_" + long)
+        assert len(fitted) == rule.max_length and rule.problem(fitted) is None
+        assert rule.fit("robarch_" + long + "x") != fitted  # distinct long names stay distinct
+        assert rule.fit("short_name") == "short_name"
+    beams = [f"beam_{'x' * 40}_{i}" for i in range(3)]
+    assert len({load_name(b) for b in beams}) == 3 and all(len(load_name(b)) <= 32 for b in beams)

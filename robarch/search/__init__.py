@@ -489,7 +489,8 @@ def solve(
                         # counted in the statistics, as the neighbourhood search's states are not
                         record(improve_periods(c, best, var, budget=Budget(deadline, None), rng=random.Random(seed),
                                                moves=opts.period_moves, gap_states=opts.period_gap_states,
-                                               counters=Counters(), heuristic=GoalCount, patience=opts.period_patience))
+                                               counters=Counters(), heuristic=GoalCount, patience=opts.period_patience,
+                                               probe=True))
                     size = opts.pngs_start if not unit else opts.pngs_unit
                     largest = opts.pngs_default_max if not unit else opts.pngs_unit
                     # the shared improvement pipeline (robarch.search.improve, also the TAMP loop's): neighbourhood

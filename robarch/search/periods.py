@@ -248,12 +248,15 @@ def improve_periods(
     sym=None,
     heuristic=None,
     patience: int | None = None,
+    probe: bool = False,
 ) -> list[int]:
     """Up to ``moves`` candidate skeletons around the skeleton of ``ops``;
     returns the cheapest plan found (``ops`` itself when none is cheaper).
     With ``patience`` the walk also stops after that many candidates in a
     row that could not be turned into a plan (a task whose gaps the
-    heuristic cannot plan within ``gap_states`` stops early).
+    heuristic cannot plan within ``gap_states`` stops early). With ``probe``
+    the walk first plans the incumbent's own longest gap again and does not
+    start when the heuristic cannot (the gaps of this task are beyond it).
     Every plan cheaper than all before goes to ``record`` when given; the
     walk stops when ``record`` returns a true value. Gaps are planned by A* with
     ``heuristic(sub)`` (default h_add) within ``gap_states`` states, on
@@ -268,6 +271,10 @@ def improve_periods(
     banned = {o for o, f, t in var.transitions if t in {p.value for p in periods}}
     gaps = _Gaps(c, banned, max_states=gap_states, budget=budget, counters=counters, sym=sym, heuristic=heuristic)
     cur = _from_plan(c, ops, periods)
+    if probe:
+        k = max(range(len(periods)), key=lambda i: (len(cur.gap_ops[i]), -i))
+        if cur.gap_ops[k] and gaps.plan(cur.starts[k], *gaps.target(periods[k])) is None:
+            return ops
     best_ops, best_cost = ops, cur.cost
     score = (cur.cost, -_spread(cur.periods))
     failed = 0

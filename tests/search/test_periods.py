@@ -211,3 +211,43 @@ def test_patience_stops_a_walk_whose_candidates_never_become_plans(monkeypatch):
     # it stopped at the first three failures in a row, long before 500 candidates
     assert len(built) < 500
     assert built[-3:] == [None, None, None]
+
+
+def test_probe_skips_a_walk_whose_gaps_the_heuristic_cannot_plan():
+    """A heuristic that sees every state as a dead end: re-planning the incumbent's own
+    longest gap (clamp moves on the composite-clamp domain) fails, so the walk does not
+    start: one gap search in all, where the walk without the probe tries many."""
+    import sys
+
+    sys.path.insert(0, str(ROOT / "bench" / "domains"))
+    from generate import FAMILIES
+
+    from robarch.pddl import parse_domain_file
+
+    d = parse_domain_file(ROOT / "bench" / "domains" / "assembly-composite" / "domain.pddl")
+    t = ground(d, parse_problem(FAMILIES["assembly-composite"](1, random.Random(0)), domain=d))
+    c = Compiled(t)
+    var = black_variable(c)
+    from robarch.search import SearchOptions, solve
+
+    plan = solve(t, options=SearchOptions(period_moves=0)).plan
+    index = {(op.name, op.args): o for o, op in enumerate(t.operators)}
+    ops = [index[(a.name, a.args)] for a in plan.actions]
+    made = []
+
+    class Never:
+        def __init__(self, sub):
+            made.append(1)
+
+        def __call__(self, s):
+            return float("inf"), []
+
+    for probe in (True, False):
+        made.clear()
+        out = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(0), moves=50,
+                              heuristic=Never, probe=probe)
+        assert out == ops
+        if probe:
+            assert len(made) == 1
+        else:
+            assert len(made) > 1

@@ -230,6 +230,11 @@ class TampOptions:
     derived_levels: int = 2
     #: a search on from the prefix of a rejected plan gives up after this many states (then: a full search)
     repair_states: int = 2000
+    #: (R) a full search on a level below the top one, once collisions are known, gives up after this many
+    #: states: not a proof, the next level samples more motions (CantiBoxLeft in compas_fab's RFL cell:
+    #: level 1's uncapped search proved its task unsolvable after 252,000 states, ~135 s of CPU, and level 2
+    #: then solved in under a second); None: no limit. The top level's search is never capped.
+    level_search_states: int | None = 20_000
     #: the symbolic planner's lookahead along red-black plans: off here (on the collision-folded E06 tasks it
     #: sends the first search of Mid, fixed order, through 9357 states instead of 2914)
     lookahead: bool = False
@@ -644,13 +649,22 @@ class TampLoop:
         st, o = self.state, self.options
         ts = time.perf_counter()
         capped = o.derived_order and o.warm_search_states is not None and self.first_problem is not self.problem
+        caps = [o.warm_search_states] if capped else []
+        if self._level_capped():  # (R)
+            caps.append(o.level_search_states)
         res = solve(task, search=o.search, heuristic=o.heuristic, costs=o.costs, timeout=self.remaining(), seed=o.search_seed,
-                    improve=False, lookahead=o.lookahead, **({"max_states": o.warm_search_states} if capped else {}))
+                    improve=False, lookahead=o.lookahead, **({"max_states": min(caps)} if caps else {}))
         st.searches += 1
         st.expanded += res.statistics.expanded
         self.lap("search", ts)
         self.report("search", f"search {st.searches}: {res.status.value}" + (f", {len(res.plan)} steps" if res.plan else ""))
         return res
+
+    def _level_capped(self) -> bool:
+        """(R) This level's full searches are capped by ``level_search_states``: collisions are known and a
+        higher level remains to sample."""
+        o = self.options
+        return o.level_search_states is not None and bool(self.state.collision_facts) and self.state.level < o.levels()
 
     def repair(self, task: Task, plan: Plan, cut: int) -> Plan | None:
         """Keep the first ``cut`` steps of a plan the checks rejected at step ``cut`` (they still apply: the
@@ -760,6 +774,8 @@ class TampLoop:
                 if (res.status is Status.MEMORY_LIMIT and self.options.derived_order
                         and self.options.warm_search_states is not None and not self.out_of_time()):
                     return None  # a derived order's level found nothing within its state budget: not a proof
+                if res.status is Status.MEMORY_LIMIT and self._level_capped() and not self.out_of_time():
+                    return None  # (R) this level found nothing within its state budget: sample the next one
                 if res.status in (Status.TIME_LIMIT, Status.MEMORY_LIMIT):
                     raise _OutOfTime
                 if res.plan is None:

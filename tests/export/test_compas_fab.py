@@ -30,6 +30,7 @@ def test_cantibox_left_program_trajectories_load_in_compas_fab(tmp_path):
     for b in program["beams"]:
         for a in b["actions"]:
             for mv in a["movements"]:
+                assert ("trajectory" in mv) == ("target" in mv), mv["id"]  # every robot motion has its trajectory
                 if "trajectory" not in mv:
                     continue
                 data = mv["trajectory"]

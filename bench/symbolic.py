@@ -30,7 +30,8 @@ sources again on every run (about 45 ms of each run here).
     .venv/bin/python bench/symbolic.py [--boxes Left,Mid,Right] [--experiments E01,E02,E03,E05]
         [--fd-timeout 120] [--anytime 30] [--markdown] [--no-precompile]
         [--repeat N] [--skip-wastar]
-        [--foreign] [--foreign-sizes 1,2,3] [--foreign-families a,b] [--foreign-timeout 20] [--no-assembly]
+        [--foreign] [--foreign-sizes 1,2,3] [--foreign-families a,b] [--foreign-timeout 20]
+        [--foreign-repeat N] [--no-assembly]
 """
 
 from __future__ import annotations
@@ -101,10 +102,13 @@ def summarise(plan_text: str | None, costs) -> dict:
     return {"length": len(plan), "gripper": c["gripper"], "clamp": c["clamp"], "minutes": minutes}
 
 
-def run(cmd: list[str], timeout: float, cwd: Path) -> tuple[float, int | None]:
+def run(cmd: list[str], timeout: float, cwd: Path, cpu: list | None = None) -> tuple[float, int | None]:
     """Wall time and exit code (None: timed out). On a timeout the whole
     process group is killed: FD's driver would otherwise leave its search
-    binary running, loading the machine for every later measurement."""
+    binary running, loading the machine for every later measurement.
+    ``cpu`` (a list) gets the CPU seconds (user + system) of the process and
+    of every child it waited for (FD's translator and search binary): on a
+    shared machine that is steadier than the wall time."""
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     # a blocking wait with a timer that kills the group: Popen.wait(timeout=...)
@@ -118,20 +122,24 @@ def run(cmd: list[str], timeout: float, cwd: Path) -> tuple[float, int | None]:
 
     timer = threading.Timer(timeout, kill)
     timer.start()
-    rc = proc.wait()
+    _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t0
     timer.cancel()
+    proc.returncode = rc = os.waitstatus_to_exitcode(status)
+    if cpu is not None:
+        cpu.append(usage.ru_utime + usage.ru_stime)
     return wall, (None if fired.is_set() else rc)
 
 
-def robarch(d: Path, p: Path, work: Path, extra: list[str], timeout: float) -> tuple[float, str | None]:
+def robarch(d: Path, p: Path, work: Path, extra: list[str], timeout: float, cpu: list | None = None) -> tuple[float, str | None]:
     out = work / "robarch.plan"
     out.unlink(missing_ok=True)
-    wall, rc = run([PY, "-c", "from robarch_cli.main import main; main()", "plan", str(d), str(p), "--out", str(out), *extra], timeout, ROOT)
+    wall, rc = run([PY, "-c", "from robarch_cli.main import main; main()", "plan", str(d), str(p), "--out", str(out), *extra],
+                   timeout, ROOT, cpu)
     return wall, (out.read_text() if rc == 0 and out.exists() else None)
 
 
-def fast_downward(d: Path, p: Path, work: Path, config: str, timeout: float) -> tuple[float, str | None]:
+def fast_downward(d: Path, p: Path, work: Path, config: str, timeout: float, cpu: list | None = None) -> tuple[float, str | None]:
     driver = fd_driver()
     plan = work / "sas_plan"
     plan.unlink(missing_ok=True)
@@ -141,7 +149,7 @@ def fast_downward(d: Path, p: Path, work: Path, config: str, timeout: float) -> 
     else:
         cmd = [PY, str(driver), "--plan-file", str(plan), str(d), str(p),
                "--evaluator", "h=ff()", "--search", "eager_wastar([h],preferred=[h],w=2)"]
-    wall, rc = run(cmd, timeout, work)
+    wall, rc = run(cmd, timeout, work, cpu)
     return wall, (plan.read_text() if rc == 0 and plan.exists() else None)
 
 
@@ -169,6 +177,8 @@ def main(argv=None) -> int:
     ap.add_argument("--foreign-sizes", default="1,2,3")
     ap.add_argument("--foreign-families", default="", help="comma-separated families (default: all)")
     ap.add_argument("--foreign-timeout", type=float, default=20.0, help="time limit per planner and task (s)")
+    ap.add_argument("--foreign-repeat", type=int, default=1,
+                    help="run robarch and FD this many times per task, alternating; report the fastest of each")
     ap.add_argument("--no-assembly", action="store_true", help="skip the CantiBox section")
     args = ap.parse_args(argv)
     if not args.no_precompile:
@@ -275,17 +285,32 @@ def foreign(args) -> None:
         tasks = instances(work / "tasks", families=fams, sizes=sizes)
         print(f"\nforeign domains: {len(tasks)} tasks, {limit:g} s per planner and task, robarch default vs FD lama-first", flush=True)
         for fam, n, d, p in tasks:
-            rw, rtext = robarch(d, p, work, ["--timeout", str(limit)], limit + 5)
-            if rw > limit:
-                rtext = None
-            fw, ftext = (fast_downward(d, p, work, "lama-first", limit) if fd_driver() is not None else (None, None))
+            # --foreign-repeat: alternate the two planners and keep each one's fastest run
+            # (the plans are deterministic; on a loaded machine the minimum is the least noisy)
+            rw = fw = None
+            rtext = ftext = None
+            rcpu: list[float] = []
+            fcpu: list[float] = []
+            for _ in range(max(1, args.foreign_repeat)):
+                w, text = robarch(d, p, work, ["--timeout", str(limit)], limit + 5, rcpu)
+                if w > limit:
+                    text = None
+                if rw is None or (text is not None and (rtext is None or w < rw)):
+                    rw, rtext = w, text
+                if fd_driver() is not None:
+                    w, text = fast_downward(d, p, work, "lama-first", limit, fcpu)
+                    if fw is None or (text is not None and (ftext is None or w < fw)):
+                        fw, ftext = w, text
             rl, rc = _plan_stats(rtext)
             fl, fc = _plan_stats(ftext)
             row = {"family": fam, "size": n, "robarch_s": rw, "robarch_solved": rtext is not None, "robarch_len": rl,
                    "robarch_cost": rc, "fd_s": fw, "fd_solved": ftext is not None, "fd_len": fl, "fd_cost": fc,
-                   "robarch_tools": _tools(rtext, fam), "fd_tools": _tools(ftext, fam)}
+                   "robarch_tools": _tools(rtext, fam), "fd_tools": _tools(ftext, fam),
+                   "robarch_cpu": min(rcpu) if rcpu else None, "fd_cpu": min(fcpu) if fcpu else None}
             rows.append(row)
             ratio = f" ratio {rw / fw:.2f}" if rtext is not None and ftext is not None and fw else ""
+            if row["robarch_cpu"] is not None and row["fd_cpu"]:
+                ratio += f" | CPU robarch {row['robarch_cpu']:.2f} s FD {row['fd_cpu']:.2f} s"
             if row["robarch_tools"] is not None or row["fd_tools"] is not None:
                 ratio += f" | gripper actions robarch {_n(row['robarch_tools'])} FD {_n(row['fd_tools'])}"
             print(f"{fam:16} p{n:02d} robarch {rw:6.2f} s{'' if rtext is not None else ' (no plan)'} len {_n(rl):>4} cost {_n(rc):>6}"
@@ -301,16 +326,20 @@ def foreign(args) -> None:
         cost = math.exp(sum(math.log((r["robarch_cost"] or 1e-9) / (r["fd_cost"] or 1e-9)) for r in both if r["fd_cost"]) / len(both))
         print(f"on the {len(both)} tasks both solve: time robarch {tr:.2f} s, FD {tf:.2f} s, ratio of sums {tr / tf:.2f}, "
               f"geometric mean of ratios {geo:.2f}; plan cost ratio (geometric mean) {cost:.2f}")
+        if all(r["robarch_cpu"] is not None and r["fd_cpu"] for r in both):
+            cr, cf = sum(r["robarch_cpu"] for r in both), sum(r["fd_cpu"] for r in both)
+            print(f"CPU (user + system, fastest run of each): robarch {cr:.2f} s, FD {cf:.2f} s, ratio of sums {cr / cf:.2f}")
     if args.markdown:
         print()
-        print("| family | size | robarch (s) | FD lama-first (s) | ratio | robarch cost | FD cost | gripper robarch/FD |")
-        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+        print("| family | size | robarch (s) | FD lama-first (s) | ratio | CPU robarch/FD (s) | robarch cost | FD cost | gripper robarch/FD |")
+        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
         for r in rows:
             rt = f"{r['robarch_s']:.2f}" + ("" if r["robarch_solved"] else " (no plan)")
             ft = "" if r["fd_s"] is None else f"{r['fd_s']:.2f}" + ("" if r["fd_solved"] else " (no plan)")
             ratio = f"{r['robarch_s'] / r['fd_s']:.2f}" if r["robarch_solved"] and r["fd_solved"] else ""
             tools = "" if r["robarch_tools"] is None else f"{r['robarch_tools']}/{_n(r['fd_tools'])}"
-            print(f"| {r['family']} | {r['size']} | {rt} | {ft} | {ratio} | {_n(r['robarch_cost'])} | {_n(r['fd_cost'])} | {tools} |")
+            cpu = "" if r["robarch_cpu"] is None or r["fd_cpu"] is None else f"{r['robarch_cpu']:.2f}/{r['fd_cpu']:.2f}"
+            print(f"| {r['family']} | {r['size']} | {rt} | {ft} | {ratio} | {cpu} | {_n(r['robarch_cost'])} | {_n(r['fd_cost'])} | {tools} |")
 
 
 def _n(x) -> str:

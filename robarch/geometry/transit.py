@@ -241,7 +241,13 @@ class TransitPlanner:
         return ok, bound, n
 
     def path_free(self, path: np.ndarray, checker: CollisionChecker) -> bool:
-        return all(self.segment_free(p, q, checker) for p, q in zip(path[:-1], path[1:]))
+        """Every segment of ``path`` free (:meth:`segment_free`). The first and the last segment are looked at
+        first: the staged candidates of one free move share them (the lift off the start, the descent onto
+        the goal), so a blocked one rules out all its siblings before their own segments are checked. The
+        answer does not depend on the order."""
+        segs = list(zip(path[:-1], path[1:]))
+        order = [0, len(segs) - 1, *range(1, len(segs) - 1)] if len(segs) > 2 else list(range(len(segs)))
+        return all(self.segment_free(*segs[i], checker) for i in order)
 
     # ------------------------------------------------------------------ stages
     def target(self, q: np.ndarray) -> np.ndarray:

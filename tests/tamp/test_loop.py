@@ -180,8 +180,10 @@ def test_period_moves_let_free_order_reach_18_gripper_actions_on_cantibox_right(
     runs = {}
     default = TampOptions().period_moves
     for moves in (0, default):
+        # what is measured is the symbolic improvement's period moves: candidates are certified densely but
+        # their robot process only at the end (process_candidates=False), which keeps the test near a minute
         res = plan_tamp(design, "E06", rng=np.random.default_rng(0), free_order=True, costs=costs, timeout=300, cell=cell,
-                        period_moves=moves)
+                        period_moves=moves, process_candidates=False)
         assert res.status is TampStatus.SOLVED
         assert res.certificate.waypoints_checked > 0 and validate_plan(_task_for(res), res.plan).valid
         runs[moves] = res.plan.counts()

@@ -52,7 +52,7 @@ SEED_HELP = ("Symbolic runs: tie-breaking (0 keeps operator order, others shuffl
               help=f"Heuristic [default: {DEFAULT_HEURISTIC} (red-black relaxed plans; h_FF when the task has no "
                    "multi-valued invariant); lmcut with --optimal].")
 @click.option("--weight", type=FiniteFloat(min=1.0), default=None, help="Weight of weighted A* [default: 2].")
-@click.option("--optimal", is_flag=True, help="A* with an admissible heuristic: a cost-optimal plan (symbolic only).")
+@click.option("--optimal", is_flag=True, help="A cost-optimal plan: a first plan, then A* with an admissible heuristic below its cost; cut by --timeout it ends with that plan, its lower bound and gap (exit 3) (symbolic only).")
 @click.option("--anytime", is_flag=True,
               help="Keep improving the plan until --timeout, writing each better plan to --out (symbolic only; "
                    "E04/E06 always improve their plan).")

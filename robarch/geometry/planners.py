@@ -108,12 +108,23 @@ class _Tree:
         return out[::-1]
 
 
-def _free_prefix(steps: Sequence[np.ndarray], collision_fn: CollisionFn) -> int:
-    """How many leading configurations of ``steps`` are free."""
-    if not len(steps):
+def _free_prefix(steps: Sequence[np.ndarray], collision_fn: CollisionFn, first_block: int = 8) -> int:
+    """How many leading configurations of ``steps`` are free: checked in blocks from the start, each twice
+    the last (``first_block`` first), up to the block with the first collision. The same count as checking
+    them all (a configuration's answer does not depend on the others checked with it); an extension towards
+    a far sample in a cluttered cell usually stops early, and its later configurations are not checked. (R)"""
+    n = len(steps)
+    if not n:
         return 0
-    hits = np.flatnonzero(collision_fn(np.asarray(steps)))
-    return int(hits[0]) if hits.size else len(steps)
+    Q = np.asarray(steps)
+    k, size = 0, max(1, int(first_block))
+    while k < n:
+        hits = np.flatnonzero(collision_fn(Q[k : k + size]))
+        if hits.size:
+            return k + int(hits[0])
+        k += size
+        size *= 2
+    return n
 
 
 def rrt_connect(

@@ -91,7 +91,8 @@ class Certificate:
             "guarantee": {
                 "clearance_mm": self.clearance_mm,
                 "bound_mm": round(self.bound_mm, 2),
-                "meaning": "every non-allowed pair is at least clearance_mm apart at every point of every motion, "
+                "meaning": "every non-allowed pair is at least clearance_mm apart (clearance 0: touching, at most "
+                           "the 1 mm contact tolerance of penetration) at every point of every motion, "
                            "interpolated in joint space between its waypoints (checked points at most bound_mm of "
                            "swept displacement apart, densified until the slack covers it); designed contacts (a "
                            "clamp motion's clamp with its joint's beams, the robot's own links with each other) are "
@@ -215,8 +216,9 @@ def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[st
     if boxes is None:
         return {}
     parts, half, W, objs, sc, sr, sh, mask = boxes
-    uniq = list(dict.fromkeys(objs))
-    obj_of = np.array([uniq.index(o) for o in objs])
+    pos: dict[str, int] = {}
+    obj_of = np.array([pos.setdefault(o, len(pos)) for o in objs])
+    uniq = list(pos)
     N, M = W.shape[:2]
     S = len(objs)
     Wf = W.reshape(-1, 4, 4)  # pair index k = n * M + m
@@ -240,10 +242,11 @@ def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[st
     k_box = lb.argmin(axis=1)
     live = np.isfinite(lb_box)
     first = np.full(U, -1)
-    for s_ in np.flatnonzero(live):  # S is small
-        u = obj_of[s_]
-        if first[u] < 0 or lb_box[s_] < lb_box[first[u]]:
-            first[u] = s_
+    ls = np.flatnonzero(live)  # per object, its live box of the smallest bound (the first of equal ones)
+    ls = ls[np.lexsort((ls, lb_box[ls], obj_of[ls]))]
+    if ls.size:
+        lead = np.r_[True, obj_of[ls][1:] != obj_of[ls][:-1]]
+        first[obj_of[ls][lead]] = ls[lead]
     has = first >= 0
     best = np.full(U, np.inf)
     fs = first[has]

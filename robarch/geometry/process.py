@@ -453,7 +453,9 @@ class RobotProcess:
         waypoint that is clear of everything (where the free move starts) with no collision before it
         other than the tool touching the object it let go of (open fingers sliding off a beam); where
         less than :data:`MIN_RETRACT` mm of that is left, straight back off the object along the tool
-        interface's -z with the gantry still (:meth:`axis_retract`), under the same rule.
+        interface's -z with the gantry still (:meth:`axis_retract`), else along the same line with the
+        arm still and the gantry's linear axes moving (:meth:`gantry_retract`: the wrist cannot fold into
+        the tool changer), under the same rule.
 
         The advance was checked with the object carried; run backwards without it, a robot link or the
         tool can sweep through the place the object now occupies (a beam slid along its axis into a
@@ -464,9 +466,10 @@ class RobotProcess:
         keep, i = self.usable_prefix(path, released, touching)
         if keep is not None:
             return keep
-        back, _ = self.usable_prefix(self.axis_retract(), released, touching)
-        if back is not None:
-            return back
+        for axis in (self.axis_retract, self.gantry_retract):
+            back, _ = self.usable_prefix(axis(), released, touching)
+            if back is not None:
+                return back
         hits = self.checker().check(path[i])
         h = str(hits[0]) if hits else "collision"
         raise self.fail(f"{what}: waypoint {i + 1} of {len(path)} in collision: {h}; the retract is the reverse of "
@@ -517,6 +520,27 @@ class RobotProcess:
                 continue
             return path
         return None
+
+    def gantry_retract(self) -> np.ndarray | None:
+        """Straight back along the tool interface's -z by :data:`PICKUP_DISTANCE` from the current
+        configuration with the arm still, the gantry's linear axes carrying it (the arm base moves by
+        the same vector, so the tool does too, its orientation unchanged); ``None`` without gantry axes
+        that span that direction or within their limits (collisions are for :meth:`usable_prefix`)."""
+
+        g = list(self.kin.gantry_joints)
+        if not g:
+            return None
+        J = np.asarray(self.kin.base_jacobian, dtype=float)
+        step = -self.target(self.q)[:3, 2] * PICKUP_DISTANCE
+        dg, *_ = np.linalg.lstsq(J, step, rcond=None)
+        if float(np.linalg.norm(J @ dg - step)) > 1e-3:
+            return None
+        n = int(np.ceil(PICKUP_DISTANCE / self.step_length(self.q[None]))) + 1
+        path = np.tile(self.q, (n, 1))
+        path[:, g] = self.q[g] + np.linspace(0.0, 1.0, n)[:, None] * dg[None, :]
+        if not all(self.model.within_limits(q) for q in path):
+            return None
+        return path
 
     # ---------------------------------------------------------------- tool rack
     def storage_segment(self, tool_id: str, *, with_tool: bool) -> np.ndarray:

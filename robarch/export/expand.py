@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from robarch.export.blend import BlendOptions
 from robarch.export.model import SPEEDS, ZONES, ExportError, IOEvent, Movement, Program, RobotAction
 from robarch.plans import Plan
 
@@ -42,6 +43,8 @@ class ExpandOptions:
     replay: bool = True
     #: mm every motion computed here keeps between non-allowed pairs, along the whole motion (docs/geometry.md)
     clearance: float = 0.0
+    #: which corners keep their blend zone (:mod:`robarch.export.blend`): the others are fine points
+    blend: BlendOptions = field(default_factory=BlendOptions)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -59,12 +62,12 @@ def _io(signals) -> tuple[IOEvent, ...]:
     return tuple(IOEvent(s.kind, s.signal, s.value) for s in signals)
 
 
-def _movement(model, ti: int, m) -> Movement:
+def _movement(model, ti: int, m, fine: Mapping[int, tuple[int, ...]]) -> Movement:
     if m.q is None:
         return Movement("", m.kind, m.tag, io=_io(m.io), prompt=m.prompt, attached=m.attached, payload_kg=m.payload_kg)
     q = np.asarray(m.q, dtype=float)
     return Movement("", m.kind, m.tag, q, model.fk(q[-1])[ti], m.speed, ZONES[m.speed], _io(m.io), _io(m.io_after),
-                    attached=m.attached)
+                    attached=m.attached, fine=fine.get(id(m), ()))
 
 
 def _assign_ids_and_beams(actions: list[RobotAction], order: Sequence[str]) -> tuple[RobotAction, ...]:
@@ -100,7 +103,8 @@ def _beam_in(a: RobotAction) -> str:
 
 
 def _with_id(m: Movement, mid: str) -> Movement:
-    return Movement(mid, m.kind, m.tag, m.q, m.target, m.speed, m.zone, m.io, m.io_after, m.prompt, m.attached, m.payload_kg, m.end_fine)
+    return Movement(mid, m.kind, m.tag, m.q, m.target, m.speed, m.zone, m.io, m.io_after, m.prompt, m.attached, m.payload_kg, m.end_fine,
+                    m.fine)
 
 
 def expand(cell, plan_input: PlanInput, *, options: ExpandOptions | None = None) -> Program:
@@ -109,7 +113,8 @@ def expand(cell, plan_input: PlanInput, *, options: ExpandOptions | None = None)
     Raises :class:`ExportError` naming the plan step when the plan does not fit
     the construction state or a motion cannot be found.
     """
-    from robarch.geometry.process import ProcessError, ProcessOptions, run_process
+    from robarch.export.blend import blend_process
+    from robarch.geometry.process import ProcessError, ProcessOptions
     from robarch.geometry.transit import TransitOptions
 
     opt = options or ExpandOptions()
@@ -122,12 +127,13 @@ def expand(cell, plan_input: PlanInput, *, options: ExpandOptions | None = None)
     if opt.replay and plan_input.robot_motions:
         recorded = tuple(plan_input.robot_motions) + ((),) * (len(plan.actions) - len(plan_input.robot_motions))
     try:
-        proc = run_process(cell, plan.actions, plan_input.trajectories, options=popt, recorded=recorded)
+        proc, fine = blend_process(cell, plan.actions, plan_input.trajectories, options=popt, recorded=recorded,
+                                   clearance=opt.clearance, blend=opt.blend)
     except ProcessError as exc:
         raise ExportError(list(exc.problems)) from None
     model = cell.model
     ti = model.link_index(model.tool_interface)
-    actions = [RobotAction(k, a.name, a.tag, "", a.plan_index, a.plan_action, tuple(_movement(model, ti, m) for m in a.movements))
+    actions = [RobotAction(k, a.name, a.tag, "", a.plan_index, a.plan_action, tuple(_movement(model, ti, m, fine) for m in a.movements))
                for k, a in enumerate(proc.actions)]
     order = tuple(proc.assembled)
     progs = _assign_ids_and_beams(actions, order)

@@ -104,6 +104,8 @@ def _movement(program: Program, m: Movement) -> dict:
     if m.q is not None:
         d["speed"] = m.speed
         d["zone_mm"] = rounded(m.zone, 1)
+        if m.fine:
+            d["fine_waypoints"] = list(m.fine)
         d["target"] = _frame(m.target)
         d["path_length_mm"] = rounded(path_length(program, m.q), 1)
         d["trajectory_dtype"] = TRAJECTORY_DTYPE

@@ -7,8 +7,11 @@ moves too, through their joint waypoints (25 mm of tool travel apart). A
 between waypoints (docs/geometry.md); a ``LIN`` would follow the Cartesian
 line between them instead, which nothing certifies. Linear moves are slower
 (the speed class's fraction of each axis' speed) and each is marked in a
-comment. Intermediate points blend (``C_PTP``), the last point of a movement
-is an exact stop. Outputs are
+comment. Every point is an exact stop (no ``C_PTP``): how far a ``C_PTP``
+blend reaches is a percentage (``$APO.CPTP``) of the machine data's
+``$APO_DIS_PTP``, which the export does not know, so no corner's blend can be
+shown inside the guarantee (:mod:`robarch.export.blend` decides RAPID's zones
+and URScript's radii, which are TCP distances). Outputs are
 ``$OUT[n]`` (signal names bound with ``SIGNAL`` declarations), feedback
 ``WAIT FOR $IN[n]``, fixed waits ``WAIT SEC``, operator steps a message
 comment and ``HALT``. KRL names are at most 24 characters.
@@ -91,12 +94,10 @@ def write_krl(program: Program, *, name: str | None = None) -> dict[str, str]:
                 if m.kind in MOTION_KINDS and m.kind != "free":
                     src.append("; a linear move as joint moves through its certified waypoints (not LIN)")
                 src.append(f"BAS(#VEL_PTP, {int(round(frac * 100))})")
-                src.append(f"$APO.CPTP = {int(round(min(100.0, m.zone)))}")
                 for k in range(1, len(m.q)):
-                    last = k == len(m.q) - 1
                     pn = point_name(m, k)
                     dat.append(f"DECL E6AXIS {pn}={_axis(program, m.q[k])}")
-                    src.append(f"PTP {pn}" + ("" if last else " C_PTP"))
+                    src.append(f"PTP {pn}")  # an exact stop: no C_PTP (module docstring)
             if m.payload_kg is not None:
                 src.append(f"; payload {num(m.payload_kg, 3)} kg")
                 src.append(f"$LOAD_A3.M = {num(m.payload_kg, 3)}")

@@ -75,7 +75,9 @@ class Movement:
 
     ``io`` runs before the motion (after it for steps without motion: they have
     none), ``io_after`` after the motion; ``zone`` is the blend of intermediate
-    waypoints (mm), the last waypoint is a fine point.
+    waypoints (mm), the last waypoint is a fine point and so is every waypoint
+    index in ``fine`` (a corner whose blend the guarantee does not cover,
+    :mod:`robarch.export.blend`).
     """
 
     id: str
@@ -91,10 +93,17 @@ class Movement:
     attached: tuple[str, ...] = ()
     payload_kg: float | None = None  # the new workpiece mass (set_payload)
     end_fine: bool = True
+    fine: tuple[int, ...] = ()
 
     @property
     def is_motion(self) -> bool:
         return self.q is not None
+
+    def zone_at(self, k: int) -> float:
+        """The blend zone (mm) of waypoint ``k``: 0 (a fine point) for the last waypoint and the ``fine`` corners."""
+        if self.q is None or k >= len(self.q) - 1 or k in self.fine:
+            return 0.0
+        return self.zone
 
 
 @dataclass(frozen=True, slots=True, eq=False)

@@ -2,8 +2,9 @@
 
 Every waypoint is a ``CONST jointtarget`` (arm joints in degrees, the gantry
 axes as external axes ``eax_a``–``eax_c`` in mm, unused ones ``9E9``) reached
-with ``MoveAbsJ``; intermediate waypoints blend with the speed class's zone,
-the last waypoint of every movement is ``fine``. Outputs are ``SetDO``,
+with ``MoveAbsJ``; intermediate waypoints blend with the speed class's zone
+where the guarantee covers the blend (:mod:`robarch.export.blend`), else they
+are ``fine``, as is the last waypoint of every movement. Outputs are ``SetDO``,
 feedback ``WaitDI``, fixed waits ``WaitTime``; operator steps ``TPWrite`` the
 prompt (≤ 80 characters a line) and ``Stop``; payload changes ``GripLoad``.
 Each robot action is a ``PROC`` named after its id; ``main`` calls them in order.
@@ -112,7 +113,7 @@ def _proc(program: Program, a) -> tuple[list[str], list[str]]:
             for k in range(1, len(m.q)):
                 decl.append(f"CONST jointtarget {point_name(m, k)} := {_jointtarget(program, m.q[k])};")
             for k in range(1, len(m.q)):
-                zone = "fine" if k == len(m.q) - 1 else _zone_name(m.zone)
+                zone = _zone_name(m.zone_at(k)) if m.zone_at(k) > 0 else "fine"
                 body.append(f"    MoveAbsJ {point_name(m, k)}\\NoEOffs, {_speed_name(m.speed)}, {zone}, tTC\\WObj:=wobj0;")
         if m.payload_kg is not None:
             body.append(f"    GripLoad {load_name(_held_beam(program, m) or 'beam') if m.payload_kg > 0 else 'load0'};")

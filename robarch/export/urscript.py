@@ -3,7 +3,8 @@
 Every motion is ``movej`` through its joint waypoints, linear moves too
 (``movel`` would follow the Cartesian line between waypoints, which ``plan``
 does not certify; joint interpolation is what it certifies, docs/geometry.md);
-blend radii (m) on intermediate waypoints, none on the last. Outputs are
+blend radii (m) on intermediate waypoints where the guarantee covers the
+blend (:mod:`robarch.export.blend`), none on the others and on the last. Outputs are
 ``set_standard_digital_out``, feedback waits a loop on
 ``get_standard_digital_in``, fixed waits ``sleep``, payloads
 ``set_payload``, operator steps a blocking ``popup``. Robots with external
@@ -60,7 +61,7 @@ def write_urscript(program: Program, *, name: str | None = None) -> dict[str, st
             if m.q is not None:
                 _, frac = SPEEDS[m.speed]
                 for k in range(1, len(m.q)):
-                    r = 0.0 if k == len(m.q) - 1 else m.zone / 1000.0
+                    r = m.zone_at(k) / 1000.0
                     # every motion joint-interpolated (linear ones too): the path plan certified (docs/export.md)
                     lines.append(f"  movej({_q(program, m.q[k])}, a={num(JOINT_ACC, 2)}, v={num(frac * 2.0, 3)}, r={num(r, 3)})")
             if m.payload_kg is not None:

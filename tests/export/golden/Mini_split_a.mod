@@ -105,7 +105,7 @@ MODULE Mini_a
         ! Pick Beam ('a') from pickup station using Gripper ('g3')
         ! plan step 2: (assemble_beam_by_ground_connection a g3 pg1500)
         ! A2_M0 free: Free move to reach pickup approach frame of Beam ('a')
-        MoveAbsJ jA2_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA2_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA2_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A2_M1 digital_output: Gripper ('g3') open gripper before gripping Beam ('a')
         SetDO doGripper, 0;
@@ -139,8 +139,8 @@ MODULE Mini_a
         ! Place Beam ('a') to final location without clamps
         ! plan step 2: (assemble_beam_by_ground_connection a g3 pg1500)
         ! A3_M0 free: Free move before: Linear advance to final frame of Beam ('a')
-        MoveAbsJ jA3_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA3_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA3_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA3_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA3_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A3_M1 linear: Linear advance to final frame of Beam ('a')
         MoveAbsJ jA3_M1_1\NoEOffs, v50, z1, tTC\WObj:=wobj0;
@@ -171,7 +171,7 @@ MODULE Mini_a
         MoveAbsJ jA3_M4_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA3_M4_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA3_M4_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA3_M4_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA3_M4_11\NoEOffs, v200, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA3_M4_12\NoEOffs, v200, fine, tTC\WObj:=wobj0;
     ENDPROC
 

@@ -60,8 +60,8 @@ MODULE Mini_b
         ! Pick Beam ('b') from pickup station using Gripper ('g3')
         ! plan step 3: (assemble_beam_by_ground_connection b g3 pg1500)
         ! A5_M0 free: Free move to reach pickup approach frame of Beam ('b')
-        MoveAbsJ jA5_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA5_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA5_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA5_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA5_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A5_M1 digital_output: Gripper ('g3') open gripper before gripping Beam ('b')
         SetDO doGripper, 0;
@@ -95,7 +95,7 @@ MODULE Mini_b
         ! Place Beam ('b') to final location without clamps
         ! plan step 3: (assemble_beam_by_ground_connection b g3 pg1500)
         ! A6_M0 free: Free move before: Linear advance to final frame of Beam ('b')
-        MoveAbsJ jA6_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA6_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA6_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A6_M1 linear: Linear advance to final frame of Beam ('b')
         MoveAbsJ jA6_M1_1\NoEOffs, v50, z1, tTC\WObj:=wobj0;

@@ -304,7 +304,7 @@ MODULE Mini_c
         ! Place PG1500 ('g3') to storage
         ! plan step 4: (place_gripper_to_storage g3)
         ! A7_M0 free: Free move before: Linear advance to storage frame of PG1500 ('g3')
-        MoveAbsJ jA7_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA7_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA7_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A7_M1 linear: Linear advance to storage frame of PG1500 ('g3')
         MoveAbsJ jA7_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -333,8 +333,8 @@ MODULE Mini_c
         ! Pick CL3 ('c1') from storage
         ! plan step 5: (pick_clamp_from_storage c1)
         ! A8_M0 free: Free move before: Linear advance to storage frame of CL3 ('c1')
-        MoveAbsJ jA8_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA8_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA8_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA8_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA8_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A8_M1 linear: Linear advance to storage frame of CL3 ('c1')
         MoveAbsJ jA8_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -368,7 +368,7 @@ MODULE Mini_c
         ! A9_M0 free: Free move before: Linear approach to attach CL3 ('c1') to structure
         MoveAbsJ jA9_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A9_M1 linear: Linear approach to attach CL3 ('c1') to structure
-        MoveAbsJ jA9_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA9_M1_1\NoEOffs, v200, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA9_M1_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA9_M1_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA9_M1_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -377,10 +377,10 @@ MODULE Mini_c
         MoveAbsJ jA9_M1_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA9_M1_8\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA9_M1_9\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA9_M1_10\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA9_M1_11\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA9_M1_12\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA9_M1_13\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA9_M1_10\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA9_M1_11\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA9_M1_12\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA9_M1_13\NoEOffs, v200, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA9_M1_14\NoEOffs, v200, fine, tTC\WObj:=wobj0;
         ! A9_M2 digital_output: CL3 ('c1') close gripper and attach to structure
         SetDO doGripper, 1;
@@ -409,8 +409,8 @@ MODULE Mini_c
         ! Pick CL3 ('c2') from storage
         ! plan step 7: (pick_clamp_from_storage c2)
         ! A10_M0 free: Free move before: Linear advance to storage frame of CL3 ('c2')
-        MoveAbsJ jA10_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA10_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA10_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA10_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA10_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A10_M1 linear: Linear advance to storage frame of CL3 ('c2')
         MoveAbsJ jA10_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -443,8 +443,8 @@ MODULE Mini_c
         ! plan step 8: (attach_clamp_to_joint c2 b c cl3)
         ! A11_M0 free: Free move before: Linear approach to attach CL3 ('c2') to structure
         MoveAbsJ jA11_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA11_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA11_M0_3\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA11_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA11_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA11_M0_4\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A11_M1 linear: Linear approach to attach CL3 ('c2') to structure
         MoveAbsJ jA11_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -488,7 +488,7 @@ MODULE Mini_c
         ! Pick PG1500 ('g3') from storage
         ! plan step 9: (pick_gripper_from_storage g3)
         ! A12_M0 free: Free move before: Linear advance to storage frame of PG1500 ('g3')
-        MoveAbsJ jA12_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA12_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA12_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A12_M1 linear: Linear advance to storage frame of PG1500 ('g3')
         MoveAbsJ jA12_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -525,13 +525,13 @@ MODULE Mini_c
         ! Pick Beam ('c') from pickup station using Gripper ('g3')
         ! plan step 10: (assemble_beam_by_clamping_method c g3 pg1500)
         ! A14_M0 free: Free move to reach pickup approach frame of Beam ('c')
-        MoveAbsJ jA14_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA14_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA14_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A14_M1 digital_output: Gripper ('g3') open gripper before gripping Beam ('c')
         SetDO doGripper, 0;
         WaitTime 1.00;
         ! A14_M2 linear: Linear advance to pickup frame of Beam ('c')
-        MoveAbsJ jA14_M2_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA14_M2_1\NoEOffs, v200, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA14_M2_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA14_M2_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA14_M2_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -550,8 +550,8 @@ MODULE Mini_c
         MoveAbsJ jA14_M5_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA14_M5_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA14_M5_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA14_M5_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA14_M5_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA14_M5_6\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA14_M5_7\NoEOffs, v200, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA14_M5_8\NoEOffs, v200, fine, tTC\WObj:=wobj0;
     ENDPROC
 
@@ -559,9 +559,9 @@ MODULE Mini_c
         ! Place Beam ('c') to final location with clamps ['c1', 'c2']
         ! plan step 10: (assemble_beam_by_clamping_method c g3 pg1500)
         ! A15_M0 free: Free move before: Linear advance to bring Beam ('c') into clamp jaws
-        MoveAbsJ jA15_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA15_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA15_M0_3\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA15_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA15_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA15_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA15_M0_4\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A15_M1 linear: Linear advance to bring Beam ('c') into clamp jaws
         MoveAbsJ jA15_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -673,10 +673,10 @@ MODULE Mini_c
         SetDO doGripper, 0;
         WaitTime 1.00;
         ! A18_M6 linear: Linear retract after picking up CL3 ('c1') from structure
-        MoveAbsJ jA18_M6_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M6_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M6_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA18_M6_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_1\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_2\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_3\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA18_M6_4\NoEOffs, v200, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA18_M6_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA18_M6_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA18_M6_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -754,10 +754,10 @@ MODULE Mini_c
         SetDO doGripper, 0;
         WaitTime 1.00;
         ! A20_M6 linear: Linear retract after picking up CL3 ('c2') from structure
-        MoveAbsJ jA20_M6_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M6_2\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M6_3\NoEOffs, v200, z5, tTC\WObj:=wobj0;
-        MoveAbsJ jA20_M6_4\NoEOffs, v200, z5, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_1\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_2\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_3\NoEOffs, v200, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA20_M6_4\NoEOffs, v200, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA20_M6_5\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA20_M6_6\NoEOffs, v200, z5, tTC\WObj:=wobj0;
         MoveAbsJ jA20_M6_7\NoEOffs, v200, z5, tTC\WObj:=wobj0;
@@ -776,8 +776,8 @@ MODULE Mini_c
         ! Place CL3 ('c2') to storage
         ! plan step 15: (place_clamp_to_storage c2)
         ! A21_M0 free: Free move before: Linear advance to storage frame of CL3 ('c2')
-        MoveAbsJ jA21_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
-        MoveAbsJ jA21_M0_2\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA21_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
+        MoveAbsJ jA21_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA21_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         ! A21_M1 linear: Linear advance to storage frame of CL3 ('c2')
         MoveAbsJ jA21_M1_1\NoEOffs, v200, z5, tTC\WObj:=wobj0;

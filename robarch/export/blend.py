@@ -1,0 +1,166 @@
+"""Which corners of an exported movement may blend: the rule that keeps blend zones inside the guarantee.
+
+A controller blends the corner at an intermediate waypoint ``q_k`` (RAPID's
+zone, URScript's blend radius) by leaving the segment ``q_{k-1} → q_k`` at a
+point ``a`` and joining ``q_k → q_{k+1}`` at a point ``b``. The rule rests on two
+assumptions about the controller, stated in docs/export.md:
+
+1. the blend starts no earlier than where the TCP (flange or tool interface:
+   the smaller distance counts) first comes within ``R = 1.6 · zone`` mm of its
+   place at ``q_k`` (ABB's predefined zones: the TCP radius, and external-axis and
+   orientation radii at most 1.6 times it; UR: the blend radius) and no earlier
+   than half-way along the segment (both shrink zones to half the distance to
+   the neighbouring points); likewise it ends on the next segment;
+2. in joint space the blended path stays inside the triangle ``(a, q_k, b)``
+   (a parabolic blend is the quadratic Bézier with control point ``q_k``).
+
+:func:`segment_reach` bounds from above how far along each segment ``a`` and ``b``
+can be (the TCP's distance sampled, with the swept-distance bound between
+samples). :func:`triangle_covered` then certifies the triangle: cut into equal
+pieces, each piece has a vertex whose clearance slack (gap less the clearance,
+a lower bound; half of it between two robot parts) is at least the
+swept-distance bound (:class:`~robarch.geometry.sweep.SweepBound`, a norm of the
+joint change) of that vertex's two edges, so every configuration of the piece
+keeps every non-allowed pair at least the clearance apart. A corner whose
+triangle is not covered at the finest cut is a fine point.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, slots=True)
+class BlendOptions:
+    #: the most of each adjacent segment (by its joint-space parameter) a blend may use: the controllers shrink a
+    #: zone to half the distance to the neighbouring points
+    half: float = 0.5
+    #: the TCP distance (mm) from the corner where a blend may start, as a multiple of the zone: ABB's predefined
+    #: zones reach at most 1.6 times their TCP radius with their external-axis and orientation radii (z5: 8 mm)
+    zone_factor: float = 1.6
+    #: the sampling of the TCP's distance along a segment: each step moves any point at most this fraction of the zone
+    step: float = 0.25
+    #: how finely the blend's triangle is cut, in turn, until every piece is covered (:func:`triangle_covered`)
+    levels: tuple[int, ...] = (1, 2, 4, 8)
+
+
+def segment_reach(model, sweep, corner: np.ndarray, other: np.ndarray, radius: float, options: BlendOptions) -> float:
+    """An upper bound of how far (fraction of the segment ``corner → other``, at most ``options.half``) a blend
+    that starts where the TCP (the flange or the tool interface) first comes within ``radius`` mm of its place at
+    ``corner`` reaches into the segment. The TCP's distance is sampled; between two samples ``h`` apart it cannot
+    dip more than ``L h / 2`` below the smaller one (``L``: the segment's swept-distance bound)."""
+    span = float(sweep.delta(other - corner))
+    if span <= radius:
+        return float(options.half)
+    n = int(np.ceil(options.half * span / max(options.step * radius, 1e-9)))
+    s = np.linspace(0.0, options.half, n + 1)
+    Q = corner[None] + s[:, None] * (other - corner)[None]
+    T = model.fk(Q)
+    dist = np.full(len(s), np.inf)
+    for link in {model.link_index(model.flange), model.link_index(model.tool_interface)}:
+        p = T[:, link, :3, 3]
+        dist = np.minimum(dist, np.linalg.norm(p - p[0], axis=1))
+    low = np.minimum(dist[:-1], dist[1:]) - span * (s[1] - s[0]) / 2  # the least distance inside each interval
+    inside = np.flatnonzero(low <= radius)
+    return float(s[inside[-1] + 1]) if len(inside) else 0.0
+
+
+def triangle_covered(checker, sweep, corner: np.ndarray, a: np.ndarray, b: np.ndarray, *, clearance: float,
+                     levels: tuple[int, ...] = (1, 2, 4, 8)) -> bool:
+    """True when every configuration of the joint-space triangle ``(a, corner, b)`` keeps every non-allowed pair
+    at least ``clearance`` apart. The triangle is cut into ``n²`` equal triangles (``n`` in ``levels``, until it
+    holds); one is covered when a vertex's slack is at least the swept-distance bound of its two edges (every
+    point of it differs from that vertex by a convex combination of those edges, and the bound is a norm)."""
+    e1, e2 = a - corner, b - corner
+    for n in levels:
+        u, v = e1 / n, e2 / n
+        d_u, d_v, d_w = (float(x) for x in sweep.delta(np.stack([u, v, v - u])))
+        ij = np.array([(i, j) for i in range(n + 1) for j in range(n + 1 - i)])
+        P = corner[None] + ij[:, :1] * u[None] + ij[:, 1:] * v[None]
+        cap = max(d_u, d_v, d_w) + 1.0
+        e = np.asarray(checker.slack(P, clearance=clearance, cap=cap, refine=True), dtype=float)
+        at = {(int(i), int(j)): float(x) for (i, j), x in zip(ij, e)}
+        ok = True
+        for i in range(n):
+            for j in range(n - i):
+                # up triangle (i, j), (i+1, j), (i, j+1): each vertex with the bound of its two edges
+                up = (at[i, j] >= max(d_u, d_v) or at[i + 1, j] >= max(d_u, d_w) or at[i, j + 1] >= max(d_v, d_w))
+                down = (i + j + 2 > n or at[i + 1, j + 1] >= max(d_u, d_v) or at[i, j + 1] >= max(d_u, d_w)
+                        or at[i + 1, j] >= max(d_v, d_w))
+                if not (up and down):
+                    ok = False
+                    break
+            if not ok:
+                break
+        if ok:
+            return True
+    return False
+
+
+def fine_corners(checker, sweep, q: np.ndarray, zone: float, *, clearance: float,
+                 options: BlendOptions | None = None) -> tuple[int, ...]:
+    """Waypoint indices ``k`` (1 … K-2) whose blend with ``zone`` (mm) could come closer than ``clearance`` (the
+    effective gap, :func:`~robarch.geometry.sweep.effective_clearance`) to a non-allowed pair: they must be fine."""
+    opt = options or BlendOptions()
+    q = np.asarray(q, dtype=float)
+    if len(q) < 3:
+        return ()
+    if zone <= 0:
+        return tuple(range(1, len(q) - 1))
+    radius = float(zone) * opt.zone_factor
+    model = checker.model
+    fine = []
+    for k in range(1, len(q) - 1):
+        r_in = segment_reach(model, sweep, q[k], q[k - 1], radius, opt)
+        r_out = segment_reach(model, sweep, q[k], q[k + 1], radius, opt)
+        a = q[k] + r_in * (q[k - 1] - q[k])
+        b = q[k] + r_out * (q[k + 1] - q[k])
+        if not triangle_covered(checker, sweep, q[k], a, b, clearance=clearance, levels=opt.levels):
+            fine.append(k)
+    return tuple(fine)
+
+
+def blend_process(cell, actions, trajectories=(), *, options=None, recorded=None, clearance: float = 0.0,
+                  blend: BlendOptions | None = None):
+    """Run (or replay) the robot process like :func:`~robarch.geometry.process.run_process`, and decide each
+    motion's fine corners in the scene of its step: ``(process, {id(move): fine corner indices})``.
+
+    The pairs allowed to touch are the contacts a motion makes by definition: the held beam with the beams it
+    joins, the clamps on its joints, the platform and the pickup table; the hand (tool, or the bare changer)
+    with what it just let go of or docks onto (the last beam placed and the clamps)."""
+    from robarch.export.model import ZONES
+    from robarch.geometry.process import RobotProcess
+    from robarch.geometry.sweep import SweepBound, effective_clearance
+
+    gap = effective_clearance(clearance)
+    found: dict[int, tuple[int, ...]] = {}
+
+    class _Process(RobotProcess):
+        def motion(self, kind, tag, q, speed, **kw):
+            move = super().motion(kind, tag, q, speed, **kw)
+            if move.q is not None and len(move.q) > 2:
+                checker = self.checker(allowed=_allowed(self))
+                found[id(move)] = fine_corners(checker, SweepBound(self.model, checker.attached), move.q,
+                                               ZONES[move.speed], clearance=gap, options=blend)
+            return move
+
+    p = _Process(cell, actions, trajectories, options=options, recorded=recorded)
+    p.run_plan()
+    return p, found
+
+
+def _allowed(p) -> list[tuple[str, str]]:
+    design = p.design
+    allowed: list[tuple[str, str]] = []
+    if p.held is not None:
+        b = p.held
+        near = {j.earlier for j in design.joints_into(b)} | {j.later for j in design.joints if j.earlier == b}
+        allowed += [(b, n) for n in sorted(near)] + [(b, c) for c, pl in p.clamps.items() if b in pl.joint]
+        allowed += [(b, "platform"), (b, "pickup_table")]
+    hands = [p.tool] if p.tool is not None else ["tool_changer", "tool_interface"]
+    released = [*p.assembled[-1:], *p.clamps]
+    allowed += [(h, r) for h in hands for r in released]
+    return allowed
+__all__ = ["BlendOptions", "blend_process", "fine_corners", "segment_reach", "triangle_covered"]

@@ -51,20 +51,47 @@ def segment_reach(model, sweep, corner: np.ndarray, other: np.ndarray, radius: f
     that starts where the TCP (the flange or the tool interface) first comes within ``radius`` mm of its place at
     ``corner`` reaches into the segment. The TCP's distance is sampled; between two samples ``h`` apart it cannot
     dip more than ``L h / 2`` below the smaller one (``L``: the segment's swept-distance bound)."""
-    span = float(sweep.delta(other - corner))
-    if span <= radius:
-        return float(options.half)
-    n = int(np.ceil(options.half * span / max(options.step * radius, 1e-9)))
-    s = np.linspace(0.0, options.half, n + 1)
-    Q = corner[None] + s[:, None] * (other - corner)[None]
+    return float(_reaches(model, sweep, corner[None], other[None], radius, options)[0])
+
+
+def _reaches(model, sweep, corners: np.ndarray, others: np.ndarray, radius: float, options: BlendOptions) -> np.ndarray:
+    """:func:`segment_reach` of many segments, with one forward-kinematics call."""
+    spans = np.asarray(sweep.delta(others - corners), dtype=float)
+    out = np.full(len(corners), float(options.half))
+    todo = np.flatnonzero(spans > radius)
+    if not len(todo):
+        return out
+    ns = np.ceil(options.half * spans[todo] / max(options.step * radius, 1e-9)).astype(int)
+    s = [np.linspace(0.0, options.half, n + 1) for n in ns]
+    Q = np.concatenate([corners[i][None] + si[:, None] * (others[i] - corners[i])[None] for i, si in zip(todo, s)])
     T = model.fk(Q)
-    dist = np.full(len(s), np.inf)
+    dist = np.full(len(Q), np.inf)
+    starts = np.concatenate([[0], np.cumsum(ns + 1)[:-1]])
     for link in {model.link_index(model.flange), model.link_index(model.tool_interface)}:
         p = T[:, link, :3, 3]
-        dist = np.minimum(dist, np.linalg.norm(p - p[0], axis=1))
-    low = np.minimum(dist[:-1], dist[1:]) - span * (s[1] - s[0]) / 2  # the least distance inside each interval
-    inside = np.flatnonzero(low <= radius)
-    return float(s[inside[-1] + 1]) if len(inside) else 0.0
+        p0 = np.repeat(p[starts], ns + 1, axis=0)
+        dist = np.minimum(dist, np.linalg.norm(p - p0, axis=1))
+    for i, si, st, n in zip(todo, s, starts, ns):
+        d = dist[st: st + n + 1]
+        low = np.minimum(d[:-1], d[1:]) - spans[i] * (si[1] - si[0]) / 2  # the least distance inside each interval
+        inside = np.flatnonzero(low <= radius)
+        out[i] = float(si[inside[-1] + 1]) if len(inside) else 0.0
+    return out
+
+
+def _covered_at(e: np.ndarray, n: int, d_u: float, d_v: float, d_w: float) -> bool:
+    """Every piece of the triangle cut ``n`` ways covered, ``e`` the slacks at its grid points ``(i, j)``."""
+    E = np.full((n + 2, n + 2), -np.inf)
+    k = 0
+    for i in range(n + 1):
+        E[i, : n + 1 - i] = e[k: k + n + 1 - i]
+        k += n + 1 - i
+    i, j = np.nonzero(np.add.outer(np.arange(n), np.arange(n)) <= n - 1)
+    # up pieces (i, j), (i+1, j), (i, j+1); down pieces (i+1, j+1), (i, j+1), (i+1, j): a vertex and its two edges
+    up = (E[i, j] >= max(d_u, d_v)) | (E[i + 1, j] >= max(d_u, d_w)) | (E[i, j + 1] >= max(d_v, d_w))
+    has_down = i + j <= n - 2
+    down = (E[i + 1, j + 1] >= max(d_u, d_v)) | (E[i, j + 1] >= max(d_u, d_w)) | (E[i + 1, j] >= max(d_v, d_w))
+    return bool(np.all(up) and np.all(down | ~has_down))
 
 
 def triangle_covered(checker, sweep, corner: np.ndarray, a: np.ndarray, b: np.ndarray, *, clearance: float,
@@ -77,24 +104,11 @@ def triangle_covered(checker, sweep, corner: np.ndarray, a: np.ndarray, b: np.nd
     for n in levels:
         u, v = e1 / n, e2 / n
         d_u, d_v, d_w = (float(x) for x in sweep.delta(np.stack([u, v, v - u])))
-        ij = np.array([(i, j) for i in range(n + 1) for j in range(n + 1 - i)])
+        ij = np.array([(i, j) for i in range(n + 1) for j in range(n + 1 - i)], dtype=float)
         P = corner[None] + ij[:, :1] * u[None] + ij[:, 1:] * v[None]
         cap = max(d_u, d_v, d_w) + 1.0
         e = np.asarray(checker.slack(P, clearance=clearance, cap=cap, refine=True), dtype=float)
-        at = {(int(i), int(j)): float(x) for (i, j), x in zip(ij, e)}
-        ok = True
-        for i in range(n):
-            for j in range(n - i):
-                # up triangle (i, j), (i+1, j), (i, j+1): each vertex with the bound of its two edges
-                up = (at[i, j] >= max(d_u, d_v) or at[i + 1, j] >= max(d_u, d_w) or at[i, j + 1] >= max(d_v, d_w))
-                down = (i + j + 2 > n or at[i + 1, j + 1] >= max(d_u, d_v) or at[i, j + 1] >= max(d_u, d_w)
-                        or at[i + 1, j] >= max(d_v, d_w))
-                if not (up and down):
-                    ok = False
-                    break
-            if not ok:
-                break
-        if ok:
+        if _covered_at(e, n, d_u, d_v, d_w):
             return True
     return False
 
@@ -111,15 +125,26 @@ def fine_corners(checker, sweep, q: np.ndarray, zone: float, *, clearance: float
         return tuple(range(1, len(q) - 1))
     radius = float(zone) * opt.zone_factor
     model = checker.model
-    fine = []
-    for k in range(1, len(q) - 1):
-        r_in = segment_reach(model, sweep, q[k], q[k - 1], radius, opt)
-        r_out = segment_reach(model, sweep, q[k], q[k + 1], radius, opt)
-        a = q[k] + r_in * (q[k - 1] - q[k])
-        b = q[k] + r_out * (q[k + 1] - q[k])
-        if not triangle_covered(checker, sweep, q[k], a, b, clearance=clearance, levels=opt.levels):
-            fine.append(k)
-    return tuple(fine)
+    c = q[1:-1]
+    r_in = _reaches(model, sweep, c, q[:-2], radius, opt)
+    r_out = _reaches(model, sweep, c, q[2:], radius, opt)
+    A = c + r_in[:, None] * (q[:-2] - c)
+    B = c + r_out[:, None] * (q[2:] - c)
+    # the coarsest cut (one piece, its corner vertex) of every corner at once; the others one by one
+    need = np.maximum(sweep.delta(A - c), sweep.delta(B - c))
+    e = np.asarray(checker.slack(c, clearance=clearance, cap=float(np.max(need)) + 1.0, refine=True), dtype=float)
+    todo = np.flatnonzero(e < need)
+    for n in opt.levels:  # each cut of every corner still open, with one slack call
+        if not len(todo):
+            break
+        ij = np.array([(i, j) for i in range(n + 1) for j in range(n + 1 - i)], dtype=float)
+        U, V = (A[todo] - c[todo]) / n, (B[todo] - c[todo]) / n
+        d = np.stack([sweep.delta(U), sweep.delta(V), sweep.delta(V - U)], axis=1)  # (T, 3)
+        P = (c[todo][:, None] + ij[None, :, :1] * U[:, None] + ij[None, :, 1:] * V[:, None]).reshape(-1, q.shape[1])
+        e = np.asarray(checker.slack(P, clearance=clearance, cap=float(d.max()) + 1.0, refine=True), dtype=float)
+        e = e.reshape(len(todo), len(ij))
+        todo = todo[[not _covered_at(e[t], n, *d[t]) for t in range(len(todo))]]
+    return tuple(int(i) + 1 for i in todo)
 
 
 def blend_process(cell, actions, trajectories=(), *, options=None, recorded=None, clearance: float = 0.0,

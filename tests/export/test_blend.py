@@ -113,3 +113,20 @@ def test_the_mini_program_s_corners_follow_the_rule(mini_program):
             line = next(ln for ln in text.splitlines() if f"MoveAbsJ j{m.id}_{k}\\" in ln)
             want = "fine" if k == len(m.q) - 1 or k in m.fine else f"z{int(round(m.zone))}"
             assert f", {want}, " in line, line
+
+
+def test_urscript_radii_and_krl_stops_follow_the_rule(mini_program, monkeypatch):
+    """URScript: r = 0 at fine corners and the last waypoint, the zone (m) elsewhere (the gantry check and the
+    validation bypassed: the movements are Mini's); KRL: every point an exact stop."""
+    from robarch.export import urscript
+    from robarch.export.krl import write_krl
+
+    monkeypatch.setattr(urscript, "check_robot", lambda model, kin: None)
+    monkeypatch.setattr(urscript, "validate", lambda program, **kw: None)
+    lines = [ln for ln in next(iter(urscript.write_urscript(mini_program).values())).splitlines() if "movej(" in ln][1:]
+    want = [m.zone_at(k) / 1000.0 for _, m in mini_program.movements() if m.q is not None for k in range(1, len(m.q))]
+    assert len(lines) == len(want)
+    assert [float(ln.rsplit("r=", 1)[1].rstrip(")")) for ln in lines] == pytest.approx(want)
+    assert 0 < sum(w == 0 for w in want) < len(want)
+    src = next(t for n, t in write_krl(mini_program).items() if n.endswith(".src"))
+    assert "C_PTP" not in src and "$APO" not in src

@@ -174,3 +174,31 @@ def test_exported_programs_are_clear_along_each_instruction_s_interpolation(box)
             bad = checker.colliding(P)
             assert not bad.any(), f"{tag}: {checker.check(P[int(np.flatnonzero(bad)[0])])}"
     assert points_checked > 2 * n_motion
+
+    # the blended corners (RAPID zones, URScript radii; robarch/export/blend.py): each kept corner's blend, as a
+    # parabolic blend in joint space (the quadratic Bezier with the corner as control point) from as far along
+    # each segment as the controller may start it, and from half as far, re-checked at <= 10 mm of displacement
+    from robarch.export.blend import BlendOptions, segment_reach
+
+    opt = BlendOptions()
+    motions = [m for _, m in program.movements() if m.q is not None]
+    kept = fine = 0
+    for (tag, q, checker), m in zip(captured, motions):
+        assert np.allclose(q, m.q), tag
+        sweep = SweepBound(cell.model, checker.attached)
+        for k in range(1, len(q) - 1):
+            if k in m.fine:
+                fine += 1
+                continue
+            kept += 1
+            radius = m.zone * opt.zone_factor
+            r_in = segment_reach(cell.model, sweep, q[k], q[k - 1], radius, opt)
+            r_out = segment_reach(cell.model, sweep, q[k], q[k + 1], radius, opt)
+            for f in (1.0, 0.5):
+                a, b = q[k] + f * r_in * (q[k - 1] - q[k]), q[k] + f * r_out * (q[k + 1] - q[k])
+                n = max(2, int(np.ceil(float(sweep.delta(a - q[k]) + sweep.delta(b - q[k])) / 10.0)))
+                t = np.linspace(0.0, 1.0, n + 1)[:, None]
+                P = (1 - t) ** 2 * a[None] + 2 * t * (1 - t) * q[k][None] + t ** 2 * b[None]
+                bad = checker.colliding(P)
+                assert not bad.any(), f"{tag}, blend at waypoint {k}: {checker.check(P[int(np.flatnonzero(bad)[0])])}"
+    assert kept > 0 and fine > 0

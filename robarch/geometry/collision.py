@@ -150,7 +150,7 @@ class CollisionChecker:
 
         # the scene's world boxes (scene.world_boxes()), from arrays cached per object
         self._s_obj, self._s_name, self._s_centre, self._s_rot, self._s_half = scene.world_arrays()
-        self._s_aabb = np.einsum("sij,sj->si", np.abs(self._s_rot), self._s_half)
+        self._s_aabb = scene.world_aabb()
         self._s_fcl: list = [None] * len(self._s_obj)  # FCL objects of the (static) scene boxes, built on first use
         self._key: bytes | None = None
         self._env_mask = ~allowed_mask(part, self._s_obj, self._allowed)

@@ -27,6 +27,9 @@ from robarch.geometry.transforms import frame_matrix, inverse, pose
 
 STATES = ("assembled", "pickup", "stored", "at_joint", "static")
 
+#: scenes a work cell keeps (the most recently asked for), with their box arrays
+SCENE_MEMO = 16
+
 #: ground platform, rack and pickup table sizes (mm)
 GROUND_EXTENT = (-3000.0, 13000.0, -4000.0, 9000.0)  # x0, x1, y0, y1
 GROUND_THICKNESS = 200.0
@@ -59,6 +62,9 @@ class SceneObject:
 @dataclass(frozen=True, slots=True, eq=False)
 class Scene:
     objects: tuple[SceneObject, ...]
+    #: :meth:`world_arrays` and :meth:`world_aabb`, computed once (the scene is immutable)
+    _arrays: tuple | None = field(default=None, init=False, repr=False, compare=False)
+    _aabb: np.ndarray | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def ids(self) -> tuple[str, ...]:
@@ -87,14 +93,33 @@ class Scene:
 
     def world_arrays(self) -> tuple[tuple[str, ...], tuple[str, ...], np.ndarray, np.ndarray, np.ndarray]:
         """Every box in the world, from the objects' cached arrays: object ids, ``id/box`` names,
-        centres (S, 3), rotations (S, 3, 3), half extents (S, 3)."""
-        wa = [o.world_arrays() for o in self.objects]
-        objs = tuple(o.id for o in self.objects for _ in o.boxes)
-        names = tuple(n for w in wa for n in w[0])
-        if not wa:
-            return objs, names, np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3))
-        return (objs, names, np.concatenate([w[1] for w in wa]), np.concatenate([w[2] for w in wa]),
-                np.concatenate([w[3] for w in wa]))
+        centres (S, 3), rotations (S, 3, 3), half extents (S, 3); computed once per scene (read-only:
+        every checker of the scene shares them)."""
+        if self._arrays is None:
+            wa = [o.world_arrays() for o in self.objects]
+            objs = tuple(o.id for o in self.objects for _ in o.boxes)
+            names = tuple(n for w in wa for n in w[0])
+            if not wa:
+                arrays = (objs, names, np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3)))
+            else:
+                arrays = (objs, names, np.concatenate([w[1] for w in wa]), np.concatenate([w[2] for w in wa]),
+                          np.concatenate([w[3] for w in wa]))
+            for a in arrays[2:]:
+                a.flags.writeable = False
+            object.__setattr__(self, "_arrays", arrays)
+        assert self._arrays is not None
+        return self._arrays
+
+    def world_aabb(self) -> np.ndarray:
+        """(S, 3) half extents of the world boxes' axis-aligned bounding boxes (about their centres);
+        computed once per scene."""
+        if self._aabb is None:
+            _, _, _, rot, half = self.world_arrays()
+            aabb = np.einsum("sij,sj->si", np.abs(rot), half)
+            aabb.flags.writeable = False
+            object.__setattr__(self, "_aabb", aabb)
+        assert self._aabb is not None
+        return self._aabb
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -356,15 +381,23 @@ class Workcell:
                 o = memo[("assembled", bid)] = SceneObject(bid, "beam", "assembled", beam_pose(b), (beam_box(b),))
             objs.append(o)
         if at_pickup is not None:
-            b = self.design.beam(at_pickup)
-            objs.append(SceneObject(b.id, "beam", "pickup", self.pickup_pose(b.id), (beam_box(b),)))
+            o = memo.get(("pickup", at_pickup))
+            if o is None:
+                b = self.design.beam(at_pickup)
+                o = memo[("pickup", at_pickup)] = SceneObject(b.id, "beam", "pickup", self.pickup_pose(b.id), (beam_box(b),))
+            objs.append(o)
         for t in self.design.tools:
             if t.id in carried:
                 continue
             if t.id in clamps:
-                tm = self.tool_model(t.id)
                 pl = clamps[t.id]
-                objs.append(SceneObject(t.id, "tool", "at_joint", pl.jaw @ tm.attach_in_jaw, tm.boxes, t.type, pl.joint))
+                # per placement object (placements are immutable; the memo holds them, so they stay the same objects)
+                o = memo.get(("at_joint", t.id, pl))
+                if o is None:
+                    tm = self.tool_model(t.id)
+                    o = memo[("at_joint", t.id, pl)] = SceneObject(t.id, "tool", "at_joint", pl.jaw @ tm.attach_in_jaw,
+                                                                   tm.boxes, t.type, pl.joint)
+                objs.append(o)
             else:
                 o = memo.get(("stored", t.id))
                 if o is None:
@@ -374,7 +407,17 @@ class Workcell:
             if "environment" not in memo:
                 memo["environment"] = self.environment()
             objs.extend(memo["environment"])
-        return Scene(tuple(objs))
+        # the last few scenes, by their objects: a checker of the same construction state reuses the scene and its
+        # box arrays (Scene.world_arrays) instead of concatenating them again
+        key = tuple(objs)
+        recent = memo.setdefault("scenes", {})
+        sc = recent.pop(key, None)
+        if sc is None:
+            sc = Scene(key)
+            if len(recent) >= SCENE_MEMO:
+                del recent[next(iter(recent))]
+        recent[key] = sc  # most recent last
+        return sc
 
     def environment(self) -> tuple[SceneObject, ...]:
         """Ground platform (top at z = 0), one rack post per stored tool, the pickup table."""

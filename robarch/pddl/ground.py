@@ -375,8 +375,12 @@ class Grounder:
                 init_keys.append((pred, tuple(args)))
         static = frozenset(k for k in init_keys if k[0] not in self.fluent)
         static_args: dict[str, list] = {}
+        static_pos: dict[tuple, list] = {}  # (predicate, position, value): its facts, in the same order
         for pred, args in sorted(static):
             static_args.setdefault(pred, []).append(args)
+            for i, v in enumerate(args):
+                static_pos.setdefault((pred, i, v), []).append(args)
+        self._static_pos = (static_args, static_pos)
         reach: set[_Key] = set()
         index: dict[tuple, list] = {}
         by_pred: dict[str, list] = {}
@@ -548,6 +552,8 @@ class Grounder:
 
     _deadline: Deadline = NO_DEADLINE
     _ticks: int = 0
+    #: set by the grounding pass: its static facts by predicate, and by predicate, position and value
+    _static_pos: tuple[dict, dict] | None = None
 
     def _tick(self) -> None:
         """Count a unit of grounding work; look at the deadline every 2,048."""
@@ -559,7 +565,17 @@ class Grounder:
         """Bindings of ``f``'s variables (of their types) under which the static
         ``atom`` holds, extending ``b``, in the order of the static facts."""
         names = {v.name: v.types for v in f.variables}
-        for args in static_args.get(atom.predicate, ()):
+        facts = static_args.get(atom.predicate, ())
+        # only the facts that agree with the atom at a position it fixes (a constant or a variable bound by
+        # ``b``): the same bindings in the same order, from fewer facts
+        if self._static_pos is not None and self._static_pos[0] is static_args:
+            by_pos = self._static_pos[1]
+            for i, a in enumerate(atom.args):
+                if a not in names:
+                    fixed = by_pos.get((atom.predicate, i, b.get(a, a)), ())
+                    if len(fixed) < len(facts):
+                        facts = fixed
+        for args in facts:
             self._tick()
             nb = dict(b)
             for name in names:

@@ -14,6 +14,7 @@ directions, and scenes for a given construction state.
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
@@ -65,6 +66,7 @@ class Scene:
     #: :meth:`world_arrays` and :meth:`world_aabb`, computed once (the scene is immutable)
     _arrays: tuple | None = field(default=None, init=False, repr=False, compare=False)
     _aabb: np.ndarray | None = field(default=None, init=False, repr=False, compare=False)
+    _digest: bytes | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def ids(self) -> tuple[str, ...]:
@@ -109,6 +111,21 @@ class Scene:
             object.__setattr__(self, "_arrays", arrays)
         assert self._arrays is not None
         return self._arrays
+
+    def digest(self) -> bytes:
+        """A digest of the scene's boxes (object ids, ``id/box`` names, centres, rotations, half extents, in
+        order): two scenes with the same digest have the same boxes; computed once per scene."""
+        if self._digest is None:
+            objs, names, centre, rot, half = self.world_arrays()
+            h = hashlib.blake2b(digest_size=20)
+            for part in ("\x1f".join(objs), "\x1f".join(names)):
+                h.update(part.encode())
+                h.update(b"\x1e")
+            for arr in (centre, rot, half):
+                h.update(np.ascontiguousarray(arr, dtype=float).tobytes())
+            object.__setattr__(self, "_digest", h.digest())
+        assert self._digest is not None
+        return self._digest
 
     def world_aabb(self) -> np.ndarray:
         """(S, 3) half extents of the world boxes' axis-aligned bounding boxes (about their centres);

@@ -19,6 +19,7 @@ reported at the sampled waypoints).
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -268,6 +269,28 @@ def _clearance(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[st
     return {o: max(float(best[u]), 0.0) for u, o in enumerate(uniq) if has[u]}
 
 
+def _clearance_memo(geo: GeometryStreams, name: str, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
+    """:func:`_clearance`, remembered on ``geo`` by everything it depends on (the motion's joint path, the
+    carried objects' boxes, the allowed pairs and the scene's boxes): the loop certifies the first plan and
+    each better one, which share most motions in the same scenes."""
+    h = hashlib.blake2b(digest_size=20)
+    h.update(np.ascontiguousarray(Q, dtype=float).tobytes())
+    h.update(repr(np.shape(Q)).encode())
+    for a in attached:
+        h.update(f"\x1d{a.id}\x1f{a.kind}".encode())
+        for b in a.boxes:
+            h.update(f"\x1f{b.name}".encode())
+            h.update(np.ascontiguousarray(b.extents, dtype=float).tobytes())
+            h.update(np.ascontiguousarray(b.pose, dtype=float).tobytes())
+    h.update(repr(sorted(tuple(sorted(p)) for p in allowed)).encode())
+    key = (name, h.digest(), scene.digest())
+    memo = geo.clearance_memo
+    hit = memo.get(key)
+    if hit is None:
+        hit = memo[key] = _clearance(geo.cell.model, attached, Q, scene, allowed)
+    return dict(hit)
+
+
 def _clearance_reference(model, attached, Q: np.ndarray, scene: Scene, allowed) -> dict[str, float]:
     """Every pair over all 15 axes (the definition :func:`_clearance` computes faster; kept for tests)."""
     boxes = _pair_inputs(model, attached, Q, scene, allowed)
@@ -456,7 +479,7 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
             continue
         contacts = _contacts(st, cell.design)
         # every robot part that may not touch an object, the designed contacts left out (listed on their own below)
-        clear = _clearance(cell.model, st.attached, m.trajectory.q, st.scene, st.allowed + contacts)
+        clear = _clearance_memo(geo, m.name, st.attached, m.trajectory.q, st.scene, st.allowed + contacts)
         allowed_objs = {x for p in st.allowed for x in p}
         for o in st.scene.objects:
             if o.id not in clear:
@@ -469,8 +492,8 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
             named = {x for p in contacts for x in p}
             others = [(s.link, o) for s in cell.model.shapes for o in named] + [
                 (a.id, o) for a in st.attached for o in named if (a.id, o) not in contacts]
-            touch = _clearance(cell.model, st.attached, m.trajectory.q, Scene(tuple(o for o in st.scene.objects if o.id in named)),
-                               st.allowed + tuple(others))
+            touch = _clearance_memo(geo, m.name, st.attached, m.trajectory.q,
+                                    Scene(tuple(o for o in st.scene.objects if o.id in named)), st.allowed + tuple(others))
             for o in st.scene.objects:
                 if o.id in touch:
                     pairs.append(CheckedPair(st.index, st.action, m.name, o.id, "beam" if o.kind == "beam" else o.kind,

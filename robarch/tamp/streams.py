@@ -282,6 +282,9 @@ class GeometryStreams:
         #: (motion, clearance, carried ids, scene object ids) certified by a dense check (certify) ->
         #: (points checked, largest bound between them)
         self.dense_free: dict[tuple, tuple[int, float]] = {}
+        #: (motion, its joint path, carried objects, allowed pairs, scene boxes) -> the clearance to each
+        #: object over the motion (certify's achieved clearance: a pure function of those)
+        self.clearance_memo: dict[tuple, dict[str, float]] = {}
         #: the robot process's station segments (plan and export take these): pick-up by (beam, grasp),
         #: storage by tool; found once each in the static cell (the certificate re-checks them in each step's scene)
         self.pickups: dict[tuple[str, str], np.ndarray] = {}

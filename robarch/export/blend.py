@@ -8,9 +8,11 @@ assumptions about the controller, stated in docs/export.md:
 1. the blend starts no earlier than where the TCP (flange or tool interface:
    the smaller distance counts) first comes within ``R = 1.6 · zone`` mm of its
    place at ``q_k`` (ABB's predefined zones: the TCP radius, and external-axis and
-   orientation radii at most 1.6 times it; UR: the blend radius) and no earlier
-   than half-way along the segment (both shrink zones to half the distance to
-   the neighbouring points); likewise it ends on the next segment;
+   orientation radii at most 1.6 times it; UR: the blend radius) or a linear
+   axis within ``R`` mm of its value there (ABB's ``zone_leax``; ABB's
+   ``zone_ori``, in degrees, is assumed not to start it earlier), and no earlier than half-way along the segment (the
+   controllers shrink zones to half the distance to the neighbouring points);
+   likewise it ends on the next segment;
 2. in joint space the blended path stays inside the triangle ``(a, q_k, b)``
    (a parabolic blend is the quadratic Bézier with control point ``q_k``).
 
@@ -40,42 +42,55 @@ class BlendOptions:
     #: the TCP distance (mm) from the corner where a blend may start, as a multiple of the zone: ABB's predefined
     #: zones reach at most 1.6 times their TCP radius with their external-axis and orientation radii (z5: 8 mm)
     zone_factor: float = 1.6
-    #: the sampling of the TCP's distance along a segment: each step moves any point at most this fraction of the zone
+    #: the sampling along a segment: each step moves any point at most this fraction of the zone
     step: float = 0.25
     #: how finely the blend's triangle is cut, in turn, until every piece is covered (:func:`triangle_covered`)
     levels: tuple[int, ...] = (1, 2, 4, 8)
 
-
-def segment_reach(model, sweep, corner: np.ndarray, other: np.ndarray, radius: float, options: BlendOptions) -> float:
-    """An upper bound of how far (fraction of the segment ``corner → other``, at most ``options.half``) a blend
-    that starts where the TCP (the flange or the tool interface) first comes within ``radius`` mm of its place at
-    ``corner`` reaches into the segment. The TCP's distance is sampled; between two samples ``h`` apart it cannot
-    dip more than ``L h / 2`` below the smaller one (``L``: the segment's swept-distance bound)."""
-    return float(_reaches(model, sweep, corner[None], other[None], radius, options)[0])
+    def radius(self, zone: float) -> float:
+        """The TCP (and linear axis) distance (mm) from a corner where its blend may start."""
+        return float(zone) * self.zone_factor
 
 
-def _reaches(model, sweep, corners: np.ndarray, others: np.ndarray, radius: float, options: BlendOptions) -> np.ndarray:
+def segment_reach(model, sweep, corner: np.ndarray, other: np.ndarray, zone: float, options: BlendOptions) -> float:
+    """An upper bound of how far (fraction of the segment ``corner → other``, at most ``options.half``) the blend of
+    a corner with ``zone`` (mm) reaches into the segment: it starts at the earliest where the TCP (the flange or
+    the tool interface, the nearer) first comes within ``zone_factor · zone`` mm of its place at ``corner``, or a
+    linear axis within ``zone_factor · zone`` mm of its value there. The TCP's distance is sampled; between two
+    samples ``h`` apart it cannot dip more than ``L h / 2`` below the smaller one (``L``: the segment's
+    swept-distance bound)."""
+    return float(_reaches(model, sweep, corner[None], other[None], zone, options)[0])
+
+
+def _reaches(model, sweep, corners: np.ndarray, others: np.ndarray, zone: float, options: BlendOptions) -> np.ndarray:
     """:func:`segment_reach` of many segments, with one forward-kinematics call."""
+    radius = options.radius(zone)
+    dq = np.abs(others - corners)
+    prismatic = np.asarray(model.joint_prismatic, dtype=bool)
     spans = np.asarray(sweep.delta(others - corners), dtype=float)
+    # a moving linear axis may start blending R mm before its value at the corner (an axis that stays put has none)
+    moving = prismatic[None] & (dq > 1e-9)
+    axis = np.max(np.where(moving, radius / np.maximum(dq, 1e-9), 0.0), axis=1, initial=0.0)
     out = np.full(len(corners), float(options.half))
-    todo = np.flatnonzero(spans > radius)
+    todo = np.flatnonzero((spans > radius) & (axis < options.half))
     if not len(todo):
         return out
-    ns = np.ceil(options.half * spans[todo] / max(options.step * radius, 1e-9)).astype(int)
+    ns = np.ceil(options.half * spans[todo] / (options.step * radius)).astype(int)
     s = [np.linspace(0.0, options.half, n + 1) for n in ns]
     Q = np.concatenate([corners[i][None] + si[:, None] * (others[i] - corners[i])[None] for i, si in zip(todo, s)])
     T = model.fk(Q)
     dist = np.full(len(Q), np.inf)
     starts = np.concatenate([[0], np.cumsum(ns + 1)[:-1]])
+    first = np.repeat(starts, ns + 1)
     for link in {model.link_index(model.flange), model.link_index(model.tool_interface)}:
         p = T[:, link, :3, 3]
-        p0 = np.repeat(p[starts], ns + 1, axis=0)
-        dist = np.minimum(dist, np.linalg.norm(p - p0, axis=1))
+        dist = np.minimum(dist, np.linalg.norm(p - p[first], axis=1))
     for i, si, st, n in zip(todo, s, starts, ns):
+        step = si[1] - si[0]
         d = dist[st: st + n + 1]
-        low = np.minimum(d[:-1], d[1:]) - spans[i] * (si[1] - si[0]) / 2  # the least distance inside each interval
-        inside = np.flatnonzero(low <= radius)
-        out[i] = float(si[inside[-1] + 1]) if len(inside) else 0.0
+        # an interval may hold the start when the TCP may be inside the sphere there
+        inside = np.flatnonzero(np.minimum(d[:-1], d[1:]) - spans[i] * step / 2 <= radius)
+        out[i] = max(float(si[inside[-1] + 1]) if len(inside) else 0.0, min(float(axis[i]), options.half))
     return out
 
 
@@ -123,11 +138,10 @@ def fine_corners(checker, sweep, q: np.ndarray, zone: float, *, clearance: float
         return ()
     if zone <= 0:
         return tuple(range(1, len(q) - 1))
-    radius = float(zone) * opt.zone_factor
     model = checker.model
     c = q[1:-1]
-    r_in = _reaches(model, sweep, c, q[:-2], radius, opt)
-    r_out = _reaches(model, sweep, c, q[2:], radius, opt)
+    r_in = _reaches(model, sweep, c, q[:-2], zone, opt)
+    r_out = _reaches(model, sweep, c, q[2:], zone, opt)
     A = c + r_in[:, None] * (q[:-2] - c)
     B = c + r_out[:, None] * (q[2:] - c)
     # the coarsest cut (one piece, its corner vertex) of every corner at once; the others one by one

@@ -69,7 +69,7 @@ def test_a_corner_whose_blend_could_reach_an_obstacle_is_a_fine_point(corner):
     inside = P[1] + 25.0 * (P[0] - P[1]) / np.linalg.norm(P[0] - P[1]) + 25.0 * (P[2] - P[1]) / np.linalg.norm(P[2] - P[1])
     near = PointObstacle(model, inside, 15.0)
     assert _polyline_gap(near, Q) > 9.0
-    r = segment_reach(model, sweep, Q[1], Q[0], 80.0, BlendOptions())
+    r = segment_reach(model, sweep, Q[1], Q[0], 50.0, BlendOptions())
     assert 80.0 / 300.0 <= r <= 0.5
     assert _blend_gap(near, Q[0], Q[1], Q[2], r, r) < 0  # the blend the controller may run goes through the ball
     assert fine_corners(near, sweep, Q, 50.0, clearance=0.0) == (1,)
@@ -92,8 +92,8 @@ def test_every_kept_corner_is_clear_along_its_blend(corner, offset, radius, zone
     if fine_corners(obstacle, sweep, Q, zone, clearance=0.0):
         return
     opt = BlendOptions()
-    r_in = segment_reach(model, sweep, Q[1], Q[0], zone * opt.zone_factor, opt)
-    r_out = segment_reach(model, sweep, Q[1], Q[2], zone * opt.zone_factor, opt)
+    r_in = segment_reach(model, sweep, Q[1], Q[0], zone, opt)
+    r_out = segment_reach(model, sweep, Q[1], Q[2], zone, opt)
     # a blend may start anywhere up to its reach: the largest and a shorter one
     for f in (1.0, start):
         assert _blend_gap(obstacle, Q[0], Q[1], Q[2], f * r_in, f * r_out) >= -1e-6

@@ -191,9 +191,8 @@ def test_exported_programs_are_clear_along_each_instruction_s_interpolation(box)
                 fine += 1
                 continue
             kept += 1
-            radius = m.zone * opt.zone_factor
-            r_in = segment_reach(cell.model, sweep, q[k], q[k - 1], radius, opt)
-            r_out = segment_reach(cell.model, sweep, q[k], q[k + 1], radius, opt)
+            r_in = segment_reach(cell.model, sweep, q[k], q[k - 1], m.zone, opt)
+            r_out = segment_reach(cell.model, sweep, q[k], q[k + 1], m.zone, opt)
             for f in (1.0, 0.5):
                 a, b = q[k] + f * r_in * (q[k - 1] - q[k]), q[k] + f * r_out * (q[k + 1] - q[k])
                 n = max(2, int(np.ceil(float(sweep.delta(a - q[k]) + sweep.delta(b - q[k])) / 10.0)))

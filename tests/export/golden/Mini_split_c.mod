@@ -442,7 +442,7 @@ MODULE Mini_c
         ! Place CL3 ('c2') to Joint ('b-c')
         ! plan step 8: (attach_clamp_to_joint c2 b c cl3)
         ! A11_M0 free: Free move before: Linear approach to attach CL3 ('c2') to structure
-        MoveAbsJ jA11_M0_1\NoEOffs, v1000, z50, tTC\WObj:=wobj0;
+        MoveAbsJ jA11_M0_1\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA11_M0_2\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA11_M0_3\NoEOffs, v1000, fine, tTC\WObj:=wobj0;
         MoveAbsJ jA11_M0_4\NoEOffs, v1000, fine, tTC\WObj:=wobj0;

@@ -141,6 +141,10 @@ def test_sigint_from_spawn_never_a_traceback_through_robarch(tmp_path):
         if rc == 130 and "Traceback" not in err:
             assert "error: interrupted (SIGINT); nothing written" in err, err
             seen["130"] += 1
+        elif rc == 11 and "time limit reached" in err:
+            # the rare start-up that swallowed the signal before robarch's handler existed (see the
+            # docstring): it ran on as if never interrupted and --timeout ended it, with no plan
+            seen["start-up"] += 1
         else:  # the interpreter's own start-up: killed by the signal, or its traceback
             assert rc in (-signal.SIGINT, 1) or "Traceback" in err, f"{ms} ms: exit {rc}: {err}"
             seen["start-up"] += 1

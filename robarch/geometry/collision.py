@@ -363,11 +363,7 @@ class CollisionChecker:
         tolerance. Two checkers of one model with the same key give the same answers (memo keys)."""
         if self._key is None:
             h = hashlib.blake2b(digest_size=20)
-            for part in ("\x1f".join(self._s_obj), "\x1f".join(self._s_name)):
-                h.update(part.encode())
-                h.update(b"\x1e")
-            for arr in (self._s_centre, self._s_rot, self._s_half):
-                h.update(np.ascontiguousarray(arr, dtype=float).tobytes())
+            h.update(self.scene.digest())  # its boxes (the checker's scene arrays), hashed once per scene
             for a in self.attached:
                 h.update(f"\x1d{a.id}\x1f{a.kind}".encode())
                 for b in a.boxes:

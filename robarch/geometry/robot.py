@@ -25,7 +25,7 @@ from robarch.errors import InputError, Problem
 
 BUILTIN_ROBOTS = {"gantry-irb4600": "gantry_irb4600.urdf"}
 #: RobotModel fields that are caches, not inputs (not pickled)
-_CACHES = ("fk_cache", "fk_memo", "fcl_cache", "segment_memo")
+_CACHES = ("fk_cache", "fk_memo", "fcl_cache", "segment_memo", "sweep_cache")
 #: FK answers remembered: calls of at most this many configurations, this many calls
 FK_MEMO_POINTS = 64
 FK_MEMO_CALLS = 64
@@ -101,6 +101,8 @@ class RobotModel:
     fcl_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
     #: free-move segment results by checker content (geometry/transit.py; pure functions of their keys)
     segment_memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    #: the swept-distance radii of the model's own shapes (geometry/sweep.py SweepBound; built on first use)
+    sweep_cache: list = field(default_factory=list, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not self.axis_code:
@@ -118,6 +120,7 @@ class RobotModel:
         object.__setattr__(self, "fk_memo", {})
         object.__setattr__(self, "fcl_cache", {})
         object.__setattr__(self, "segment_memo", {})
+        object.__setattr__(self, "sweep_cache", [])
 
     def __repr__(self) -> str:
         return f"RobotModel({self.name!r}, {self.dof} joints, {len(self.link_names)} links, {len(self.shapes)} shapes)"

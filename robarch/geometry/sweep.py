@@ -54,31 +54,20 @@ class SweepBound:
 
     def __init__(self, model: RobotModel, attached: tuple[Attached, ...] | list = ()) -> None:
         self.model = model
-        ti = model.link_index(model.tool_interface)
-        bodies = [(s.link_index, np.asarray(s.local, float), np.asarray(s.extents, float) / 2) for s in model.shapes]
-        bodies += [(ti, np.asarray(b.pose, float), np.asarray(b.extents, float) / 2) for a in attached for b in a.boxes]
-        L = len(model.link_parent)
-        off = np.array([float(np.linalg.norm(model.link_origin[i][:3, 3])) for i in range(L)])
-        travel = np.zeros(L)
-        for i in range(L):
-            j = model.link_joint[i]
-            if j >= 0 and model.link_prismatic[i]:
-                travel[i] = max(abs(float(model.lower[j])), abs(float(model.upper[j])))
-        rho = np.zeros((len(bodies), model.dof))
-        for k, (link, local, half) in enumerate(bodies):
-            reach = float(np.linalg.norm(local[:3, 3])) + float(np.linalg.norm(half))  # farthest corner from the link origin
-            chain = []  # links from the body's up to the root
-            i = link
-            while i >= 0:
-                chain.append(i)
-                i = model.link_parent[i]
-            below = reach  # distance bound from the current link's origin to the body
-            for i in chain:  # i's joint moves every link below it, the body included
+        if not model.sweep_cache:  # the model's part: its links' offsets and travels, its own shapes' rows
+            L = len(model.link_parent)
+            off = np.array([float(np.linalg.norm(model.link_origin[i][:3, 3])) for i in range(L)])
+            travel = np.zeros(L)
+            for i in range(L):
                 j = model.link_joint[i]
-                if j >= 0:
-                    rho[k, j] = 1.0 if model.link_prismatic[i] else below
-                below += off[i] + travel[i]
-        self.rho = rho
+                if j >= 0 and model.link_prismatic[i]:
+                    travel[i] = max(abs(float(model.lower[j])), abs(float(model.upper[j])))
+            own = [(s.link_index, np.asarray(s.local, float), np.asarray(s.extents, float) / 2) for s in model.shapes]
+            model.sweep_cache.append((off, travel, _rho(model, own, off, travel)))
+        off, travel, own_rho = model.sweep_cache[0]
+        ti = model.link_index(model.tool_interface)
+        carried = [(ti, np.asarray(b.pose, float), np.asarray(b.extents, float) / 2) for a in attached for b in a.boxes]
+        self.rho = np.concatenate([own_rho, _rho(model, carried, off, travel)]) if carried else own_rho.copy()
 
     def pair_rho(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """(P, dof) relative-motion radii of body pairs: only joints that move one body and not the
@@ -90,6 +79,27 @@ class SweepBound:
     def delta(self, dq: np.ndarray) -> np.ndarray:
         """Largest displacement (mm) of any body point for joint changes ``dq`` (..., dof)."""
         return (np.abs(np.asarray(dq, float)) @ self.rho.T).max(axis=-1)
+
+
+def _rho(model: RobotModel, bodies: list, off: np.ndarray, travel: np.ndarray) -> np.ndarray:
+    """(len(bodies), dof): per body (link, local pose, half extents) and joint, how far a point of the body
+    moves per unit of the joint (1 for a prismatic joint; for a revolute one, a bound of the distance from
+    the joint's axis to the body's farthest corner)."""
+    rho = np.zeros((len(bodies), model.dof))
+    for k, (link, local, half) in enumerate(bodies):
+        reach = float(np.linalg.norm(local[:3, 3])) + float(np.linalg.norm(half))  # farthest corner from the link origin
+        chain = []  # links from the body's up to the root
+        i = link
+        while i >= 0:
+            chain.append(i)
+            i = model.link_parent[i]
+        below = reach  # distance bound from the current link's origin to the body
+        for i in chain:  # i's joint moves every link below it, the body included
+            j = model.link_joint[i]
+            if j >= 0:
+                rho[k, j] = 1.0 if model.link_prismatic[i] else below
+            below += off[i] + travel[i]
+    return rho
 
 
 @dataclass(frozen=True, slots=True)

@@ -49,3 +49,20 @@ def test_cached_scene_same_answers(small_cell, data):
     assert np.array_equal(a.colliding(Q), b.colliding(Q))
     assert np.array_equal(a.slack(Q, clearance=5.0), b.slack(Q, clearance=5.0))
     assert a.key == b.key
+
+
+def test_sweep_bound_rows_do_not_depend_on_the_model_cache(small_cell):
+    from robarch.geometry.collision import attach_tool
+    from robarch.geometry.sweep import SweepBound
+
+    model = small_cell.model
+    tools = [attach_tool(t.id, small_cell.tool_model(t.id)) for t in small_cell.design.tools]
+    warm = [SweepBound(model, [a]).rho for a in tools] + [SweepBound(model).rho]
+    model.sweep_cache.clear()
+    cold = [SweepBound(model, [a]).rho for a in tools] + [SweepBound(model).rho]
+    for x, y in zip(warm, cold):
+        assert np.array_equal(x, y)
+    n = len(model.shapes)
+    for a, rho in zip(tools, warm):  # the model's own rows first, then one per carried box
+        assert rho.shape == (n + len(a.boxes), model.dof)
+        assert np.array_equal(rho[:n], warm[-1])

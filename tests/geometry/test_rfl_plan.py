@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.export.compas_fab_support import load_every_trajectory
 from tests.geometry.conftest import compas_fab_urdf
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -51,23 +52,7 @@ def test_cantibox_left_plans_e06_in_the_rfl_cell_and_exports(tmp_path):
     assert r.exit_code == 0, r.output
     (prog,) = (tmp_path / "prog").glob("*.program.json")
     program = json.loads(prog.read_text())
-    loaded = 0
-    for b in program["beams"]:
-        for a in b["actions"]:
-            for mv in a["movements"]:
-                assert ("trajectory" in mv) == ("target" in mv), mv["id"]  # every robot motion has its trajectory
-                if "trajectory" not in mv:
-                    continue
-                data = mv["trajectory"]
-                t = compas.json_loads(json.dumps({"dtype": mv["trajectory_dtype"], "data": data}))
-                assert isinstance(t, fab.JointTrajectory)
-                assert t.joint_names[0] == "bridge1_joint_EA_X" and len(t.joint_names) == 9
-                q = np.array([p.joint_values for p in t.points])
-                np.testing.assert_array_equal(q, np.array([p["joint_values"] for p in data["points"]]))
-                times = [p.time_from_start.seconds for p in t.points]
-                assert times[0] == 0.0 and all(y > x for x, y in zip(times, times[1:])), mv["id"]
-                assert t.time_from_start > 0, mv["id"]
-                loaded += 1
+    loaded = load_every_trajectory(program, compas, fab, first_joint="bridge1_joint_EA_X", n_joints=9)
     assert loaded > 300
 
 

@@ -139,13 +139,8 @@ def parse_action_map(data: Any, source: str = "<action map>") -> ActionMap:
 
 
 def load_action_map(path: str | Path) -> ActionMap:
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError([located(str(path), "an action-map file", "no such file")]) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError([Problem(str(path), f"cannot read action-map file: {exc}")]) from None
-    from robarch.io import parse_json
+    """Read and check an action-map file (through :func:`robarch.io.read_json`: a missing, unreadable,
+    oversized or too deeply nested file is an input error naming it)."""
+    from robarch.io import read_json
 
-    return parse_action_map(parse_json(text, str(path)), str(path))
+    return parse_action_map(read_json(path, what="JSON action-map file"), str(Path(path)))

@@ -7,11 +7,7 @@ exit 11). The gantry's linear axes carry the same straight retract with the arm 
 
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
 import types
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,6 +15,7 @@ import pytest
 from robarch.design.synth import synthesize
 from robarch.geometry import Kinematics, builtin_robot
 from robarch.geometry.process import PICKUP_DISTANCE, RobotProcess
+from tests.corpus.support import plan_and_export
 
 
 def _stand_in():
@@ -50,21 +47,8 @@ def test_gantry_retract_moves_the_tool_straight_back_with_the_arm_still():
     assert found > 20
 
 
-def _robarch(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    exe = Path(sys.executable).with_name("robarch")
-    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "robarch_cli.main"]
-    return subprocess.run([*cmd, *args], cwd=cwd, capture_output=True, text=True, timeout=600)
-
-
 @pytest.mark.slow
 def test_a_beam_pulled_up_into_its_clamps_is_retracted_by_the_gantry(tmp_path):
     d = synthesize("tower", 30, 1)
-    for name, text in d.files().items():
-        (tmp_path / name).write_text(text)
-    plan = tmp_path / "plan.json"
-    r = _robarch("plan", f"{d.name}.json", "-e", "E06", "--timeout", "300", "-o", str(plan), cwd=tmp_path)
-    assert r.returncode == 0, r.stderr[-2000:]
-    doc = json.loads(plan.read_text())
+    doc = plan_and_export(d, tmp_path)
     assert [a["args"][0] for a in doc["actions"] if a["name"].startswith("assemble_beam")] == d.document["assembly_order"]
-    e = _robarch("export", str(plan), "--format", "rapid", "-o", str(tmp_path / "rapid"), cwd=tmp_path)
-    assert e.returncode == 0, e.stderr[-2000:]  # plan exit 0 => export exit 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from robarch.design import build_design
@@ -83,3 +84,13 @@ def design_file(tmp_path):
         return p
 
     return write
+
+
+def gantry_q(m, **joints):
+    """A configuration of the built-in robot ``m``: every joint at 0 (clipped to its limits), the gantry
+    lifted to z = 4000 mm, then the named joints set."""
+    q = np.clip(np.zeros(m.dof), m.lower, m.upper)
+    q[list(m.joint_names).index("gantry_z")] = 4000.0
+    for name, v in joints.items():
+        q[list(m.joint_names).index(name)] = v
+    return q

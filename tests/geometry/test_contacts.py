@@ -16,14 +16,9 @@ from robarch.geometry.collision import Attached
 from robarch.geometry.contacts import achieved_clearance, certify_motion, robot_self_contacts
 from robarch.geometry.sweep import SweepBound
 from robarch.geometry.tools import Box
+from tests.geometry.conftest import gantry_q
 
 
-def _q(m, **joints):
-    q = np.clip(np.zeros(m.dof), m.lower, m.upper)
-    q[list(m.joint_names).index("gantry_z")] = 4000.0
-    for name, v in joints.items():
-        q[list(m.joint_names).index(name)] = v
-    return q
 
 
 def _beside(m, q, gap: float, *, attached=(), part="link_1", oid="wall"):
@@ -37,7 +32,7 @@ def _beside(m, q, gap: float, *, attached=(), part="link_1", oid="wall"):
 
 def _path(m):
     """A short joint-space motion (the wrist turns; link_1 and what hangs at the flange barely move)."""
-    return np.stack([_q(m, joint_1=0.3, joint_6=0.0), _q(m, joint_1=0.3, joint_6=0.02)])
+    return np.stack([gantry_q(m, joint_1=0.3, joint_6=0.0), gantry_q(m, joint_1=0.3, joint_6=0.02)])
 
 
 @pytest.mark.parametrize("gap", [4.0, 7.0])

@@ -9,14 +9,9 @@ import pytest
 from robarch.geometry import CollisionChecker, Scene, SceneObject, builtin_robot
 from robarch.geometry.sweep import SweepBound, certify_path
 from robarch.geometry.tools import Box
+from tests.geometry.conftest import gantry_q
 
 
-def _q(m, **joints):
-    q = np.clip(np.zeros(m.dof), m.lower, m.upper)
-    q[list(m.joint_names).index("gantry_z")] = 4000.0
-    for name, v in joints.items():
-        q[list(m.joint_names).index(name)] = v
-    return q
 
 
 def _obstacle_on_the_sweep(m, q_mid, size=60.0):
@@ -47,7 +42,7 @@ def test_bound_is_an_upper_bound_of_every_point_displacement():
 
 def test_a_motion_free_at_its_waypoints_that_clips_an_obstacle_between_them_is_caught():
     m = builtin_robot()
-    a, b = _q(m, joint_1=-0.6, joint_3=-0.6), _q(m, joint_1=0.6, joint_3=-0.6)
+    a, b = gantry_q(m, joint_1=-0.6, joint_3=-0.6), gantry_q(m, joint_1=0.6, joint_3=-0.6)
     scene = _obstacle_on_the_sweep(m, (a + b) / 2)
     checker = CollisionChecker(m, scene)
     Q = np.stack([a, b])
@@ -59,8 +54,8 @@ def test_a_motion_free_at_its_waypoints_that_clips_an_obstacle_between_them_is_c
 
 def test_a_clear_motion_is_certified_with_its_bound_and_clearance():
     m = builtin_robot()
-    a, b = _q(m, joint_1=-0.6, joint_3=-0.6), _q(m, joint_1=0.6, joint_3=-0.6)
-    far = _obstacle_on_the_sweep(m, _q(m, joint_1=3.0, joint_3=-0.6))  # behind the start, out of the sweep
+    a, b = gantry_q(m, joint_1=-0.6, joint_3=-0.6), gantry_q(m, joint_1=0.6, joint_3=-0.6)
+    far = _obstacle_on_the_sweep(m, gantry_q(m, joint_1=3.0, joint_3=-0.6))  # behind the start, out of the sweep
     checker = CollisionChecker(m, far)
     for c in (0.0, 10.0):
         r = certify_path(checker, SweepBound(m), np.stack([a, b]), clearance=c)
@@ -71,7 +66,7 @@ def test_a_clear_motion_is_certified_with_its_bound_and_clearance():
 def test_clearance_is_a_distance_not_a_contact(gap):
     """A waypoint ``gap`` mm from an obstacle passes at clearance < gap and fails above it."""
     m = builtin_robot()
-    q = _q(m, joint_1=0.3)
+    q = gantry_q(m, joint_1=0.3)
     W = CollisionChecker(m, Scene(())).robot_world_boxes(q)
     part, name, ext, T = next(x for x in W if x[0] == "link_1")
     # an obstacle box beside link_1's box, along its x axis, gap mm away

@@ -18,7 +18,7 @@ assumptions about the controller, stated in docs/export.md:
 
 :func:`segment_reach` bounds from above how far along each segment ``a`` and ``b``
 can be (the TCP's distance sampled, with the swept-distance bound between
-samples). :func:`triangle_covered` then certifies the triangle: cut into equal
+samples). :func:`fine_corners` then certifies each corner's triangle: cut into equal
 pieces, each piece has a vertex whose clearance slack (gap less the clearance,
 a lower bound; half of it between two robot parts) is at least the
 swept-distance bound (:class:`~robarch.geometry.sweep.SweepBound`, a norm of the
@@ -44,7 +44,7 @@ class BlendOptions:
     zone_factor: float = 1.6
     #: the sampling along a segment: each step moves any point at most this fraction of the zone
     step: float = 0.25
-    #: how finely the blend's triangle is cut, in turn, until every piece is covered (:func:`triangle_covered`)
+    #: how finely the blend's triangle is cut, in turn, until every piece is covered (:func:`fine_corners`)
     levels: tuple[int, ...] = (1, 2, 4, 8)
 
     def radius(self, zone: float) -> float:
@@ -107,25 +107,6 @@ def _covered_at(e: np.ndarray, n: int, d_u: float, d_v: float, d_w: float) -> bo
     has_down = i + j <= n - 2
     down = (E[i + 1, j + 1] >= max(d_u, d_v)) | (E[i, j + 1] >= max(d_u, d_w)) | (E[i + 1, j] >= max(d_v, d_w))
     return bool(np.all(up) and np.all(down | ~has_down))
-
-
-def triangle_covered(checker, sweep, corner: np.ndarray, a: np.ndarray, b: np.ndarray, *, clearance: float,
-                     levels: tuple[int, ...] = (1, 2, 4, 8)) -> bool:
-    """True when every configuration of the joint-space triangle ``(a, corner, b)`` keeps every non-allowed pair
-    at least ``clearance`` apart. The triangle is cut into ``n²`` equal triangles (``n`` in ``levels``, until it
-    holds); one is covered when a vertex's slack is at least the swept-distance bound of its two edges (every
-    point of it differs from that vertex by a convex combination of those edges, and the bound is a norm)."""
-    e1, e2 = a - corner, b - corner
-    for n in levels:
-        u, v = e1 / n, e2 / n
-        d_u, d_v, d_w = (float(x) for x in sweep.delta(np.stack([u, v, v - u])))
-        ij = np.array([(i, j) for i in range(n + 1) for j in range(n + 1 - i)], dtype=float)
-        P = corner[None] + ij[:, :1] * u[None] + ij[:, 1:] * v[None]
-        cap = max(d_u, d_v, d_w) + 1.0
-        e = np.asarray(checker.slack(P, clearance=clearance, cap=cap, refine=True), dtype=float)
-        if _covered_at(e, n, d_u, d_v, d_w):
-            return True
-    return False
 
 
 def fine_corners(checker, sweep, q: np.ndarray, zone: float, *, clearance: float,
@@ -202,4 +183,4 @@ def _allowed(p) -> list[tuple[str, str]]:
     released = [*p.assembled[-1:], *p.clamps]
     allowed += [(h, r) for h in hands for r in released]
     return allowed
-__all__ = ["BlendOptions", "blend_process", "fine_corners", "segment_reach", "triangle_covered"]
+__all__ = ["BlendOptions", "blend_process", "fine_corners", "segment_reach"]

@@ -107,26 +107,6 @@ def clamp_blockers(design: Design, cell: Workcell, rng: np.random.Generator, *, 
     return {b: frozenset(v) for b, v in out.items()}
 
 
-def symbolic_rank(design: Design, *, costs=None, timeout: float | None = None) -> dict[str, int] | None:
-    """Beam id -> its position in a symbolic E05 plan (free order, tools and clamps, no geometry; with
-    ``costs``), a good order for the tools; None when there is none within ``timeout``."""
-    from robarch.generate import generate
-    from robarch.pddl import Grounder, parse_domain, parse_problem
-    from robarch.search import solve
-
-    files = generate(design, "E05")
-    domain = parse_domain(files.domain, f"{design.name}-E05-domain.pddl")
-    task = Grounder(domain, parse_problem(files.problem, f"{design.name}-E05-problem.pddl", domain=domain)).ground()
-    res = solve(task, costs=costs, timeout=timeout)
-    if res.plan is None:
-        return None
-    ids = {b.id.lower(): b.id for b in design.beams}
-    order = [ids[a.args[0]] for a in res.plan.actions if a.name.startswith("assemble") and a.args and a.args[0] in ids]
-    if sorted(order) != sorted(ids.values()):
-        return None
-    return {b: i for i, b in enumerate(order)}
-
-
 def geometric_order(design: Design, cell: Workcell, rng: np.random.Generator, *, stream_options=None,
                     rank: dict[str, int] | None = None, clamp_motions: bool = True) -> tuple[str, ...]:
     """A beam order from the blocking graph (see the module docstring); ``rank`` breaks ties (default: the

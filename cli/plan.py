@@ -96,6 +96,10 @@ def command(term: Terminal, inputs, experiment, search, heuristic, weight, optim
                                                   "FILE.2, …), found none")])
     if out:
         check_file("--out", out)
+    if keep_plans:
+        from robarch_cli.planout import numbered
+
+        check_file("--keep-plans", numbered(out, 1))
     if render_dir:
         check_dir("--render", render_dir)
     exp = (experiment or "").upper()

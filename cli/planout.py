@@ -20,6 +20,8 @@ first plan, so the numbers never mix two runs.
 
 from __future__ import annotations
 
+import glob
+
 from pathlib import Path
 
 from robarch_cli.interrupt import STOP
@@ -53,21 +55,25 @@ class PlanWriter:
         assert self.out is not None
         with STOP.deferred():
             text = self.text(doc)
+            # --out first: a copy that cannot be written never costs the plan itself
+            write_file(self.out, text)
+            self.writes += 1
             if copy:
                 if not self.copies:
                     self._remove_stale_copies()
                 name = numbered(self.out, len(self.copies) + 1)
                 write_file(name, text)
                 self.copies.append(name)
-            write_file(self.out, text)
-            self.writes += 1
 
     def _remove_stale_copies(self) -> None:
+        """Every ``OUT.<n>`` file an earlier run left (numbers with gaps too), so the copies on disk are
+        this run's alone."""
         assert self.out is not None
-        n = 1
-        while Path(numbered(self.out, n)).is_file():
-            Path(numbered(self.out, n)).unlink()
-            n += 1
+        out = Path(self.out)
+        prefix = out.name + "."
+        for p in out.parent.glob(glob.escape(prefix) + "*"):
+            if p.name[len(prefix):].isdigit() and p.is_file():
+                p.unlink()
 
     @staticmethod
     def _same_plan(a: PlanDocument | None, b: PlanDocument) -> bool:

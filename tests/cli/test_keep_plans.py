@@ -70,6 +70,29 @@ def test_anytime_writes_a_numbered_copy_per_better_plan(runner, tmp_path, name):
         assert first["status"] == "stopped_early" and first["stopped"] is None  # as --out was when it was found
 
 
+def test_stale_copies_with_a_gap_are_removed_too(runner, tmp_path):
+    """An earlier run's OUT.2 and OUT.7 without an OUT.1: none survives beside this run's copies."""
+    out = tmp_path / "p.plan"
+    for n in (2, 7):
+        Path(f"{out}.{n}").write_text("(stale)\n")
+    Path(f"{out}.notes").write_text("kept\n")  # not a numbered copy
+    r = runner.invoke(main, ["plan", LEFT, "-e", "E05", "--keep-plans", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    found = sorted(p.name for p in tmp_path.glob("p.plan.*"))
+    assert all("(stale)" not in (tmp_path / f).read_text() for f in found), found
+    assert "p.plan.notes" in found and "p.plan.7" not in found
+    check_copies(out, "E05")
+
+
+def test_an_unwritable_copy_path_is_refused_before_planning(runner, tmp_path):
+    out = tmp_path / "p.json"
+    Path(f"{out}.1").mkdir()  # the first copy's path is a folder
+    r = runner.invoke(main, ["plan", LEFT, "-e", "E05", "--keep-plans", "--out", str(out)])
+    assert r.exit_code == 2, r.output
+    assert "cannot write --keep-plans" in r.stderr and "it is a folder" in r.stderr
+    assert not out.exists()
+
+
 def test_without_keep_plans_no_copies(runner, tmp_path):
     out = tmp_path / "e05.json"
     r = runner.invoke(main, ["plan", LEFT, "-e", "E05", "--out", str(out)])

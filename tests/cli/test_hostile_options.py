@@ -21,6 +21,10 @@ DESIGN = "fixtures/designs/frame3.json"
     ["export", "x.json", "--format", "json", "--out", "o", "--clearance", "inf"],
 ])
 def test_non_finite_numbers_are_bad_input(args):
+    """Refused by the option itself (before the files are read: export's x.json does not exist), naming it."""
     r = CliRunner().invoke(main, args)
     assert r.exit_code == 2, r.output
-    assert "Traceback" not in r.output
+    assert r.exception is None or isinstance(r.exception, SystemExit)
+    option = next(a for a in args if a in ("--timeout", "--weight", "--clearance"))
+    assert f"Invalid value for '{option}'" in r.output
+    assert "expected a finite number" in r.output or "is not in the range" in r.output

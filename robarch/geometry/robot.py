@@ -518,7 +518,7 @@ def load_robot(
         else:  # the URDF spec: a missing lower or upper limit (the other given) is 0
             f = scale if prism[i] else 1.0
             lower[k], upper[k] = (lim.lower or 0.0) * f, (lim.upper or 0.0) * f
-    problems.extend(_number_problems(path, order, origin, axis, actuated, lower, upper))
+    problems.extend(_number_problems(path, order, origin, axis, actuated, lower, upper, jpris))
     if problems:
         raise InputError(problems, str(path))
 
@@ -705,9 +705,10 @@ def _unit_axis(j, path, problems) -> np.ndarray | None:
     return a / n
 
 
-def _number_problems(path, order, origin, axis, actuated, lower, upper) -> list[Problem]:
-    """Joint origins and axes finite and within range, limits not NaN: nothing else reaches the
-    kinematics, FCL or pybullet (a NaN origin was an OverflowError, exit 1)."""
+def _number_problems(path, order, origin, axis, actuated, lower, upper, prismatic) -> list[Problem]:
+    """Joint origins and axes finite and within range, limits not NaN, a prismatic joint's limits finite and
+    within range (a revolute one may be unbounded: continuous): nothing else reaches the kinematics, FCL or
+    pybullet (a NaN origin was an OverflowError, exit 1; an infinite gantry travel was planned with)."""
     out = []
     for i, n in enumerate(order):
         o = origin[i]
@@ -719,6 +720,9 @@ def _number_problems(path, order, origin, axis, actuated, lower, upper) -> list[
     for k, name in enumerate(actuated):
         if np.isnan(lower[k]) or np.isnan(upper[k]) or lower[k] > upper[k]:
             out.append(Problem(f"{path.name}: joint {name}", f"expected limits lower <= upper, found {lower[k]} and {upper[k]}"))
+        elif prismatic[k] and max(abs(lower[k]), abs(upper[k])) > URDF_LIMIT_MM:
+            out.append(Problem(f"{path.name}: joint {name}", f"expected a prismatic joint's limits finite and within "
+                                                             f"±{URDF_LIMIT_MM:g} mm, found {lower[k]:g} and {upper[k]:g}"))
     return out
 
 

@@ -86,3 +86,19 @@ def test_a_hostile_urdf_gives_the_message_alone(tmp_path):
     assert r.returncode == 2
     assert "expected a finite joint origin" in r.stderr
     assert "Warning" not in r.stderr and "overflow" not in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("bad", ["inf", "1e308", "-1e7"])
+def test_a_prismatic_limit_out_of_range_is_a_located_input_error(tmp_path, bad):
+    """An infinite or huge gantry travel was accepted and planned with; a revolute joint may still be
+    unbounded (continuous)."""
+    from robarch.geometry.robot import load_robot
+
+    text = (ROOT / "robarch" / "data" / "robots" / "gantry_irb4600.urdf").read_text()
+    f = tmp_path / "robot.urdf"
+    f.write_text(text.replace('<limit lower="-1.0" upper="10.0"', f'<limit lower="-1.0" upper="{bad}"', 1)
+                 if not bad.startswith("-") else text.replace('<limit lower="-1.0" upper="10.0"', f'<limit lower="{bad}" upper="10.0"', 1))
+    with pytest.raises(InputError) as info:
+        load_robot(f)
+    assert any(p.where == "robot.urdf: joint gantry_x" and "prismatic joint's limits finite" in p.message
+               for p in info.value.problems), info.value

@@ -219,25 +219,7 @@ class CollisionChecker:
         R = W[..., :3, :3]
         ha = _aabb_half(R, self._m_half)
         if self._s_centre.shape[0]:
-            lo, hi = c - ha, c + ha
-            # level 1: each group's union box (gantry structure / arm and attachments) against scene boxes
-            slo, shi = self._s_centre - self._s_aabb - g_env, self._s_centre + self._s_aabb + g_env
-            cand_ns = np.zeros((n, slo.shape[0]), dtype=bool)
-            for g in self._groups:
-                glo, ghi = lo[:, g].min(axis=1), hi[:, g].max(axis=1)
-                # only the scene boxes that meet the group's box over all N configurations
-                near = np.flatnonzero(_all3((glo.min(axis=0) <= shi) & (ghi.max(axis=0) >= slo)))
-                if near.size:
-                    cand_ns[:, near] |= _all3((glo[:, None] <= shi[near][None]) & (ghi[:, None] >= slo[near][None]))
-            ni, si = np.nonzero(cand_ns)
-            if ni.size:
-                # level 2: every robot box of those configurations against the candidate scene box
-                ov = _all3((lo[ni] <= shi[si][:, None]) & (hi[ni] >= slo[si][:, None]))
-                ov &= self._env_mask.T[si]
-                k, mi = np.nonzero(ov)
-                ni, si = ni[k], si[k]
-            else:
-                mi = ni
+            ni, mi, si = self._scene_pairs(c - ha, c + ha, g_env)
             if ni.size:
                 hit = obb_overlap(c[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si], t_env)
                 inexact = ~self._m_exact[mi]
@@ -402,6 +384,27 @@ class CollisionChecker:
             out[k : k + CHUNK] = self._slack_chunk(Q[k : k + CHUNK], float(clearance), float(cap), w, refine)
         return out
 
+    def _scene_pairs(self, lo: np.ndarray, hi: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Broad phase against the scene: the (configuration, robot box, scene box) index triples whose
+        axis-aligned boxes meet, the scene's grown by ``margin``, among the pairs the environment mask
+        checks. ``lo``/``hi`` (N, B, 3): the robot boxes' bounds. Level 1 takes each group's union box
+        (gantry structure / arm and attachments) against the scene boxes near it over all N
+        configurations; level 2 every robot box of those configurations against the candidates."""
+        n = lo.shape[0]
+        slo, shi = self._s_centre - self._s_aabb - margin, self._s_centre + self._s_aabb + margin
+        cand_ns = np.zeros((n, slo.shape[0]), dtype=bool)
+        for grp in self._groups:
+            glo, ghi = lo[:, grp].min(axis=1), hi[:, grp].max(axis=1)
+            near = np.flatnonzero(_all3((glo.min(axis=0) <= shi) & (ghi.max(axis=0) >= slo)))
+            if near.size:
+                cand_ns[:, near] |= _all3((glo[:, None] <= shi[near][None]) & (ghi[:, None] >= slo[near][None]))
+        ni, si = np.nonzero(cand_ns)
+        if not ni.size:
+            return ni, ni, si
+        ov = _all3((lo[ni] <= shi[si][:, None]) & (hi[ni] >= slo[si][:, None])) & self._env_mask.T[si]
+        k, mi = np.nonzero(ov)
+        return ni[k], mi, si[k]
+
     def _slack_chunk(self, Q: np.ndarray, c: float, cap: float, w=None, refine: bool = False) -> np.ndarray:
         W = self._robot_boxes(Q)
         n = Q.shape[0]
@@ -411,27 +414,15 @@ class CollisionChecker:
         ha = _aabb_half(R, self._m_half)
         g = c + cap  # pairs farther apart than this (by bounding boxes) have slack >= cap
         if self._s_centre.shape[0]:
-            lo, hi = cen - ha, cen + ha
-            slo, shi = self._s_centre - self._s_aabb - g, self._s_centre + self._s_aabb + g
-            cand_ns = np.zeros((n, slo.shape[0]), dtype=bool)
-            for grp in self._groups:
-                glo, ghi = lo[:, grp].min(axis=1), hi[:, grp].max(axis=1)
-                near = np.flatnonzero(_all3((glo.min(axis=0) <= shi) & (ghi.max(axis=0) >= slo)))
-                if near.size:
-                    cand_ns[:, near] |= _all3((glo[:, None] <= shi[near][None]) & (ghi[:, None] >= slo[near][None]))
-            ni, si = np.nonzero(cand_ns)
+            ni, mi, si = self._scene_pairs(cen - ha, cen + ha, g)
             if ni.size:
-                ov = _all3((lo[ni] <= shi[si][:, None]) & (hi[ni] >= slo[si][:, None])) & self._env_mask.T[si]
-                k, mi = np.nonzero(ov)
-                ni, si = ni[k], si[k]
-                if ni.size:
-                    wt = None if w is None else w[0][ni, mi]
-                    gap = obb_gap(cen[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si],
-                                  _capped_at(c + cap if wt is None else c + cap * wt))
-                    val = gap - c if wt is None else _weighted(gap - c, wt, cap)
-                    np.minimum.at(out, ni, val)
-                    if refine:
-                        terms.append((ni, mi, si, gap, val, wt, False))
+                wt = None if w is None else w[0][ni, mi]
+                gap = obb_gap(cen[ni, mi], R[ni, mi], self._m_half[mi], self._s_centre[si], self._s_rot[si], self._s_half[si],
+                              _capped_at(c + cap if wt is None else c + cap * wt))
+                val = gap - c if wt is None else _weighted(gap - c, wt, cap)
+                np.minimum.at(out, ni, val)
+                if refine:
+                    terms.append((ni, mi, si, gap, val, wt, False))
         if self._self_a.size:
             a, b = self._self_a, self._self_b
             gs = c + 2 * cap

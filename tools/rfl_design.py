@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
 
 DESIGNS = Path(__file__).resolve().parents[1] / "fixtures" / "designs"
@@ -41,16 +42,25 @@ def moved_design(doc: dict, urdf: str | Path, *, arm: str = "robot11", dx: float
     return out
 
 
+def _offset(text: str) -> float:
+    """A finite offset in mm within the design format's coordinate range (argparse reports the rest)."""
+    v = float(text)
+    if not math.isfinite(v) or abs(v) > 1e6:
+        raise argparse.ArgumentTypeError(f"expected a finite offset within ±1e6 mm, found {text!r}")
+    return v
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", type=Path)
-    ap.add_argument("--box", default="CantiBoxLeft")
+    ap.add_argument("--box", default="CantiBoxLeft", choices=sorted(p.stem for p in DESIGNS.glob("CantiBox*.json")))
     ap.add_argument("--arm", default="robot11")
-    ap.add_argument("--dx", type=float, default=2000.0)
-    ap.add_argument("--dy", type=float, default=3200.0)
+    ap.add_argument("--dx", type=_offset, default=2000.0)
+    ap.add_argument("--dy", type=_offset, default=3200.0)
     a = ap.parse_args()
     doc = json.loads((DESIGNS / f"{a.box}.json").read_text())
-    a.out.write_text(json.dumps(moved_design(doc, rfl_urdf(), arm=a.arm, dx=a.dx, dy=a.dy), indent=1) + "\n")
+    text = json.dumps(moved_design(doc, rfl_urdf(), arm=a.arm, dx=a.dx, dy=a.dy), indent=1, allow_nan=False)
+    a.out.write_text(text + "\n")
 
 
 if __name__ == "__main__":

@@ -77,3 +77,14 @@ def test_the_lift_axis_and_its_sign_come_from_the_urdf():
     home = TransitPlanner(kin, np.random.default_rng(0)).home_for(q, Free())
     assert home[2] == m.lower[2] + 1.0
     assert kin.base_pose(home[None, :3])[0, 2, 3] > kin.base_pose(q[None, :3])[0, 2, 3] + 1000.0
+
+
+@pytest.mark.parametrize("args", [["--dx", "nan"], ["--dy", "inf"], ["--dx", "1e9"], ["--box", "../CantiBoxLeft"]])
+def test_the_rfl_tool_refuses_bad_options(tmp_path, args):
+    import subprocess
+    import sys
+
+    out = tmp_path / "d.json"
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "rfl_design.py"), str(out), *args], capture_output=True, text=True)
+    assert r.returncode == 2 and "error: argument" in r.stderr, r.stderr
+    assert not out.exists()

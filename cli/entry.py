@@ -48,3 +48,11 @@ def run(argv: list[str] | None = None) -> None:
             sys.exit(130)
         sys.stderr.write(f"error: interrupted ({STOP.name}); nothing written\n")
         sys.exit(STOP.nothing_written_code())
+    except Exception:
+        # a signal whose KeyboardInterrupt Python wrapped in another error while a subcommand's modules were
+        # imported (a class body's __set_name__ gives RuntimeError, an extension module ImportError): the
+        # same interruption, as the commands' own wrapper (robarch_cli.terminal) treats it
+        if STOP is None or not STOP.requested:
+            raise
+        sys.stderr.write(f"error: interrupted ({STOP.name}); nothing written\n")
+        sys.exit(STOP.nothing_written_code())

@@ -151,6 +151,50 @@ def test_sigint_from_spawn_never_a_traceback_through_robarch(tmp_path):
         assert not (tmp_path / "x.json").exists()
 
 
+def _run_entry(argv):
+    """``entry.run`` in process; the signal handlers it installs are put back afterwards."""
+    from robarch_cli import entry
+
+    handlers = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
+    try:
+        entry.run(argv)
+    finally:
+        signal.signal(signal.SIGINT, handlers[0])
+        signal.signal(signal.SIGTERM, handlers[1])
+
+
+@pytest.mark.parametrize("wrapped", [RuntimeError, ImportError])
+def test_an_interrupt_python_wrapped_in_another_error_is_the_interruption(monkeypatch, stop_reset, capsys, wrapped):
+    """Found by the spawn test above on a fresh clone: SIGINT during a subcommand module's import, inside a
+    dataclass's ``__set_name__``, reached ``entry.run`` as ``RuntimeError`` (a traceback). An error after
+    a recorded signal is that signal's interruption: exit 130 and one line."""
+    from robarch_cli import interrupt
+    from robarch_cli import main as cli_main
+
+    def import_interrupted(**kwargs):
+        try:
+            interrupt.STOP._handle(signal.SIGINT, None)
+        except KeyboardInterrupt as exc:
+            raise wrapped("Error calling __set_name__") from exc
+
+    monkeypatch.setattr(cli_main.main, "main", import_interrupted)
+    with pytest.raises(SystemExit) as info:
+        _run_entry(["plan", "x"])
+    assert info.value.code == 130
+    assert capsys.readouterr().err == "error: interrupted (SIGINT); nothing written\n"
+
+
+def test_an_error_without_a_signal_is_not_an_interruption(monkeypatch, stop_reset):
+    from robarch_cli import main as cli_main
+
+    def broken(**kwargs):
+        raise RuntimeError("a bug")
+
+    monkeypatch.setattr(cli_main.main, "main", broken)
+    with pytest.raises(RuntimeError, match="a bug"):
+        _run_entry(["plan", "x"])
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("after", [0.8, 1.2, 1.6])
 def test_sigint_during_the_heavy_imports_is_not_lost(tmp_path, after):

@@ -177,6 +177,7 @@ def test_an_interrupt_python_wrapped_in_another_error_is_the_interruption(monkey
         except KeyboardInterrupt as exc:
             raise wrapped("Error calling __set_name__") from exc
 
+    interrupt.STOP.signum, interrupt.STOP._defer = None, 0  # an earlier in-process run may have committed
     monkeypatch.setattr(cli_main.main, "main", import_interrupted)
     with pytest.raises(SystemExit) as info:
         _run_entry(["plan", "x"])
@@ -190,6 +191,9 @@ def test_an_error_without_a_signal_is_not_an_interruption(monkeypatch, stop_rese
     def broken(**kwargs):
         raise RuntimeError("a bug")
 
+    from robarch_cli import interrupt
+
+    interrupt.STOP.signum, interrupt.STOP._defer = None, 0
     monkeypatch.setattr(cli_main.main, "main", broken)
     with pytest.raises(RuntimeError, match="a bug"):
         _run_entry(["plan", "x"])

@@ -373,7 +373,7 @@ def solve(
 
                     sym = find_symmetries(task, c) or None
                     if sym is not None:
-                        note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
+                        note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.group)}; group of order {sym.order}")
                         config += f"+symmetry({sym.order})"
                 upper = INF
                 out = None
@@ -449,7 +449,7 @@ def solve(
 
                     sym = find_symmetries(task, c) or None if symmetry else None
                     if sym is not None:
-                        note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.classes)}; group of order {sym.order}")
+                        note(f"symmetry: {' '.join('{' + ','.join(cl) + '}' for cl in sym.group)}; group of order {sym.order}")
                     # weighted searches add g: each view's heuristic counts its own costs
                     def sub_h(u: bool):
                         if heuristic == "rb" and var is not None:

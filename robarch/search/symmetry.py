@@ -8,9 +8,14 @@ swapped arguments, the swapped preconditions and effects, and the same cost
 different types already differ there). Nothing is domain-specific: the test
 runs on the ground task any PDDL file produces.
 
-Transpositions that pass the test join objects into classes; the
-transpositions of a class generate all its permutations, and products over
-classes are symmetries too. When that group is small (``max_group``), a
+Only objects of one colour are tested: colour refinement over the task's
+relations (static, initial and goal facts, operators) separates objects
+that no symmetry can swap. Transpositions that pass the test join objects
+into classes; the transpositions of a class generate all its permutations,
+and products over classes are symmetries too. The group is built from the
+classes whose objects occur in state facts (the others, e.g. trajectories
+that are only operator arguments, move no state), as many as fit
+``max_group`` elements, the classes moving the most facts first. A
 state's canonical form is the smallest integer among its images, which is
 the same for every state of an orbit: searches that key states by it expand
 each orbit once (orbit search). Plans are rebuilt in real states afterwards
@@ -20,6 +25,7 @@ each orbit once (orbit search). Plans are rebuilt in real states afterwards
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 
 from robarch.pddl.ground import Task
@@ -47,9 +53,12 @@ class Permutation:
 class Symmetries:
     """Interchangeable objects of a task and the canonical form of states."""
 
-    def __init__(self, classes: tuple[tuple[str, ...], ...], elements: tuple[Permutation, ...]):
+    def __init__(self, classes: tuple[tuple[str, ...], ...], elements: tuple[Permutation, ...],
+                 group: tuple[tuple[str, ...], ...] = ()):
         #: classes of interchangeable objects (two or more each)
         self.classes = classes
+        #: the classes whose permutations make up the group (those that move state facts, within the size limit)
+        self.group = group
         #: the group's non-identity elements as fact permutations
         self.elements = elements
 
@@ -101,19 +110,32 @@ def _swap_map(task: Task, a: str, b: str, fact_index, op_index, c: Compiled):
     return fmap
 
 
-def _signature(task: Task, obj: str, static_atoms) -> tuple:
-    """What a swap could preserve cheaply: the predicates and positions an
-    object appears at (static, initial, goal) and operator names/positions."""
-    sig = []
-    for pred, args in static_atoms:
-        sig.extend(("s", pred, i) for i, x in enumerate(args) if x == obj)
-    for f in task.init:
-        pred, args = task.atoms[f]
-        sig.extend(("i", pred, i) for i, x in enumerate(args) if x == obj)
-    for f in task.goal:
-        pred, args = task.atoms[f]
-        sig.extend(("g", pred, i) for i, x in enumerate(args) if x == obj)
-    return tuple(sorted(sig))
+def _colours(task: Task, objects: list[str], static_atoms) -> dict[str, int]:
+    """Colour refinement of the objects over the task's relations (static, initial and goal facts,
+    operators with their names and costs): an object's colour is refined by the colours of the
+    objects it occurs with, position by position, until the partition is stable. A swap that maps
+    the task onto itself keeps every colour, so only objects of one colour need testing."""
+    rels: list[tuple[tuple, tuple[str, ...]]] = [(("s", pred), args) for pred, args in static_atoms]
+    rels += [(("i", task.atoms[f][0]), task.atoms[f][1]) for f in task.init]
+    rels += [(("g", task.atoms[f][0]), task.atoms[f][1]) for f in task.goal]
+    rels += [(("n", task.atoms[f][0]), task.atoms[f][1]) for f in task.goal_neg]
+    rels += [(("o", op.name, op.cost), op.args) for op in task.operators]
+    col = {x: 0 for x in objects}
+    count = 1
+    for _ in range(len(objects)):
+        sig: dict[str, list] = {x: [] for x in objects}
+        for label, args in rels:
+            cs = tuple(col.get(y, y) for y in args)  # an object that is never an operator argument: itself
+            for i, x in enumerate(args):
+                if x in sig:
+                    sig[x].append((label, i, cs))
+        keys = {x: (col[x], tuple(sorted(v, key=repr))) for x, v in sig.items()}
+        order = {k: n for n, k in enumerate(sorted(set(keys.values()), key=repr))}
+        col = {x: order[keys[x]] for x in objects}
+        if len(order) == count:
+            break
+        count = len(order)
+    return col
 
 
 def find_symmetries(task: Task, c: Compiled | None = None, *, max_group: int = 5040, max_checks: int = 2000) -> Symmetries:
@@ -134,9 +156,10 @@ def find_symmetries(task: Task, c: Compiled | None = None, *, max_group: int = 5
     for op in task.operators:
         objects.update(op.args)
     static_atoms = [a for a in task.static if isinstance(a, tuple) and len(a) == 2]
-    groups: dict[tuple, list[str]] = {}
+    colours = _colours(task, sorted(objects), static_atoms)
+    groups: dict[int, list[str]] = {}
     for obj in sorted(objects):
-        groups.setdefault(_signature(task, obj, static_atoms), []).append(obj)
+        groups.setdefault(colours[obj], []).append(obj)
     fact_index = {atom: i for i, atom in enumerate(task.atoms)}
     op_index = {(op.name, op.args): o for o, op in enumerate(task.operators)}
     parent = {}
@@ -167,16 +190,29 @@ def find_symmetries(task: Task, c: Compiled | None = None, *, max_group: int = 5
     classes = tuple(sorted(tuple(sorted(m)) for m in members.values() if len(m) >= 2))
     if not classes:
         return Symmetries((), ())
-    size = 1
-    for cl in classes:
-        for k in range(2, len(cl) + 1):
+    # The group acts on states through the facts its objects occur in: a class whose objects occur in
+    # no fact (e.g. interchangeable trajectories, only ever operator arguments) moves no state and is
+    # left out. The others join the group while it stays within ``max_group`` — the classes moving the
+    # most facts first; any product of whole classes is a subgroup, so this is sound.
+    moves = {x: 0 for cl in classes for x in cl}
+    for _, args in task.atoms:
+        for x in set(args):
+            if x in moves:
+                moves[x] += 1
+    acting = sorted((cl for cl in classes if moves[cl[0]]), key=lambda cl: (-moves[cl[0]] * len(cl), cl))
+    used, size = [], 1
+    for cl in acting:
+        k = math.factorial(len(cl))
+        if size * k <= max_group:
+            used.append(cl)
             size *= k
-    if size > max_group:
+    if not used:
         return Symmetries(classes, ())
+    group = tuple(sorted(used))
     elements = []
-    for perms in itertools.product(*(itertools.permutations(cl) for cl in classes)):
+    for perms in itertools.product(*(itertools.permutations(cl) for cl in group)):
         sw = {}
-        for cl, p in zip(classes, perms):
+        for cl, p in zip(group, perms):
             sw.update({x: y for x, y in zip(cl, p) if x != y})
         if not sw:
             continue
@@ -188,7 +224,7 @@ def find_symmetries(task: Task, c: Compiled | None = None, *, max_group: int = 5
                 moved |= 1 << i
                 image[1 << i] = 1 << fact_index[(pred, args2)]
         elements.append(Permutation(moved, image))
-    return Symmetries(classes, tuple(elements))
+    return Symmetries(classes, tuple(elements), group)
 
 
 def retrace(c: Compiled, sym: Symmetries, canon_path: list[int]) -> list[int]:

@@ -82,3 +82,81 @@ def test_retrace_rejects_a_path_that_leaves_the_orbits(gripper):
     sym = find_symmetries(t, c)
     with pytest.raises(AssertionError):
         retrace(c, sym, [sym.canon(c.init), sym.canon(c.init) ^ 1])
+
+
+_ROUTES_DOMAIN = """
+(define (domain gripper-routes)
+  (:requirements :strips :typing :action-costs)
+  (:types room ball hand route)
+  (:predicates (at-robby ?r - room) (at ?b - ball ?r - room) (free ?h - hand) (carry ?b - ball ?h - hand)
+               (route ?p - route ?from ?to - room))
+  (:functions (total-cost))
+  (:action move :parameters (?from ?to - room ?p - route)
+    :precondition (and (at-robby ?from) (route ?p ?from ?to))
+    :effect (and (at-robby ?to) (not (at-robby ?from)) (increase (total-cost) 3)))
+  (:action pick :parameters (?b - ball ?r - room ?h - hand)
+    :precondition (and (at ?b ?r) (at-robby ?r) (free ?h))
+    :effect (and (carry ?b ?h) (not (at ?b ?r)) (not (free ?h)) (increase (total-cost) 1)))
+  (:action drop :parameters (?b - ball ?r - room ?h - hand)
+    :precondition (and (carry ?b ?h) (at-robby ?r))
+    :effect (and (at ?b ?r) (free ?h) (not (carry ?b ?h)) (increase (total-cost) 2))))
+"""
+
+
+def _routes_task(pairs: int, rooms: int = 2):
+    """Gripper with ``pairs`` duplicated routes between each two rooms (like two trajectories sampled for one
+    motion): routes are interchangeable but only ever operator arguments."""
+    from robarch.pddl import parse_domain, parse_problem
+
+    d = parse_domain(_ROUTES_DOMAIN, "routes.pddl")
+    names = [f"room{i}" for i in range(rooms)]
+    routes, facts = [], []
+    for i in range(rooms):
+        for j in range(rooms):
+            if i != j:
+                for k in range(pairs):
+                    p = f"a{i}x{j}x{k}"  # named to sort before the balls: their swaps are tried first
+                    routes.append(p)
+                    facts.append(f"(route {p} {names[i]} {names[j]})")
+    text = f"""(define (problem routes) (:domain gripper-routes)
+      (:objects {' '.join(names)} - room b1 b2 b3 b4 - ball left right - hand {' '.join(routes)} - route)
+      (:init (at-robby room0) (free left) (free right) (at b1 room0) (at b2 room0) (at b3 room0) (at b4 room0)
+             {' '.join(facts)} (= (total-cost) 0))
+      (:goal (and (at b1 room1) (at b2 room1) (at b3 room1) (at b4 room1)))
+      (:metric minimize (total-cost)))"""
+    return ground(d, parse_problem(text, "routes_p.pddl", domain=d))
+
+
+def test_objects_that_move_no_state_fact_stay_out_of_the_group():
+    # 2 routes per direction: the route pairs are symmetric but permute operators only; with them the group
+    # would have 24 * 2 * 2 * 2 = 192 elements that canonicalise no state differently
+    t = _routes_task(2)
+    sym = find_symmetries(t)
+    assert ("a0x1x0", "a0x1x1") in sym.classes and ("a1x0x0", "a1x0x1") in sym.classes
+    assert sym.group == (("b1", "b2", "b3", "b4"), ("left", "right"))
+    assert sym.order == 48
+
+
+def test_many_interchangeable_routes_do_not_lose_the_group():
+    # 12 routes each way: 2 * 12! permutations of routes alone, far past max_group; before, this gave no group at all
+    t = _routes_task(12)
+    sym = find_symmetries(t)
+    assert sym.group == (("b1", "b2", "b3", "b4"), ("left", "right")) and sym.order == 48
+    assert len(sym.classes) == 4
+
+
+def test_colour_refinement_leaves_few_candidate_swaps():
+    # 4 rooms in a ring of distinct routes: no two routes are swappable (each links its own pair of rooms),
+    # so colour refinement tells them apart and a budget of a handful of full checks still finds the group
+    t = _routes_task(1, rooms=4)
+    sym = find_symmetries(t, max_checks=12)
+    assert sym.group and ("b1", "b2", "b3", "b4") in sym.group and ("left", "right") in sym.group
+
+
+def test_the_group_keeps_within_max_group():
+    t = _routes_task(1)
+    sym = find_symmetries(t, max_group=30)
+    # 4! * 2 = 48 > 30: the balls' class (moving the most facts) alone, 24 elements
+    assert sym.group == (("b1", "b2", "b3", "b4"),) and sym.order == 24
+    plan = solve(t, optimal=True)
+    assert plan.status is Status.SOLVED_OPTIMALLY

@@ -86,8 +86,10 @@ def polish(c: Compiled, ops: list[int], var, budget: Budget) -> list[int]:
     return ops
 
 
-def improvement_round(view: View, size: int, options: ImproveOptions, budget: Budget, *, periods: bool = True) -> list[int]:
-    """One round on ``view``'s incumbent (see the module docstring); raises :class:`Limit` at the deadline."""
+def improvement_round(view: View, size: int, options: ImproveOptions, budget: Budget, *, periods: bool = True,
+                      memo=None) -> list[int]:
+    """One round on ``view``'s incumbent (see the module docstring); raises :class:`Limit` at the deadline.
+    ``memo``: a :class:`robarch.search.periods.GapMemo` the period walks of several rounds share."""
     c, var, sym = view.compiled, view.var, view.sym
     cand = list(view.ops)
     if options.polish_first:
@@ -97,7 +99,7 @@ def improvement_round(view: View, size: int, options: ImproveOptions, budget: Bu
         from robarch.search.periods import improve_periods
 
         cand = improve_periods(c, cand, var, budget=budget, rng=random.Random(options.seed), moves=options.period_moves,
-                               gap_states=options.gap_states, sym=sym, record=lambda o: True)
+                               gap_states=options.gap_states, sym=sym, record=lambda o: True, memo=memo)
     cand = neighbourhood_search(c, cand, max_states=size, budget=budget, sym=sym)
     return polish(c, cand, var, budget)
 
@@ -132,6 +134,11 @@ def improve_plan(incumbent: Incumbent, *, options: ImproveOptions, deadline: flo
     size = options.first_states
     no_periods: set = set()
     periods_on = None
+    memo = None
+    if options.period_moves:
+        from robarch.search.periods import GapMemo
+
+        memo = GapMemo()  # the rounds' walks share their gap plans, across the tasks a caller's RETRY gives
     while size <= options.max_states:
         if stopped is not None and stopped():
             return False
@@ -144,7 +151,8 @@ def improve_plan(incumbent: Incumbent, *, options: ImproveOptions, deadline: flo
             periods_on, no_periods = c, set()
         try:
             key = tuple(view.ops)
-            cand = improvement_round(view, size, options, budget or Budget(deadline, None), periods=key not in no_periods)
+            cand = improvement_round(view, size, options, budget or Budget(deadline, None), periods=key not in no_periods,
+                                     memo=memo)
         except Limit:
             return False
         if options.period_moves and plan_cost(c, cand) >= cost - 1e-9:

@@ -80,13 +80,88 @@ def skeleton(c: Compiled, ops: list[int], var) -> list[Period] | None:
     return out
 
 
+class GapMemo:
+    """Gap plans kept from one period walk to the next, across tasks that change under the walks.
+
+    The TAMP loop's improvement repeats its walk after each collision it finds, on a task with that
+    collision folded in: the walk is seeded, so it tries the same skeletons and plans the same gaps
+    again. The memo keeps each gap's answer under names that outlive a task — facts by their names,
+    operators by name and arguments — so a later walk takes a remembered gap plan after running it
+    in its own task (where it still runs and reaches the target) and plans anew where it does not.
+    A gap that found no plan within the state budget is not planned again either (tasks only gain
+    constraints during one improvement; this is a search budget, never a claim of impossibility).
+    Entries are kept per set of operators left out, since a walk's banned entries depend on its
+    skeleton. Everything is a function of the calls made, so runs stay reproducible."""
+
+    def __init__(self) -> None:
+        self._index: dict[str, int] = {}  # fact name -> bit of the memo's own numbering
+        self.entries: dict[tuple, dict[tuple[int, int, int], tuple[tuple[str, tuple[str, ...]], ...] | None]] = {}
+        self._c: Compiled | None = None
+        self._bits: list[int | None] = []
+        self._keep = 0  # with ``_fast``: the task's bits that are the memo's own, unchanged
+        self._fast = False
+        self._op_of: dict[tuple[str, tuple[str, ...]], int] = {}
+        self.hits = 0
+
+    def bind(self, c: Compiled) -> None:
+        """Translate between ``c``'s numbering and the memo's: the facts of the first task bound, by name.
+        A fact a later task adds (the complement fact of a collision folded in) is left out of the keys:
+        it follows from the others in every reachable state."""
+        if self._c is c:
+            return
+        self._c = c
+        if not self._index:
+            self._index = {name: i for i, name in enumerate(c.task.facts)}
+        bits = [self._index.get(name) for name in c.task.facts]
+        self._bits = bits
+        n = next((i for i, b in enumerate(bits) if b != i), len(bits))
+        self._fast = all(b is None for b in bits[n:])
+        self._keep = (1 << n) - 1
+        self._op_of = {(op.name, op.args): k for k, op in enumerate(c.task.operators)}
+
+    def to_memo(self, x: int) -> int:
+        if self._fast:
+            return x & self._keep
+        r, bits = 0, self._bits
+        while x:
+            low = x & -x
+            b = bits[low.bit_length() - 1]
+            if b is not None:
+                r |= 1 << b
+            x ^= low
+        return r
+
+    def table(self, banned_keys: frozenset) -> dict:
+        return self.entries.setdefault(banned_keys, {})
+
+    def names(self, ops: list[int]) -> tuple[tuple[str, tuple[str, ...]], ...]:
+        t = self._c.task  # type: ignore[union-attr]
+        return tuple((t.operators[o].name, t.operators[o].args) for o in ops)
+
+    def indices(self, names) -> list[int] | None:
+        out = []
+        for key in names:
+            k = self._op_of.get(key)
+            if k is None:
+                return None
+            out.append(k)
+        return out
+
+
 class _Gaps:
     """Plans for the gaps between periods: A* with ``heuristic`` (h_add by
-    default), entries into the periods' values left out, results cached."""
+    default), entries into the periods' values left out, results cached
+    (and kept in ``memo`` across walks when given)."""
 
     def __init__(self, c: Compiled, banned: set[int], *, max_states: int, budget: Budget, counters: Counters,
-                 sym=None, heuristic=None):
+                 sym=None, heuristic=None, memo: GapMemo | None = None):
         self.c = c
+        self.memo = memo
+        self.banned = banned
+        self.memo_table: dict | None = None
+        if memo is not None:
+            memo.bind(c)
+            self.memo_table = memo.table(frozenset((c.task.operators[o].name, c.task.operators[o].args) for o in banned))
         self.sym = sym
         self.heuristic = heuristic or (lambda sub: Relaxed(sub, "add"))
         self.max_states = max_states
@@ -133,6 +208,17 @@ class _Gaps:
         if key in self.cache:
             return self.cache[key]
         c = self.c
+        mkey = None
+        if self.memo_table is not None and not (s & pos == pos and not s & neg):
+            m = self.memo
+            assert m is not None
+            mkey = (m.to_memo(s), m.to_memo(pos), m.to_memo(neg))
+            if mkey in self.memo_table:
+                out = self._remembered(self.memo_table[mkey], s, pos, neg)
+                if out is not False:
+                    m.hits += 1
+                    self.cache[key] = out
+                    return out
         if s & pos == pos and not s & neg:
             out = ([], s)
         else:
@@ -157,7 +243,22 @@ class _Gaps:
                 # image of the target: only a path that reaches the target itself counts
                 out = (found.ops, r) if r & pos == pos and not r & neg else None
         self.cache[key] = out
+        if mkey is not None and self.memo_table is not None and self.memo is not None:
+            self.memo_table[mkey] = None if out is None else self.memo.names(out[0])
         return out
+
+    def _remembered(self, entry, s: int, pos: int, neg: int):
+        """A memo entry on this task: the plan and the state it reaches, None (no plan within the budget
+        before), or False when the remembered plan does not apply here (plan anew)."""
+        if entry is None:
+            return None
+        ops = self.memo.indices(entry) if self.memo is not None else None
+        if ops is None or any(o in self.banned for o in ops):
+            return False
+        r = _run(self.c, ops, s)
+        if r is None or r & pos != pos or r & neg:
+            return False
+        return ops, r
 
 
 class _Build:
@@ -249,6 +350,7 @@ def improve_periods(
     heuristic=None,
     patience: int | None = None,
     probe: bool = False,
+    memo: GapMemo | None = None,
 ) -> list[int]:
     """Up to ``moves`` candidate skeletons around the skeleton of ``ops``;
     returns the cheapest plan found (``ops`` itself when none is cheaper).
@@ -260,8 +362,8 @@ def improve_periods(
     Every plan cheaper than all before goes to ``record`` when given; the
     walk stops when ``record`` returns a true value. Gaps are planned by A* with
     ``heuristic(sub)`` (default h_add) within ``gap_states`` states, on
-    canonical states under ``sym`` where the gap's target is symmetric. Raises :class:`Limit` only for the
-    deadline of ``budget``."""
+    canonical states under ``sym`` where the gap's target is symmetric; ``memo`` (a :class:`GapMemo`)
+    keeps gap plans for later walks. Raises :class:`Limit` only for the deadline of ``budget``."""
     counters = counters if counters is not None else Counters()
     if var is None:
         return ops
@@ -269,7 +371,8 @@ def improve_periods(
     if not periods or len(periods) < 2:
         return ops
     banned = {o for o, f, t in var.transitions if t in {p.value for p in periods}}
-    gaps = _Gaps(c, banned, max_states=gap_states, budget=budget, counters=counters, sym=sym, heuristic=heuristic)
+    gaps = _Gaps(c, banned, max_states=gap_states, budget=budget, counters=counters, sym=sym, heuristic=heuristic,
+                 memo=memo)
     cur = _from_plan(c, ops, periods)
     if probe:
         k = max(range(len(periods)), key=lambda i: (len(cur.gap_ops[i]), -i))

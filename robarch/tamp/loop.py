@@ -73,8 +73,10 @@ from robarch.tamp.streams import SAMPLER, Binding, GeometryStreams, Motion, buil
 
 #: plan improvement after the first certified plan: first and largest neighbourhood (states)
 #: (fixed order: one size; the neighbourhoods are nested, so the smaller rounds found nothing the 16384-state one misses
-#: on CantiBox, and cost 0.1–0.25 s; free order climbs from small rounds, where each accepted candidate moves the plan)
-IMPROVE_STATES: Mapping[str, tuple[int, int]] = {"fixed": (16384, 16384), "free": (1000, 262144)}
+#: on CantiBox, and cost 0.1–0.25 s; free order climbs from small rounds, where each accepted candidate moves the plan;
+#: every candidate the three CantiBox boxes without an order accepted came from 64000 states or fewer, and the rounds of
+#: 128000 and 256000 states that found nothing more took ~30 s of a 70–90 s run)
+IMPROVE_STATES: Mapping[str, tuple[int, int]] = {"fixed": (16384, 16384), "free": (1000, 65536)}
 #: sampling levels without a deadline (with one, the loop goes on up to :data:`TIMED_LEVELS` or the deadline)
 DEFAULT_LEVELS = 4
 TIMED_LEVELS = 12

@@ -16,7 +16,7 @@ from robarch.search import validate_plan
 from robarch.search.compiled import Compiled
 from robarch.search.engine import Budget, Counters, plan_cost, replay
 from robarch.search.invariants import black_variable
-from robarch.search.periods import _build, _from_plan, _Gaps, improve_periods, skeleton
+from robarch.search.periods import GapMemo, _build, _from_plan, _Gaps, improve_periods, skeleton
 from robarch.search.symmetry import find_symmetries
 from tests.search.test_redblack import D1, D3, EMPTY, HA, HB, _tools_task
 
@@ -251,3 +251,70 @@ def test_probe_skips_a_walk_whose_gaps_the_heuristic_cannot_plan():
             assert len(made) == 1
         else:
             assert len(made) > 1
+
+
+def _gripper_walk(t, memo, seed=0):
+    from tests.search.test_windows import _one_ball_at_a_time
+
+    c = Compiled(t)
+    ops = [next(k for k, op in enumerate(t.operators) if (op.name, op.args) == key)
+           for key in ((a.name, a.args) for a in _ops_named(_gripper(), _one_ball_at_a_time(_gripper())))]
+    return c, improve_periods(c, ops, black_variable(c), budget=Budget(None, None), rng=random.Random(seed), moves=40,
+                              memo=memo)
+
+
+def _ops_named(t, ops):
+    return [t.operators[o] for o in ops]
+
+
+def test_a_gap_memo_answers_a_repeated_walk_without_searching():
+    t = _gripper()
+    memo = GapMemo()
+    c, first = _gripper_walk(t, memo)
+    searched = sum(len(tab) for tab in memo.entries.values())
+    assert searched > 0 and memo.hits == 0
+    _, again = _gripper_walk(t, memo)
+    assert again == first and memo.hits == searched  # every gap of the second walk came from the memo
+    _, plain = _gripper_walk(t, None)
+    assert plain == first  # the memo changes nothing on the task it was filled on
+
+
+def _goal_gap(t, memo):
+    c = Compiled(t)
+    gaps = _Gaps(c, set(), max_states=1000, budget=Budget(None, None), counters=Counters(), memo=memo)
+    return c, gaps.plan(c.init, c.goal_mask, c.goal_neg_mask)
+
+
+def test_a_remembered_gap_that_no_longer_runs_is_planned_anew():
+    """The next task forbids the remembered plan's first pick (as a collision found would): the plan
+    fails to run there and another is planned, one that runs in the new task."""
+    t = _gripper()
+    memo = GapMemo()
+    _, (first, _) = _goal_gap(t, memo)
+    banned = (t.operators[first[0]].name, t.operators[first[0]].args)
+    never = len(t.facts)
+    ops = tuple(replace(op, pre=(*op.pre, never)) if (op.name, op.args) == banned else op for op in t.operators)
+    t2 = replace(t, facts=(*t.facts, "(blocked)"), atoms=(*t.atoms, ("blocked", ())), operators=ops)
+    c2, (again, s) = _goal_gap(t2, memo)
+    assert memo.hits == 0 and c2.is_goal(s) and replay(c2, again)[0]
+    assert banned not in {(t2.operators[o].name, t2.operators[o].args) for o in again}
+    # the new plan is remembered in its place: a third task like the second takes it from the memo
+    _, (third, _) = _goal_gap(replace(t2), memo)
+    assert memo.hits == 1 and third == again
+
+
+def test_a_gap_memo_translates_a_task_whose_facts_are_numbered_otherwise():
+    t = _gripper()
+    memo = GapMemo()
+    _, (first, _) = _goal_gap(t, memo)
+    perm = list(reversed(range(len(t.facts))))  # fact i of t is fact perm[i] of t2
+
+    def m(ids):
+        return tuple(sorted(perm[i] for i in ids))
+
+    ops = tuple(replace(op, pre=m(op.pre), pre_neg=m(op.pre_neg), add=m(op.add), delete=m(op.delete)) for op in t.operators)
+    t2 = replace(t, facts=tuple(reversed(t.facts)), atoms=tuple(reversed(t.atoms)), operators=ops,
+                 init=frozenset(perm[i] for i in t.init), goal=m(t.goal), goal_neg=m(t.goal_neg))
+    c2, (again, s) = _goal_gap(t2, memo)
+    assert memo.hits == 1 and c2.is_goal(s)
+    assert [str(t2.operators[o]) for o in again] == [str(t.operators[o]) for o in first]

@@ -28,7 +28,7 @@ exporter turns into robot-program movements.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -205,6 +205,49 @@ def pickup_segment(cell, beam_id: str, grasp, rng: np.random.Generator, checker:
         last = r
     assert last is not None
     return last
+
+
+@dataclass(frozen=True, slots=True)
+class _StepState:
+    """The process after one plan step: the construction state, the generator's state, and what the step made."""
+
+    assembled: tuple[str, ...]
+    clamps: tuple
+    tool: str | None
+    held: str | None
+    grasp: object
+    q: np.ndarray | None
+    q_dir: np.ndarray | None
+    home: np.ndarray | None
+    goal_from: str
+    q_from: str
+    q_traj: str
+    goal_traj: str
+    rng: dict
+    actions: tuple[ProcessAction, ...]
+    record: tuple[dict, ...]
+
+
+class ProcessMemo:
+    """The robot process's state after each plan step, for later runs of plans that begin with the same steps.
+
+    The TAMP loop certifies the process of every plan it keeps, and its candidates share long prefixes with
+    the plans before them (an improvement reorders part of a plan; a candidate rejected at step k is followed
+    by one with the same first k steps). A run that finds its first steps here starts from the state after
+    the longest such prefix — construction state, configuration and the generator's state — and computes
+    only the rest, with the same result as a run from the start (every motion is a function of that state,
+    the step and the geometry). Steps are named by action and arguments, so one memo serves the plans of
+    one set of motions (one :class:`~robarch.tamp.streams.GeometryStreams`: a trajectory's name is its
+    motion) and one set of options; it is a trie of plan steps."""
+
+    def __init__(self) -> None:
+        self._roots: dict = {}
+        #: plan steps taken from the memo, and computed, over all runs
+        self.resumed = 0
+        self.computed = 0
+
+    def root(self, options: ProcessOptions) -> dict:
+        return self._roots.setdefault(replace(options, deadline=NO_DEADLINE), {})
 
 
 class RobotProcess:
@@ -877,17 +920,52 @@ class RobotProcess:
         return 25.0  # linear segments are sampled every 25 mm by the geometry layer
 
     # ---------------------------------------------------------------- driver
-    def run_plan(self) -> list[ProcessAction]:
-        """The robot actions of every plan action (and the return home), computed or replayed."""
-        for i, a in enumerate(self.plan_actions):
+    def _snapshot(self, step_actions: tuple[ProcessAction, ...], i: int) -> _StepState:
+        return _StepState(tuple(self.assembled), tuple(self.clamps.items()), self.tool, self.held, self.grasp, self.q,
+                          self.q_dir, self.home, self.goal_from, self.q_from, self.q_traj, self.goal_traj,
+                          self.rng.bit_generator.state, step_actions, tuple(self.record[i]))
+
+    def _resume(self, states: list[_StepState]) -> None:
+        last = states[-1]
+        self.assembled, self.clamps = list(last.assembled), dict(last.clamps)
+        self.tool, self.held, self.grasp, self.q, self.q_dir, self.home = last.tool, last.held, last.grasp, last.q, last.q_dir, last.home
+        self.goal_from, self.q_from, self.q_traj, self.goal_traj = last.goal_from, last.q_from, last.q_traj, last.goal_traj
+        self.rng.bit_generator.state = last.rng
+        self.actions = [a for st in states for a in st.actions]
+        for i, st in enumerate(states):
+            self.record[i] = list(st.record)
+
+    def run_plan(self, memo: ProcessMemo | None = None) -> list[ProcessAction]:
+        """The robot actions of every plan action (and the return home), computed or replayed; with ``memo``
+        (computing only) the steps of a prefix run before are taken from it, and the new ones kept there."""
+        node = memo.root(self.opt) if memo is not None and self.recorded is None else None
+        start = 0
+        if node is not None:
+            states: list[_StepState] = []
+            for i, a in enumerate(self.plan_actions):
+                entry = node.get(self._step_key(i))
+                if entry is None:
+                    break
+                states.append(entry[0])
+                node = entry[1]
+            if states:
+                self._resume(states)
+                start = len(states)
+                memo.resumed += start  # type: ignore[union-attr]
+        for i in range(start, len(self.plan_actions)):
+            a = self.plan_actions[i]
             self.opt.deadline.check("certifying the robot process")
             traj = self.trajectories[i]
             self.step, self.step_text, self._rec = i, str(a), i
             self.traj_name = a.args[-1] if traj is not None and a.args else ""
             self.pending = []
             self.dispatch(a, traj)
-            for name, tag, mvs in self.pending:
-                self.actions.append(ProcessAction(name, tag, i, str(a), tuple(mvs)))
+            made = tuple(ProcessAction(name, tag, i, str(a), tuple(mvs)) for name, tag, mvs in self.pending)
+            self.actions.extend(made)
+            if node is not None:
+                memo.computed += 1  # type: ignore[union-attr]
+                entry = node[self._step_key(i)] = (self._snapshot(made, i), {})
+                node = entry[1]
         if self.opt.return_home and self.home is not None and self.q is not None:
             n = len(self.plan_actions)
             self.step, self.step_text, self.traj_name = n, "(end of plan)", ""
@@ -898,6 +976,10 @@ class RobotProcess:
             for name, tag, mvs in self.pending:
                 self.actions.append(ProcessAction(name, tag, n, "(end of plan)", tuple(mvs)))
         return self.actions
+
+    def _step_key(self, i: int) -> tuple:
+        a = self.plan_actions[i]
+        return (a.name, tuple(a.args), self.trajectories[i] is None)
 
     def dispatch(self, a, traj: Mapping | None) -> None:
         n, args = a.name, a.args
@@ -934,13 +1016,14 @@ class RobotProcess:
 
 def run_process(cell, actions: Sequence, trajectories: Sequence[Mapping | None] = (), *, options: ProcessOptions | None = None,
                 recorded: Sequence[Sequence[Mapping]] | None = None, pickups: Mapping | None = None,
-                storage: Mapping | None = None) -> RobotProcess:
+                storage: Mapping | None = None, memo: ProcessMemo | None = None) -> RobotProcess:
     """Run (or replay) the robot process of ``actions`` on ``cell``; the :class:`RobotProcess` with
-    its :attr:`~RobotProcess.actions` and :attr:`~RobotProcess.record`. Raises :class:`ProcessError`."""
+    its :attr:`~RobotProcess.actions` and :attr:`~RobotProcess.record`. Raises :class:`ProcessError`.
+    ``memo``: a :class:`ProcessMemo` of earlier runs on the same motions (the same result, sooner)."""
     p = RobotProcess(cell, actions, trajectories, options=options, recorded=recorded, pickups=pickups, storage=storage)
-    p.run_plan()
+    p.run_plan(memo)
     return p
 
 
-__all__ = ["ProcessAction", "ProcessError", "ProcessMove", "ProcessOptions", "RECORD_KINDS", "RobotProcess", "Signal",
+__all__ = ["ProcessAction", "ProcessError", "ProcessMemo", "ProcessMove", "ProcessOptions", "RECORD_KINDS", "RobotProcess", "Signal",
            "pickup_interfaces", "pickup_poses", "pickup_segment", "run_process", "storage_frame", "storage_segment"]

@@ -55,6 +55,8 @@ class ImproveOptions:
     #: candidate skeletons per round for period moves (0: none), and the state budget of one gap
     period_moves: int = 0
     gap_states: int = 1000
+    #: the heuristic of the walk's gap searches: "add" (h_add) or "goalcount" (:class:`robarch.search.heuristics.GoalCount`)
+    gap_heuristic: str = "add"
     #: seed of the period walk's generator (one per round, so rounds repeat exactly)
     seed: int = 0
 
@@ -96,10 +98,14 @@ def improvement_round(view: View, size: int, options: ImproveOptions, budget: Bu
         cand = eliminate_actions(c, cand)
         cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
     if periods and options.period_moves and var is not None:
+        from robarch.search.heuristics import GoalCount
         from robarch.search.periods import improve_periods
 
+        if options.gap_heuristic not in ("add", "goalcount"):
+            raise ValueError(f"gap_heuristic: expected 'add' or 'goalcount', found {options.gap_heuristic!r}")
         cand = improve_periods(c, cand, var, budget=budget, rng=random.Random(options.seed), moves=options.period_moves,
-                               gap_states=options.gap_states, sym=sym, record=lambda o: True, memo=memo)
+                               gap_states=options.gap_states, sym=sym, record=lambda o: True, memo=memo,
+                               heuristic=GoalCount if options.gap_heuristic == "goalcount" else None)
     cand = neighbourhood_search(c, cand, max_states=size, budget=budget, sym=sym)
     return polish(c, cand, var, budget)
 

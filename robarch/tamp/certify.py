@@ -387,12 +387,13 @@ def plan_trajectories(geo: GeometryStreams, domain: Domain, plan: Plan) -> list[
 
 
 def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: int = 0, clearance_mm: float = 0.0,
-                    deadline: Deadline | None = None):
+                    deadline: Deadline | None = None, memo=None):
     """The robot process of ``plan`` (:func:`robarch.geometry.process.run_process`: pick-ups, tool storage,
     retracts and free moves, each checked in its step's scene), from the plan's trajectories as the plan
     document stores them; the :class:`~robarch.geometry.process.RobotProcess`, or a :class:`Collision`
     (phase "process") naming the step and what was not found. Past ``deadline`` (checked before each plan
-    step) it raises :class:`robarch.deadline.TimeLimitReached`."""
+    step) it raises :class:`robarch.deadline.TimeLimitReached`. ``memo``: a
+    :class:`~robarch.geometry.process.ProcessMemo` of earlier plans on these motions (same result)."""
     from robarch.geometry.process import ProcessError, ProcessOptions, run_process
     from robarch.geometry.transit import TransitOptions
 
@@ -400,7 +401,7 @@ def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: i
         opt = ProcessOptions(seed=seed, clearance=clearance_mm, transit=TransitOptions(clearance=clearance_mm),
                              deadline=deadline or NO_DEADLINE)
         return run_process(geo.cell, plan.actions, plan_trajectories(geo, domain, plan), options=opt,
-                           pickups=geo.pickups, storage=geo.storage)
+                           pickups=geo.pickups, storage=geo.storage, memo=memo)
     except ProcessError as exc:
         f = exc.failure
         key = None
@@ -412,7 +413,7 @@ def certify_process(geo: GeometryStreams, domain: Domain, plan: Plan, *, seed: i
 
 def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 5, clearance: bool = True,
             process: bool | None = None, clearance_mm: float | None = None, process_of: Certificate | None = None,
-            deadline: Deadline | None = None) -> Certificate | Collision:
+            deadline: Deadline | None = None, process_memo=None) -> Certificate | Collision:
     """Replay ``plan`` on the geometry; a :class:`Certificate`, or the first :class:`Collision`.
 
     ``clearance=False`` decides collision only (the same dense check) and leaves the
@@ -423,7 +424,7 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
     ``process_of``: a certificate of the same plan at the same clearance whose process was
     computed (the loop's candidate check): its process is taken, not computed again (the
     process is deterministic: same plan, seed and clearance, same motions). ``deadline``
-    bounds the process (:func:`certify_process`).
+    bounds the process (:func:`certify_process`), ``process_memo`` shares its steps between plans.
     """
     if process is None:
         process = clearance
@@ -503,7 +504,7 @@ def certify(geo: GeometryStreams, domain: Domain, plan: Plan, *, density: int = 
     if process_of is not None and process_of.process and process_of.clearance_mm == c_mm:
         return Certificate(tuple(pairs), min_clear, waypoints, density, process_of.process, process_of.process_motions,
                            process_of.process_waypoints, c_mm, bound, process_of.process_bound_mm)
-    proc = certify_process(geo, domain, plan, clearance_mm=c_mm, deadline=deadline)
+    proc = certify_process(geo, domain, plan, clearance_mm=c_mm, deadline=deadline, memo=process_memo)
     if isinstance(proc, Collision):
         return proc
     record = tuple(tuple(step) for step in proc.record)

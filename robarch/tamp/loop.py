@@ -55,6 +55,7 @@ from robarch.design.model import Design
 from robarch.errors import InternalError, RobarchError
 from robarch.generate import STREAM_EXPERIMENTS, generate
 from robarch.geometry import Workcell
+from robarch.geometry.process import ProcessMemo
 from robarch.pddl import Grounder, parse_domain, parse_problem, parse_stream_file
 from robarch.pddl.ast import Atom, Domain, TypedName
 from robarch.pddl.ground import Task
@@ -245,6 +246,8 @@ class TampOptions:
     #: free order: candidate skeletons per improvement round for period moves, and one gap's state budget
     period_moves: int = 500
     period_gap_states: int = 1000
+    #: the heuristic the period walk plans its gaps with: "add" (h_add) or "goalcount"
+    period_heuristic: str = "add"
     #: state budget of the search that proves a task unsolvable with every motion assumed free
     proof_states: int = 200_000
     #: every candidate plan of the improvement is certified with its robot process before it is kept (a plan
@@ -380,6 +383,9 @@ class TampLoop:
         self.progress = progress
         self.on_plan = on_plan
         self.memo = memo
+        #: the robot-process states after each plan step of the plans certified so far (their candidates
+        #: share prefixes: each process is computed from where it differs; one per loop, as its motions)
+        self.process_memo = ProcessMemo()
         self.state = LoopState()
         self.t0 = time.perf_counter()
         self.deadline = None if self.options.timeout is None else self.t0 + self.options.timeout
@@ -831,7 +837,8 @@ class TampLoop:
         try:
             improve_plan(inc, options=ImproveOptions(first_states=first, max_states=largest, polish_first=True,
                                                      period_moves=o.period_moves if unordered else 0,
-                                                     gap_states=o.period_gap_states, seed=o.search_seed),
+                                                     gap_states=o.period_gap_states, gap_heuristic=o.period_heuristic,
+                                                     seed=o.search_seed),
                          deadline=end)
         finally:
             self.lap("improve", ts - inc.outside)
@@ -878,7 +885,7 @@ class TampLoop:
         ts = time.perf_counter()
         end = self.work_deadline()
         try:
-            outcome = certify(self.geo, self.domain, plan, density=self.options.density,
+            outcome = certify(self.geo, self.domain, plan, density=self.options.density, process_memo=self.process_memo,
                               deadline=None if end is None else Deadline(time.monotonic() + end - time.perf_counter()))
         except TimeLimitReached:
             raise _OutOfTime from None

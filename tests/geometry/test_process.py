@@ -12,7 +12,7 @@ import pytest
 
 from robarch.design import build_design
 from robarch.geometry import Kinematics, Workcell, builtin_robot
-from robarch.geometry.process import ProcessError, run_process
+from robarch.geometry.process import ProcessError, ProcessMemo, run_process
 from robarch.geometry.reach import reach_gap, station_proofs
 from robarch.plans import read_sas_plan
 
@@ -179,3 +179,42 @@ def test_exported_free_moves_are_clear_when_checked_densely(tmp_path):
             bad = checker.colliding(P)
             assert not bad.any(), f"{tag}: {checker.check(P[int(np.flatnonzero(bad)[0])])}"
     assert points > 10 * len(free)
+
+
+def _moves(p):
+    return [(a.name, a.tag, a.plan_index, [(m.tag, None if m.q is None else np.asarray(m.q).tobytes()) for m in a.movements])
+            for a in p.actions]
+
+
+def test_a_process_resumed_from_the_memo_is_the_process_computed_from_the_start():
+    """The step memo: a plan whose first steps ran before starts after them, with the same motions, record and
+    generator state as a run from the start; a plan that diverges computes from where it diverges."""
+    cell = Workcell.from_design(_spaced_small_design())
+    plan = read_sas_plan(_small_plan_text({}), "small.plan")
+    acts = list(plan.actions)
+    memo = ProcessMemo()
+    first = run_process(cell, acts, memo=memo)
+    assert memo.resumed == 0 and memo.computed == len(acts)
+    again = run_process(cell, acts, memo=memo)
+    assert memo.resumed == len(acts) and _moves(again) == _moves(first)
+    # a plan cut after step k: its steps all come from the memo, its return home is computed
+    k = len(acts) // 2
+    fresh = run_process(cell, acts[:k])
+    cut = run_process(cell, acts[:k], memo=memo)
+    assert _moves(cut) == _moves(fresh)
+    assert [[e["kind"] for e in st] for st in cut.record] == [[e["kind"] for e in st] for st in fresh.record]
+
+
+def test_the_memo_keeps_nothing_of_a_step_that_failed():
+    cell = Workcell.from_design(_spaced_small_design())
+    acts = list(read_sas_plan(_small_plan_text({}), "small.plan").actions)
+    memo = ProcessMemo()
+    bad = [acts[0], acts[1], acts[1], acts[3]]  # beam a placed twice: step 3 does not fit the construction state
+    with pytest.raises(ProcessError):
+        run_process(cell, bad, memo=memo)
+    failed_at = memo.computed
+    with pytest.raises(ProcessError):
+        run_process(cell, bad, memo=memo)
+    assert memo.resumed == failed_at  # the steps before the failure, not the failed one
+    good = run_process(cell, acts, memo=memo)
+    assert _moves(good) == _moves(run_process(cell, acts))

@@ -57,6 +57,8 @@ class ImproveOptions:
     gap_states: int = 1000
     #: the heuristic of the walk's gap searches: "add" (h_add) or "goalcount" (:class:`robarch.search.heuristics.GoalCount`)
     gap_heuristic: str = "add"
+    #: gap spaces of at most this many states are enumerated and answered exactly (0: every gap by A*)
+    space_states: int = 0
     #: seed of the period walk's generator (one per round, so rounds repeat exactly)
     seed: int = 0
 
@@ -105,7 +107,8 @@ def improvement_round(view: View, size: int, options: ImproveOptions, budget: Bu
             raise ValueError(f"gap_heuristic: expected 'add' or 'goalcount', found {options.gap_heuristic!r}")
         cand = improve_periods(c, cand, var, budget=budget, rng=random.Random(options.seed), moves=options.period_moves,
                                gap_states=options.gap_states, sym=sym, record=lambda o: True, memo=memo,
-                               heuristic=GoalCount if options.gap_heuristic == "goalcount" else None)
+                               heuristic=GoalCount if options.gap_heuristic == "goalcount" else None,
+                               space_states=options.space_states)
     cand = neighbourhood_search(c, cand, max_states=size, budget=budget, sym=sym)
     return polish(c, cand, var, budget)
 

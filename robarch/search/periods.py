@@ -29,11 +29,12 @@ Nothing here is specific to a domain: the variable is the one found by
 
 from __future__ import annotations
 
+import heapq
 import random
 from dataclasses import dataclass
 
 from robarch.search.compiled import Compiled
-from robarch.search.engine import Budget, Counters, Limit, _run, eager, plan_cost
+from robarch.search.engine import INF, Budget, Counters, Limit, _run, eager, plan_cost
 from robarch.search.heuristics import Relaxed
 from robarch.search.windows import _subtask, regress
 
@@ -154,7 +155,7 @@ class _Gaps:
     (and kept in ``memo`` across walks when given)."""
 
     def __init__(self, c: Compiled, banned: set[int], *, max_states: int, budget: Budget, counters: Counters,
-                 sym=None, heuristic=None, memo: GapMemo | None = None):
+                 sym=None, heuristic=None, memo: GapMemo | None = None, space_states: int = 0):
         self.c = c
         self.memo = memo
         self.banned = banned
@@ -174,6 +175,11 @@ class _Gaps:
         self.pre_of = [[o for o in ops if o not in banned] for ops in c.pre_of]
         self.no_pre = [o for o in c.no_pre if o not in banned]
         self.targets: dict[tuple[int, ...], tuple[int, int]] = {}
+        #: gaps from a start state whose whole space is small are answered exactly from it (``space``)
+        self.enumerate = space_states > 0
+        self.space_states = space_states
+        self.spaces: dict[int, tuple | None] = {}
+        self._sub = None
         self.invariant: dict[tuple[int, int], bool] = {}
 
     def target(self, period: Period | None) -> tuple[int, int]:
@@ -219,8 +225,11 @@ class _Gaps:
                     m.hits += 1
                     self.cache[key] = out
                     return out
+        space = self.space(s) if self.enumerate else None
         if s & pos == pos and not s & neg:
             out = ([], s)
+        elif space is not None:
+            out = _cheapest_in(space, s, pos, neg)
         else:
             sub = _subtask(c, s, [(pos, neg, None)])
             sub.runs = self.runs
@@ -245,6 +254,43 @@ class _Gaps:
         self.cache[key] = out
         if mkey is not None and self.memo_table is not None and self.memo is not None:
             self.memo_table[mkey] = None if out is None else self.memo.names(out[0])
+        return out
+
+    def space(self, s: int):
+        """Every state the gap operators reach from ``s`` with its cheapest cost and last step (a uniform-cost
+        search run to the end), when there are at most ``space_states`` of them; None when there are more.
+        Kept per start state: the walk plans gaps to many targets from the state after one period."""
+        if s in self.spaces:
+            return self.spaces[s]
+        c = self.c
+        sub = self._sub
+        if sub is None:
+            sub = self._sub = _subtask(c, c.init, [(0, 0, None)])
+            sub.runs, sub.pre_of, sub.no_pre = self.runs, self.pre_of, self.no_pre
+        cost, general, keep, addm = c.cost, c.general, c.keep_mask, c.add_mask
+        dist = {s: 0.0}
+        back: dict[int, tuple[int, int]] = {}
+        heap = [(0.0, s)]
+        settled = 0
+        out: tuple | None = (dist, back)
+        while heap:
+            d, x = heapq.heappop(heap)
+            if d > dist[x]:
+                continue
+            settled += 1
+            if settled > self.space_states:
+                out = None
+                break
+            if settled & 255 == 0:
+                self.budget.check(0)
+            for o in sub.applicable(x):
+                y = c.apply(x, o) if general else (x & keep[o]) | addm[o]
+                d2 = d + cost[o]
+                if d2 < dist.get(y, INF):
+                    dist[y] = d2
+                    back[y] = (x, o)
+                    heapq.heappush(heap, (d2, y))
+        self.spaces[s] = out
         return out
 
     def _remembered(self, entry, s: int, pos: int, neg: int):
@@ -292,6 +338,25 @@ def _from_plan(c: Compiled, ops: list[int], periods: list[Period]) -> _Build:
     starts.append(s)
     gap_ops.append(ops[pos:])
     return _Build(c, list(periods), gap_ops, starts)
+
+
+def _cheapest_in(space, s: int, pos: int, neg: int) -> tuple[list[int], int] | None:
+    """The cheapest path in an enumerated gap space from ``s`` to a state with ``pos`` and without ``neg``
+    (ties: the smaller state), or None when no state of the space has them: then no gap exists."""
+    dist, back = space
+    best = None
+    for x, d in dist.items():
+        if x & pos == pos and not x & neg and (best is None or (d, x) < best):
+            best = (d, x)
+    if best is None:
+        return None
+    ops: list[int] = []
+    x = best[1]
+    while x != s:
+        x, o = back[x]
+        ops.append(o)
+    ops.reverse()
+    return ops, best[1]
 
 
 def _build(c: Compiled, gaps: _Gaps, periods: list[Period], base: _Build, start: int) -> _Build | None:
@@ -351,6 +416,7 @@ def improve_periods(
     patience: int | None = None,
     probe: bool = False,
     memo: GapMemo | None = None,
+    space_states: int = 0,
 ) -> list[int]:
     """Up to ``moves`` candidate skeletons around the skeleton of ``ops``;
     returns the cheapest plan found (``ops`` itself when none is cheaper).
@@ -363,7 +429,11 @@ def improve_periods(
     walk stops when ``record`` returns a true value. Gaps are planned by A* with
     ``heuristic(sub)`` (default h_add) within ``gap_states`` states, on
     canonical states under ``sym`` where the gap's target is symmetric; ``memo`` (a :class:`GapMemo`)
-    keeps gap plans for later walks. Raises :class:`Limit` only for the deadline of ``budget``."""
+    keeps gap plans for later walks. With ``space_states`` a gap's start state whose whole space (the gap
+    operators' reachable states) has at most that many states is searched to the end once, and its gaps are
+    the cheapest paths in it, or none when no state of it has the target (a proof, where A* within
+    ``gap_states`` only gives up); larger spaces are planned by A*. Raises :class:`Limit` only for the
+    deadline of ``budget``."""
     counters = counters if counters is not None else Counters()
     if var is None:
         return ops
@@ -372,7 +442,7 @@ def improve_periods(
         return ops
     banned = {o for o, f, t in var.transitions if t in {p.value for p in periods}}
     gaps = _Gaps(c, banned, max_states=gap_states, budget=budget, counters=counters, sym=sym, heuristic=heuristic,
-                 memo=memo)
+                 memo=memo, space_states=space_states)
     cur = _from_plan(c, ops, periods)
     if probe:
         k = max(range(len(periods)), key=lambda i: (len(cur.gap_ops[i]), -i))

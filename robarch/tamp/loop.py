@@ -248,6 +248,9 @@ class TampOptions:
     period_gap_states: int = 1000
     #: the heuristic the period walk plans its gaps with: "add" (h_add) or "goalcount"
     period_heuristic: str = "add"
+    #: a gap's start state whose reachable space has at most this many states is searched to the end once and
+    #: answers its gaps exactly (most of CantiBox's gaps that A* gave up on have no plan at all; 0: A* only)
+    period_space_states: int = 3000
     #: state budget of the search that proves a task unsolvable with every motion assumed free
     proof_states: int = 200_000
     #: every candidate plan of the improvement is certified with its robot process before it is kept (a plan
@@ -838,7 +841,7 @@ class TampLoop:
             improve_plan(inc, options=ImproveOptions(first_states=first, max_states=largest, polish_first=True,
                                                      period_moves=o.period_moves if unordered else 0,
                                                      gap_states=o.period_gap_states, gap_heuristic=o.period_heuristic,
-                                                     seed=o.search_seed),
+                                                     space_states=o.period_space_states, seed=o.search_seed),
                          deadline=end)
         finally:
             self.lap("improve", ts - inc.outside)

@@ -318,3 +318,28 @@ def test_a_gap_memo_translates_a_task_whose_facts_are_numbered_otherwise():
     c2, (again, s) = _goal_gap(t2, memo)
     assert memo.hits == 1 and c2.is_goal(s)
     assert [str(t2.operators[o]) for o in again] == [str(t.operators[o]) for o in first]
+
+
+def test_a_small_gap_space_is_searched_to_the_end_and_answers_exactly():
+    """Gripper from the start: its whole space (robot room, four balls, two hands) is small, so a gap to
+    "every ball in room B" is the cheapest path in it, and a target outside it (a ball carried by a hand that
+    the banned operators never fill) has no gap — a proof, not a budget."""
+    t = _gripper()
+    c = Compiled(t)
+    exact = _Gaps(c, set(), max_states=1000, budget=Budget(None, None), counters=Counters(), space_states=10_000)
+    ops, s = exact.plan(c.init, c.goal_mask, c.goal_neg_mask)
+    assert c.is_goal(s) and replay(c, ops)[0] and plan_cost(c, ops) == 21 and len(ops) == 11 and exact.spaces[c.init] is not None
+    astar = _Gaps(c, set(), max_states=1000, budget=Budget(None, None), counters=Counters())
+    assert plan_cost(c, astar.plan(c.init, c.goal_mask, c.goal_neg_mask)[0]) >= plan_cost(c, ops)
+    picks_left = {o for o, op in enumerate(t.operators) if op.name == "pick" and op.args[2] == "left"}
+    banned = _Gaps(c, picks_left, max_states=1000, budget=Budget(None, None), counters=Counters(), space_states=10_000)
+    fact = 1 << t.facts.index("(carry b3 left)")
+    assert banned.plan(c.init, fact, 0) is None and banned.spaces[c.init] is not None
+
+
+def test_a_gap_space_larger_than_the_limit_is_left_to_a_star():
+    t = _gripper()
+    c = Compiled(t)
+    small = _Gaps(c, set(), max_states=1000, budget=Budget(None, None), counters=Counters(), space_states=5)
+    ops, s = small.plan(c.init, c.goal_mask, c.goal_neg_mask)
+    assert c.is_goal(s) and small.spaces[c.init] is None

@@ -225,10 +225,10 @@ class _Gaps:
                     m.hits += 1
                     self.cache[key] = out
                     return out
-        space = self.space(s) if self.enumerate else None
+        space = None
         if s & pos == pos and not s & neg:
             out = ([], s)
-        elif space is not None:
+        elif self.enumerate and (space := self.space(s)) is not None:
             out = _cheapest_in(space, s, pos, neg)
         else:
             sub = _subtask(c, s, [(pos, neg, None)])

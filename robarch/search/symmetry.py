@@ -110,32 +110,44 @@ def _swap_map(task: Task, a: str, b: str, fact_index, op_index, c: Compiled):
     return fmap
 
 
-def _colours(task: Task, objects: list[str], static_atoms) -> dict[str, int]:
+def _colours(task: Task, objects: list[str], static_atoms, *, rounds: int = 8) -> dict[str, int]:
     """Colour refinement of the objects over the task's relations (static, initial and goal facts,
     operators with their names and costs): an object's colour is refined by the colours of the
-    objects it occurs with, position by position, until the partition is stable. A swap that maps
-    the task onto itself keeps every colour, so only objects of one colour need testing."""
-    rels: list[tuple[tuple, tuple[str, ...]]] = [(("s", pred), args) for pred, args in static_atoms]
-    rels += [(("i", task.atoms[f][0]), task.atoms[f][1]) for f in task.init]
-    rels += [(("g", task.atoms[f][0]), task.atoms[f][1]) for f in task.goal]
-    rels += [(("n", task.atoms[f][0]), task.atoms[f][1]) for f in task.goal_neg]
-    rels += [(("o", op.name, op.cost), op.args) for op in task.operators]
-    col = {x: 0 for x in objects}
+    objects it occurs with, position by position, until the partition is stable or after ``rounds``
+    rounds. A swap that maps the task onto itself keeps every colour (after any number of rounds),
+    so only objects of one colour need testing."""
+    labels: dict[tuple, int] = {}
+    consts: dict[str, int] = {}  # arguments that are never operator arguments: a fixed colour each (negative)
+    index = {x: i for i, x in enumerate(objects)}
+    rels: list[tuple[int, tuple[int, ...]]] = []
+
+    def add(label: tuple, args) -> None:
+        lid = labels.setdefault(label, len(labels))
+        rels.append((lid, tuple(index[y] if y in index else -1 - consts.setdefault(y, len(consts)) for y in args)))
+
+    for pred, args in static_atoms:
+        add(("s", pred), args)
+    for kind, facts in (("i", task.init), ("g", task.goal), ("n", task.goal_neg)):
+        for f in facts:
+            add((kind, task.atoms[f][0]), task.atoms[f][1])
+    for op in task.operators:
+        add(("o", op.name, op.cost), op.args)
+    col = [0] * len(objects)
     count = 1
-    for _ in range(len(objects)):
-        sig: dict[str, list] = {x: [] for x in objects}
-        for label, args in rels:
-            cs = tuple(col.get(y, y) for y in args)  # an object that is never an operator argument: itself
-            for i, x in enumerate(args):
-                if x in sig:
-                    sig[x].append((label, i, cs))
-        keys = {x: (col[x], tuple(sorted(v, key=repr))) for x, v in sig.items()}
-        order = {k: n for n, k in enumerate(sorted(set(keys.values()), key=repr))}
-        col = {x: order[keys[x]] for x in objects}
-        if len(order) == count:
+    for _ in range(rounds):
+        sig: list[list] = [[] for _ in objects]
+        for lid, args in rels:
+            cs = tuple(col[y] if y >= 0 else y for y in args)
+            for i, y in enumerate(args):
+                if y >= 0:
+                    sig[y].append((lid, i, cs))
+        keys = [(col[k], tuple(sorted(v))) for k, v in enumerate(sig)]
+        order = {key: n for n, key in enumerate(sorted(set(keys)))}
+        col = [order[key] for key in keys]
+        if len(order) == count or len(order) == len(objects):  # stable, or every object on its own
             break
         count = len(order)
-    return col
+    return {x: col[i] for i, x in enumerate(objects)}
 
 
 def find_symmetries(task: Task, c: Compiled | None = None, *, max_group: int = 5040, max_checks: int = 2000) -> Symmetries:

@@ -87,6 +87,19 @@ def allowed_mask(parts, objs, allowed) -> np.ndarray:
     return mask
 
 
+def hash_carried(h, attached, allowed) -> None:
+    """Feed ``h`` (a hashlib object) the carried objects (ids, kinds, box names, extents, poses, in order) and
+    the allowed pairs (in any order): the part of a memo key that :attr:`CollisionChecker.key` and the
+    certificate's clearance memo share."""
+    for a in attached:
+        h.update(f"\x1d{a.id}\x1f{a.kind}".encode())
+        for b in a.boxes:
+            h.update(f"\x1f{b.name}".encode())
+            h.update(np.ascontiguousarray(b.extents, dtype=float).tobytes())
+            h.update(np.ascontiguousarray(b.pose, dtype=float).tobytes())
+    h.update(repr(sorted(tuple(sorted(p)) for p in allowed)).encode())
+
+
 class CollisionChecker:
     """Collision queries for one robot, one scene and a fixed set of attached objects.
 
@@ -346,13 +359,7 @@ class CollisionChecker:
         if self._key is None:
             h = hashlib.blake2b(digest_size=20)
             h.update(self.scene.digest())  # its boxes (the checker's scene arrays), hashed once per scene
-            for a in self.attached:
-                h.update(f"\x1d{a.id}\x1f{a.kind}".encode())
-                for b in a.boxes:
-                    h.update(f"\x1f{b.name}".encode())
-                    h.update(np.ascontiguousarray(b.extents, dtype=float).tobytes())
-                    h.update(np.ascontiguousarray(b.pose, dtype=float).tobytes())
-            h.update(repr(sorted(tuple(sorted(p)) for p in self._allowed)).encode())
+            hash_carried(h, self.attached, self._allowed)
             h.update(repr((self.self_collision, self.tolerance)).encode())
             self._key = h.digest()
         return self._key

@@ -43,6 +43,10 @@ class Verdict(enum.Enum):
     STOP = "stop"  # stop improving, keep the incumbent
 
 
+#: the heuristics a period walk may plan its gaps with (:attr:`ImproveOptions.gap_heuristic`)
+GAP_HEURISTICS = ("add", "goalcount")
+
+
 @dataclass(frozen=True, slots=True, kw_only=True)
 class ImproveOptions:
     """Tunables of :func:`improve_plan` (counts, never times: deterministic)."""
@@ -61,6 +65,10 @@ class ImproveOptions:
     space_states: int = 0
     #: seed of the period walk's generator (one per round, so rounds repeat exactly)
     seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.gap_heuristic not in GAP_HEURISTICS:
+            raise ValueError(f"gap_heuristic: expected one of {', '.join(GAP_HEURISTICS)}, found {self.gap_heuristic!r}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -103,8 +111,6 @@ def improvement_round(view: View, size: int, options: ImproveOptions, budget: Bu
         from robarch.search.heuristics import GoalCount
         from robarch.search.periods import improve_periods
 
-        if options.gap_heuristic not in ("add", "goalcount"):
-            raise ValueError(f"gap_heuristic: expected 'add' or 'goalcount', found {options.gap_heuristic!r}")
         cand = improve_periods(c, cand, var, budget=budget, rng=random.Random(options.seed), moves=options.period_moves,
                                gap_states=options.gap_states, sym=sym, record=lambda o: True, memo=memo,
                                heuristic=GoalCount if options.gap_heuristic == "goalcount" else None,
@@ -177,4 +183,4 @@ def improve_plan(incumbent: Incumbent, *, options: ImproveOptions, deadline: flo
     return False
 
 
-__all__ = ["ImproveOptions", "Incumbent", "PlanIncumbent", "Verdict", "View", "improve_plan", "improvement_round", "polish"]
+__all__ = ["GAP_HEURISTICS", "ImproveOptions", "Incumbent", "PlanIncumbent", "Verdict", "View", "improve_plan", "improvement_round", "polish"]

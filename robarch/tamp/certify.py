@@ -26,7 +26,7 @@ import numpy as np
 
 from robarch.deadline import NO_DEADLINE, Deadline
 from robarch.geometry import Attached, CollisionChecker, Scene
-from robarch.geometry.collision import allowed_mask, obb_penetration
+from robarch.geometry.collision import allowed_mask, hash_carried, obb_penetration
 from robarch.geometry.contacts import certify_motion, clamp_contacts, clearance_checker, gripper_contacts
 from robarch.geometry.sweep import SweepBound, effective_clearance
 from robarch.pddl.ast import Domain
@@ -276,13 +276,7 @@ def _clearance_memo(geo: GeometryStreams, name: str, attached, Q: np.ndarray, sc
     h = hashlib.blake2b(digest_size=20)
     h.update(np.ascontiguousarray(Q, dtype=float).tobytes())
     h.update(repr(np.shape(Q)).encode())
-    for a in attached:
-        h.update(f"\x1d{a.id}\x1f{a.kind}".encode())
-        for b in a.boxes:
-            h.update(f"\x1f{b.name}".encode())
-            h.update(np.ascontiguousarray(b.extents, dtype=float).tobytes())
-            h.update(np.ascontiguousarray(b.pose, dtype=float).tobytes())
-    h.update(repr(sorted(tuple(sorted(p)) for p in allowed)).encode())
+    hash_carried(h, attached, allowed)
     key = (name, h.digest(), scene.digest())
     memo = geo.clearance_memo
     hit = memo.get(key)

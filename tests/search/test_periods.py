@@ -343,3 +343,11 @@ def test_a_gap_space_larger_than_the_limit_is_left_to_a_star():
     small = _Gaps(c, set(), max_states=1000, budget=Budget(None, None), counters=Counters(), space_states=5)
     ops, s = small.plan(c.init, c.goal_mask, c.goal_neg_mask)
     assert c.is_goal(s) and small.spaces[c.init] is None
+
+
+def test_an_unknown_gap_heuristic_is_refused_when_the_options_are_made():
+    from robarch.search.improve import ImproveOptions
+
+    with pytest.raises(ValueError, match="gap_heuristic"):
+        ImproveOptions(gap_heuristic="ff")
+    assert ImproveOptions(gap_heuristic="goalcount").gap_heuristic == "goalcount"

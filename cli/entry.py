@@ -18,6 +18,15 @@ import sys
 #: ``python -m robarch_cli.main``), so ``--timeout`` may count from the process start
 OWN_PROCESS = False
 
+
+def command_deadline(timeout: float | None):
+    """The :class:`robarch.deadline.Deadline` of a command's ``--timeout``: from the process start in a
+    process of its own (reading, generating and grounding count against it: exit 11), from now for
+    in-process callers (click's test runner, an embedding program)."""
+    from robarch.deadline import Deadline
+
+    return Deadline.for_command(timeout) if OWN_PROCESS else Deadline.after(timeout)
+
 def run(argv: list[str] | None = None) -> None:
     global OWN_PROCESS
     STOP = None

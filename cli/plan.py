@@ -178,13 +178,9 @@ def _chart(term: Terminal, code: int, chart: str, out: str, costs_file: str | No
 
 def _run_symbolic(term: Terminal, inputs, experiment: str | None, *, search, heuristic, weight, optimal, anytime,
                   costs_file, timeout, seed, out, as_json, keep_plans=False) -> int:
-    from robarch.deadline import Deadline
+    from robarch_cli.entry import command_deadline
 
-    # reading, generating and grounding count against --timeout (exit 11), from the process start
-    from robarch_cli import entry
-
-    # in-process callers (click's test runner, an embedding program) count from now
-    deadline = Deadline.for_command(timeout) if entry.OWN_PROCESS else Deadline.after(timeout)
+    deadline = command_deadline(timeout)
     from robarch_cli.planout import PlanWriter
     from robarch_cli.progress import progress_for
     from robarch.errors import InputError, Problem

@@ -41,11 +41,10 @@ def run_tamp(term: Terminal, design_path: str, *, experiment: str, free_order: b
 
         STOP.check()  # a dependency's import may have swallowed the KeyboardInterrupt (trimesh does)
         t0 = time.perf_counter()
-        from robarch_cli import entry
-        from robarch.deadline import Deadline
+        from robarch_cli.entry import command_deadline
 
         # one --timeout for the whole command, as for symbolic runs: reading the design, then the loop gets what is left
-        deadline = Deadline.for_command(timeout) if entry.OWN_PROCESS else Deadline.after(timeout)
+        deadline = command_deadline(timeout)
         design = load_design(design_path, deadline=deadline)  # exit 11 if reading outlasts --timeout
         for w in design.warnings:
             term.warning(str(w))

@@ -39,7 +39,7 @@ class Verdict(enum.Enum):
 
     BETTER = "better"  # accepted: it is the incumbent now
     WORSE = "worse"  # not accepted, nothing changed: the next round looks further
-    RETRY = "retry"  # not accepted, the task changed (e.g. a collision fact): the same round again
+    RETRY = "retry"  # not accepted, the task changed, keeping only plans it had (e.g. a collision fact): the round again
     STOP = "stop"  # stop improving, keep the incumbent
 
 
@@ -98,23 +98,44 @@ def polish(c: Compiled, ops: list[int], var, budget: Budget) -> list[int]:
     return ops
 
 
+def _named(c: Compiled, ops: list[int]) -> tuple:
+    """``ops`` by operator name and arguments: the same plan on another grounding of the task."""
+    of = c.task.operators
+    return tuple((of[o].name, of[o].args) for o in ops)
+
+
 def improvement_round(view: View, size: int, options: ImproveOptions, budget: Budget, *, periods: bool = True,
-                      memo=None) -> list[int]:
+                      memo=None, barren: set | None = None, pauses: dict | None = None) -> list[int]:
     """One round on ``view``'s incumbent (see the module docstring); raises :class:`Limit` at the deadline.
-    ``memo``: a :class:`robarch.search.periods.GapMemo` the period walks of several rounds share."""
+    ``memo``: a :class:`robarch.search.periods.GapMemo` the period walks of several rounds share.
+    ``barren``: the incumbents (by :func:`_named`) a period walk found nothing cheaper from; this
+    round's walk is skipped for one of them and adds its incumbent when it finds nothing.
+    ``pauses``: incumbent (by :func:`_named`) -> the :class:`robarch.search.periods.WalkPause` of the
+    last walk from it that stopped at a cheaper plan; this round's walk goes on from there."""
     c, var, sym = view.compiled, view.var, view.sym
     cand = list(view.ops)
     if options.polish_first:
         cand = eliminate_actions(c, cand)
         cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
-    if periods and options.period_moves and var is not None:
+    key = _named(c, view.ops) if barren is not None or pauses is not None else None
+    if periods and options.period_moves and var is not None and key not in (barren or ()):
         from robarch.search.heuristics import GoalCount
         from robarch.search.periods import improve_periods
 
+        before = plan_cost(c, cand)
+        pause: list = []
         cand = improve_periods(c, cand, var, budget=budget, rng=random.Random(options.seed), moves=options.period_moves,
                                gap_states=options.gap_states, sym=sym, record=lambda o: True, memo=memo,
                                heuristic=GoalCount if options.gap_heuristic == "goalcount" else None,
-                               space_states=options.space_states)
+                               space_states=options.space_states,
+                               resume=pauses.get(key) if pauses is not None else None, pause=pause)
+        if pauses is not None:
+            if pause:
+                pauses[key] = pause[0]
+            else:
+                pauses.pop(key, None)
+        if barren is not None and plan_cost(c, cand) >= before - 1e-9:
+            barren.add(key)
     cand = neighbourhood_search(c, cand, max_states=size, budget=budget, sym=sym)
     return polish(c, cand, var, budget)
 
@@ -144,11 +165,13 @@ def improve_plan(incumbent: Incumbent, *, options: ImproveOptions, deadline: flo
     largest neighbourhood found nothing, or when the caller answers :attr:`Verdict.STOP`.
 
     ``budget``: one budget for every round (default: a fresh one per round with ``deadline`` and no
-    state limit). A period walk that found nothing on a (task, plan) pair is not repeated on it (it
-    is deterministic)."""
+    state limit). A period walk that found nothing from a plan (its actions by name) is not repeated
+    from it, on this task or on the tasks a :attr:`Verdict.RETRY` gives: those only have plans the
+    task before had too (collisions found), so the walk, deterministic, would find nothing again
+    but by a different route through its gaps."""
     size = options.first_states
-    no_periods: set = set()
-    periods_on = None
+    barren: set = set()
+    pauses: dict = {}
     memo = None
     if options.period_moves:
         from robarch.search.periods import GapMemo
@@ -162,16 +185,11 @@ def improve_plan(incumbent: Incumbent, *, options: ImproveOptions, deadline: flo
         cost = plan_cost(c, view.ops)
         if bound is not None and cost <= bound + 1e-9:
             return True
-        if periods_on is not c:
-            periods_on, no_periods = c, set()
         try:
-            key = tuple(view.ops)
-            cand = improvement_round(view, size, options, budget or Budget(deadline, None), periods=key not in no_periods,
-                                     memo=memo)
+            cand = improvement_round(view, size, options, budget or Budget(deadline, None), memo=memo, barren=barren,
+                                     pauses=pauses)
         except Limit:
             return False
-        if options.period_moves and plan_cost(c, cand) >= cost - 1e-9:
-            no_periods.add(key)
         if plan_cost(c, cand) >= cost - 1e-9:
             size *= 2
             continue

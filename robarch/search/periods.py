@@ -174,6 +174,10 @@ class _Gaps:
                      for fm, runs in c.runs]
         self.pre_of = [[o for o in ops if o not in banned] for ops in c.pre_of]
         self.no_pre = [o for o in c.no_pre if o not in banned]
+        # the relaxed operators of the banned ones too (their owner; axioms, owner -1, stay)
+        owner = c.rx_owner
+        self.rx_pre_of = [[k for k in ks if owner[k] not in banned] for ks in c.rx_pre_of]
+        self.rx_no_pre = [k for k in c.rx_no_pre if owner[k] not in banned]
         self.targets: dict[tuple[int, ...], tuple[int, int]] = {}
         #: gaps from a start state whose whole space is small are answered exactly from it (``space``)
         self.enumerate = space_states > 0
@@ -235,6 +239,7 @@ class _Gaps:
             sub.runs = self.runs
             sub.pre_of = self.pre_of
             sub.no_pre = self.no_pre
+            sub.rx_pre_of, sub.rx_no_pre = self.rx_pre_of, self.rx_no_pre
             try:
                 found = eager(sub, self.heuristic(sub), budget=Budget(self.budget.deadline, self.max_states),
                               counters=self.counters, sym=self._sym_for(pos, neg))
@@ -400,6 +405,44 @@ def _spread(periods: list[Period]) -> int:
     return sum(len(p.items) ** 2 for p in periods)
 
 
+class WalkPause:
+    """Where a period walk stopped at a cheaper plan, so the next walk from the same incumbent goes on
+    from there (``improve_periods(resume=...)``) instead of trying the same skeletons again.
+
+    The TAMP loop turns down a candidate when the geometry finds a collision and walks again on a task with
+    that collision folded in: every skeleton tried before the candidate gave nothing cheaper on the task
+    before, which had every plan this one has. The pause keeps, under names that outlive a task (operators by
+    name and arguments, as :class:`GapMemo`), the walk's skeleton and score just before the candidate, the
+    generator's state and the moves left; a walk resumed on a task where that skeleton's plan no longer runs
+    goes on from the incumbent. Across its pauses, a walk from one incumbent makes at most its ``moves``."""
+
+    __slots__ = ("plan", "periods", "score", "rng", "moves")
+
+    def __init__(self, plan, periods, score, rng, moves):
+        self.plan, self.periods, self.score, self.rng, self.moves = plan, periods, score, rng, moves
+
+    @staticmethod
+    def of(c: Compiled, cur: _Build, score, rng: random.Random, moves: int) -> WalkPause:
+        named = lambda ops: tuple((c.task.operators[o].name, c.task.operators[o].args) for o in ops)  # noqa: E731
+        periods = tuple((c.task.facts[p.value], named([p.entry]), named(p.items), named([p.exit])) for p in cur.periods)
+        return WalkPause(named(cur.ops), periods, score, rng.getstate(), moves)
+
+    def restore(self, c: Compiled) -> _Build | None:
+        """The paused skeleton's build on ``c``, or None when its plan does not run there."""
+        index = {(op.name, op.args): k for k, op in enumerate(c.task.operators)}
+        fact = {name: k for k, name in enumerate(c.task.facts)}
+        try:
+            ops = [index[x] for x in self.plan]
+            periods = [Period(fact[v], index[e[0]], tuple(index[x] for x in items), index[x[0]])
+                       for v, e, items, x in self.periods]
+        except KeyError:
+            return None
+        s = _run(c, ops, c.init)
+        if s is None or s & c.goal_mask != c.goal_mask or s & c.goal_neg_mask:
+            return None
+        return _from_plan(c, ops, periods)
+
+
 def improve_periods(
     c: Compiled,
     ops: list[int],
@@ -417,6 +460,8 @@ def improve_periods(
     probe: bool = False,
     memo: GapMemo | None = None,
     space_states: int = 0,
+    resume: WalkPause | None = None,
+    pause: list | None = None,
 ) -> list[int]:
     """Up to ``moves`` candidate skeletons around the skeleton of ``ops``;
     returns the cheapest plan found (``ops`` itself when none is cheaper).
@@ -432,8 +477,10 @@ def improve_periods(
     keeps gap plans for later walks. With ``space_states`` a gap's start state whose whole space (the gap
     operators' reachable states) has at most that many states is searched to the end once, and its gaps are
     the cheapest paths in it, or none when no state of it has the target (a proof, where A* within
-    ``gap_states`` only gives up); larger spaces are planned by A*. Raises :class:`Limit` only for the
-    deadline of ``budget``."""
+    ``gap_states`` only gives up); larger spaces are planned by A*. ``resume`` (a :class:`WalkPause` of a
+    walk from the same ``ops``): go on from where that walk stopped, with the moves it had left;
+    ``pause``: a list that gets this walk's :class:`WalkPause` when ``record`` stops it. Raises
+    :class:`Limit` only for the deadline of ``budget``."""
     counters = counters if counters is not None else Counters()
     if var is None:
         return ops
@@ -444,14 +491,20 @@ def improve_periods(
     gaps = _Gaps(c, banned, max_states=gap_states, budget=budget, counters=counters, sym=sym, heuristic=heuristic,
                  memo=memo, space_states=space_states)
     cur = _from_plan(c, ops, periods)
-    if probe:
+    restored = resume.restore(c) if resume is not None else None
+    if probe and restored is None:
         k = max(range(len(periods)), key=lambda i: (len(cur.gap_ops[i]), -i))
         if cur.gap_ops[k] and gaps.plan(cur.starts[k], *gaps.target(periods[k])) is None:
             return ops
     best_ops, best_cost = ops, cur.cost
     score = (cur.cost, -_spread(cur.periods))
+    if resume is not None:  # the moves left, from the paused skeleton (or the incumbent, where it no longer runs)
+        moves = resume.moves
+        rng.setstate(resume.rng)
+        if restored is not None:
+            cur, score = restored, resume.score
     failed = 0
-    for _ in range(moves):
+    for move in range(moves):
         budget.check(0)
         cand = _neighbour(cur.periods, rng)
         if cand is None:
@@ -466,10 +519,13 @@ def improve_periods(
         failed = 0
         sc = (built.cost, -_spread(built.periods))
         if sc <= score:
+            before = (cur, score)
             cur, score = built, sc
             if built.cost < best_cost - 1e-9:
                 best_ops, best_cost = built.ops, built.cost
                 if record is not None and record(best_ops):
+                    if pause is not None:
+                        pause.append(WalkPause.of(c, before[0], before[1], rng, moves - move - 1))
                     break
     return best_ops
 

@@ -236,15 +236,20 @@ class TampOptions:
     #: (R) a full search on a level below the top one, once collisions are known, gives up after this many
     #: states: not a proof, the next level samples more motions (CantiBoxLeft in compas_fab's RFL cell:
     #: level 1's uncapped search proved its task unsolvable after 252,000 states, ~135 s of CPU, and level 2
-    #: then solved in under a second); None: no limit. The top level's search is never capped.
-    level_search_states: int | None = 20_000
+    #: then solved in under a second); None: no limit. The top level's search is never capped. (Session 4) 5000,
+    #: was 20000: on the three boxes without an order that level-1 search never found a plan and took 3–6 s;
+    #: the plans are the same (docs/tamp.md "Session 4").
+    level_search_states: int | None = 5_000
     #: the symbolic planner's lookahead along red-black plans: off here (on the collision-folded E06 tasks it
     #: sends the first search of Mid, fixed order, through 9357 states instead of 2914)
     lookahead: bool = False
     #: free order: the neighbourhood search identifies states up to interchangeable objects (the clamps of a type)
     pngs_symmetry: bool = True
-    #: free order: candidate skeletons per improvement round for period moves, and one gap's state budget
-    period_moves: int = 500
+    #: free order: candidate skeletons for period moves per walk from one incumbent (a walk paused at a
+    #: candidate the geometry turns down goes on with the moves it has left), and one gap's state budget;
+    #: (Session 4) 300, was 500: the same plans on the three boxes without an order, the walk that finds
+    #: nothing more ~40 % shorter
+    period_moves: int = 300
     period_gap_states: int = 1000
     #: the heuristic the period walk plans its gaps with: "add" (h_add) or "goalcount"
     period_heuristic: str = "add"
@@ -1027,6 +1032,9 @@ class _LoopIncumbent:
     def __init__(self, loop: TampLoop, task: Task, plan: Plan, cert: Certificate) -> None:
         self.loop, self.task, self.plan, self.cert = loop, task, plan, cert
         self._cache: dict = {}
+        #: candidates whose robot process failed with nothing learnt: offered again, passed over at once
+        #: (the process of a plan is deterministic: its certificate fails the same way)
+        self.passed: set[tuple[Action, ...]] = set()
         self.outside = 0.0  # seconds spent in checks (timed as check / certify, not improve)
 
     def view(self) -> View:
@@ -1057,6 +1065,8 @@ class _LoopIncumbent:
         unit = t.unit_cost and o.costs is None
         acts = tuple(Action(t.operators[k].name, t.operators[k].args) for k in cand if not t.operators[k].artificial)
         candidate = Plan(acts, None if unit else cost)
+        if acts in self.passed:
+            return Verdict.WORSE
         loop.report("improve", f"{what}: candidate of cost {cost:g}, {len(acts)} steps")
         found = loop.lazy_check(t, candidate)
         if found:
@@ -1081,6 +1091,7 @@ class _LoopIncumbent:
             if isinstance(final, Collision):
                 keep = frozenset(x for a in self.plan.actions for x in a.args if x in loop.state.certified)
                 if not loop.reject_process(final, keep=keep):
+                    self.passed.add(acts)
                     return Verdict.WORSE  # nothing learnt: this candidate is passed over
                 self.task = loop._task_again()
                 return Verdict.RETRY

@@ -8,11 +8,12 @@ import re
 import select
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
+
+from tests.cli.console import console_script
 
 ROOT = Path(__file__).parents[2]
 LEFT = ROOT / "fixtures" / "designs" / "CantiBoxLeft.json"
@@ -20,8 +21,7 @@ CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")  # everything but \t and \n
 
 
 def _cmd() -> list[str]:
-    script = Path(sys.executable).parent / "robarch"
-    return [str(script)] if script.exists() else [sys.executable, "-m", "robarch_cli.main"]
+    return console_script()
 
 
 @pytest.mark.skipif(not hasattr(os, "openpty"), reason="needs a pty")

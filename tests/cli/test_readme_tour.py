@@ -14,10 +14,11 @@ import os
 import re
 import shlex
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from tests.cli.console import console_script
 
 from robarch.plans import read_plan
 
@@ -41,9 +42,7 @@ def _run(args: list[str], out: Path) -> subprocess.CompletedProcess:
         args[args.index("--timeout") + 1] = "8"
     elif "--free-order" in args and "plan" == args[1]:
         args[args.index("--timeout") + 1] = "60"
-    script = Path(sys.executable).parent / "robarch"
-    cmd = [str(script)] if script.exists() else [sys.executable, "-m", "robarch_cli.main"]
-    return subprocess.run([*cmd, *args[1:]], capture_output=True, text=True, cwd=ROOT, timeout=600,
+    return subprocess.run([*console_script(), *args[1:]], capture_output=True, text=True, cwd=ROOT, timeout=600,
                           env={**os.environ, "NO_COLOR": "1"})
 
 

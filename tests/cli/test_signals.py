@@ -15,11 +15,12 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
+
+from tests.cli.console import console_script
 
 from robarch.baseline.validation import replay_on_design
 from robarch.design import load_design
@@ -33,10 +34,8 @@ pytestmark = pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="
 
 
 def robarch(*args: str, **kw) -> subprocess.Popen:
-    script = Path(sys.executable).parent / "robarch"
-    cmd = [str(script)] if script.exists() else [sys.executable, "-m", "robarch_cli.main"]
     env = {**os.environ, "NO_COLOR": "1"}
-    return subprocess.Popen([*cmd, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env,
+    return subprocess.Popen([*console_script(), *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env,
                             **kw)
 
 

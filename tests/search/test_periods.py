@@ -351,3 +351,96 @@ def test_an_unknown_gap_heuristic_is_refused_when_the_options_are_made():
     with pytest.raises(ValueError, match="gap_heuristic"):
         ImproveOptions(gap_heuristic="ff")
     assert ImproveOptions(gap_heuristic="goalcount").gap_heuristic == "goalcount"
+
+
+def test_gap_searches_leave_the_banned_operators_out_of_their_heuristic_too():
+    """A target only a banned operator reaches (a ball in the left hand, every left pick banned): h_add
+    without those operators sees a dead end at once, where with them it sent A* through its whole budget."""
+    t = _gripper()
+    c = Compiled(t)
+    picks_left = {o for o, op in enumerate(t.operators) if op.name == "pick" and op.args[2] == "left"}
+    counters = Counters()
+    gaps = _Gaps(c, picks_left, max_states=1000, budget=Budget(None, None), counters=counters)
+    fact = 1 << t.facts.index("(carry b3 left)")
+    assert gaps.plan(c.init, fact, 0) is None
+    assert counters.expanded == 0
+    # the right hand is still there: its gaps are planned as before
+    right = 1 << t.facts.index("(carry b3 right)")
+    ops, s = gaps.plan(c.init, right, 0)
+    assert s & right and [str(t.operators[o]) for o in ops] == ["(pick b3 rooma right)"]
+
+
+def _counting_builds(monkeypatch):
+    import robarch.search.periods as periods
+
+    made = []
+    real = periods._build
+
+    def build(*a, **kw):
+        made.append(a[2])
+        return real(*a, **kw)
+
+    monkeypatch.setattr(periods, "_build", build)
+    return made
+
+
+def test_a_paused_walk_goes_on_with_the_moves_it_had_left(monkeypatch):
+    """A walk that stopped at a cheaper plan leaves a pause; the next walk from the same plan goes on from
+    there (the skeleton before the candidate, the generator's state) and makes only the moves left."""
+    from robarch.search.periods import WalkPause
+
+    made = _counting_builds(monkeypatch)
+    t = _tools_task(False)
+    c = Compiled(t)
+    var = black_variable(c)
+    ops = _wasteful(t)
+    pause: list = []
+    first = improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(0), moves=200,
+                            record=lambda o: True, pause=pause)
+    assert plan_cost(c, first) < plan_cost(c, ops) and len(pause) == 1
+    p = pause[0]
+    assert isinstance(p, WalkPause) and p.moves < 200 and len(made) <= 200 - p.moves
+    tried = len(made)
+    # the same task grounded again (other indices are fine: the pause is kept by name)
+    c2 = Compiled(replace(t))
+    again: list = []
+    second = improve_periods(c2, ops, black_variable(c2), budget=Budget(None, None), rng=random.Random(0), moves=200,
+                             record=lambda o: True, resume=p, pause=again)
+    assert replay(c2, second)[0] and len(made) - tried <= p.moves
+    assert p.restore(c2) is not None
+    # never more moves in all than one walk has
+    assert len(made) <= 200
+
+
+def test_a_pause_whose_skeleton_no_longer_runs_goes_on_from_the_incumbent():
+    t = _tools_task(False)
+    c = Compiled(t)
+    var = black_variable(c)
+    ops = _wasteful(t)
+    pause: list = []
+    improve_periods(c, ops, var, budget=Budget(None, None), rng=random.Random(0), moves=200, record=lambda o: True,
+                    pause=pause)
+    # a task where putting tool B down is gone: the paused skeleton (it uses B) cannot be rebuilt there
+    t2 = replace(t, operators=tuple(op for op in t.operators if str(op) != "(put b)"))
+    c2 = Compiled(t2)
+    assert pause[0].restore(c2) is None
+
+
+def test_a_barren_walk_is_not_repeated_from_the_same_plan_on_a_task_grounded_again(monkeypatch):
+    """improvement_round keeps the plans (by name) a walk found nothing cheaper from: the round on another
+    grounding of the task (what a collision found gives the loop) does not walk from them again."""
+    import robarch.search.periods as periods
+    from robarch.search.improve import ImproveOptions, View, improvement_round
+
+    walks = []
+    real = periods.improve_periods
+    monkeypatch.setattr(periods, "improve_periods", lambda *a, **kw: walks.append(1) or real(*a, **kw))
+    t = _tools_task(True)  # chained: nothing to gather, the walk finds nothing
+    options = ImproveOptions(first_states=100, max_states=100, period_moves=30)
+    barren: set = set()
+    for _ in range(2):
+        c = Compiled(replace(t))
+        ops = _ops(t, "(pick a)", "(job 1)", "(put a)", "(pick b)", "(job 2)", "(put b)", "(pick a)", "(job 3)", "(put a)")
+        out = improvement_round(View(c, ops, black_variable(c)), 100, options, Budget(None, None), barren=barren)
+        assert replay(c, out)[0]
+    assert len(walks) == 1 and len(barren) == 1

@@ -187,9 +187,14 @@ def test_a_candidate_whose_robot_process_fails_is_never_handed_out(monkeypatch):
             return Collision(0, None, "pickup station", "link_5", None, "process", "pick up: no motion")
         return real(geo, domain, plan, **kw)
 
-    monkeypatch.setattr(loopmod, "certify", failing)
+    calls = []
+    monkeypatch.setattr(loopmod, "certify", lambda *a, **kw: calls.append(kw) or failing(*a, **kw))
     assert inc.offer(cand, "test") is Verdict.WORSE and len(seen) == 1 and inc.plan is plan
+    # offered again (a later round finds it again): passed over without running its process once more
+    made = len(calls)
+    assert inc.offer(cand, "test") is Verdict.WORSE and len(calls) == made and len(seen) == 1
     monkeypatch.setattr(loopmod, "certify", real)
+    inc = loopmod._LoopIncumbent(loop, task, plan, cert)
     assert inc.offer(cand, "test") is Verdict.BETTER and len(seen) == 2
     assert seen[-1].certificate.process and seen[-1].certificate.min_clearance_mm is not None
 

@@ -123,6 +123,17 @@ def test_cantibox_e04_is_certified(box):
     assert res.certificate.waypoints_checked > 0
 
 
+@pytest.mark.slow
+def test_cantibox_right_e04_reaches_the_symbolic_optimum_of_four_gripper_actions():
+    """Issue 12: the loop's E04 plan for CantiBoxRight had 8 gripper actions where the symbolic optimum (and the
+    paper's E04) has 4; the period walk over its unordered task gathers the beams of each gripper."""
+    design = load_design(Path(__file__).resolve().parents[2] / "fixtures" / "designs" / "CantiBoxRight.json")
+    res = plan_tamp(design, "E04", rng=np.random.default_rng(0), timeout=120)
+    assert res.status is TampStatus.SOLVED, res.diagnosis.text if res.diagnosis else res.status
+    assert res.plan.counts() == {"assemble": 20, "gripper": 4, "clamp": 0}
+    assert res.certificate.process
+
+
 def test_free_order_warm_start_improves_over_free_orders_and_is_certified(trapped_design):
     runs = {}
     for warm in (True, False):

@@ -69,6 +69,10 @@ class ImproveOptions:
     def __post_init__(self) -> None:
         if self.gap_heuristic not in GAP_HEURISTICS:
             raise ValueError(f"gap_heuristic: expected one of {', '.join(GAP_HEURISTICS)}, found {self.gap_heuristic!r}")
+        for name in ("first_states", "max_states", "period_moves", "gap_states", "space_states", "seed"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+                raise ValueError(f"{name}: expected an integer ≥ 0, found {v!r}")
 
 
 @dataclass(frozen=True, slots=True)

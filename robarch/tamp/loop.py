@@ -63,7 +63,7 @@ from robarch.plans import Action, Plan
 from robarch.search import Status, solve, validate_plan
 from robarch.search.compiled import Compiled
 from robarch.search.engine import plan_cost
-from robarch.search.improve import ImproveOptions, Verdict, View, improve_plan
+from robarch.search.improve import GAP_HEURISTICS, ImproveOptions, Verdict, View, improve_plan
 from robarch.search.invariants import black_variable
 from robarch.search.symmetry import find_symmetries
 from robarch.tamp.certify import Certificate, Collision, certify, replay
@@ -190,6 +190,10 @@ class TampResult:
         return None
 
 
+def _finite(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and x == x and abs(x) != float("inf")
+
+
 @dataclass(frozen=True, slots=True, kw_only=True)
 class TampOptions:
     """Tunables of one run (keyword arguments; nothing global)."""
@@ -268,6 +272,43 @@ class TampOptions:
     #: was found to block samples one motion with that beam in its scene, and the improvement runs again,
     #: up to this many times; None: 2 for E04 (free order by nature), 0 otherwise
     steer_rounds: int | None = None
+
+    #: counts (``int``, at least the bound; None where the field allows it) and their lower bounds
+    _COUNTS = {"max_level": 1, "search_seed": 0, "density": 1, "warm_levels": 0, "order_repairs": 0,
+               "warm_search_states": 1, "derived_levels": 1, "repair_states": 0, "level_search_states": 1,
+               "period_moves": 0, "period_gap_states": 1, "period_space_states": 0, "proof_states": 0,
+               "steer_rounds": 0}
+    _OPTIONAL = frozenset({"max_level", "warm_search_states", "level_search_states", "steer_rounds"})
+    _FLAGS = ("free_order", "necessary_streams", "warm_start", "derived_order", "lookahead", "pngs_symmetry",
+              "process_candidates")
+
+    def __post_init__(self) -> None:
+        """Options made in Python (the CLI checks its own) are checked here: one ValueError naming the field."""
+        def bad(name: str, expected: str) -> ValueError:
+            return ValueError(f"TampOptions.{name}: expected {expected}, found {getattr(self, name)!r}")
+
+        for name, low in self._COUNTS.items():
+            v = getattr(self, name)
+            if v is None and name in self._OPTIONAL:
+                continue
+            if isinstance(v, bool) or not isinstance(v, int) or v < low:
+                raise bad(name, f"an integer ≥ {low}" + (" or None" if name in self._OPTIONAL else ""))
+        for name in self._FLAGS:
+            if not isinstance(getattr(self, name), bool):
+                raise bad(name, "True or False")
+        if self.timeout is not None and not (_finite(self.timeout) and self.timeout > 0):
+            raise bad("timeout", "a finite number of seconds > 0 or None")
+        if not (_finite(self.final_reserve_s_per_step) and self.final_reserve_s_per_step >= 0):
+            raise bad("final_reserve_s_per_step", "a finite number ≥ 0")
+        st = self.improve_states
+        if st is not None and not (isinstance(st, tuple) and len(st) == 2
+                                   and all(isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in st)):
+            raise bad("improve_states", "None or two integers ≥ 0 (first, largest)")
+        if self.period_heuristic not in GAP_HEURISTICS:
+            raise bad("period_heuristic", "one of " + ", ".join(GAP_HEURISTICS))
+        if self.costs is not None and not (isinstance(self.costs, Mapping) and all(
+                isinstance(k, str) and _finite(v) and v >= 0 for k, v in self.costs.items())):
+            raise bad("costs", "None or a mapping of action names to finite costs ≥ 0")
 
     def levels(self) -> int:
         if self.max_level is not None:

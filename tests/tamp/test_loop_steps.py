@@ -343,6 +343,30 @@ def test_options_are_keyword_arguments_not_globals():
     assert a.plan == b.plan and a.statistics.improvements == 0
 
 
+@pytest.mark.parametrize("kw, field", [
+    ({"period_moves": -1}, "period_moves"), ({"density": 0}, "density"), ({"level_search_states": 0}, "level_search_states"),
+    ({"repair_states": 2.5}, "repair_states"), ({"max_level": True}, "max_level"), ({"timeout": float("nan")}, "timeout"),
+    ({"timeout": 0}, "timeout"), ({"final_reserve_s_per_step": -1.0}, "final_reserve_s_per_step"),
+    ({"improve_states": (1000,)}, "improve_states"), ({"improve_states": (1, -2)}, "improve_states"),
+    ({"period_heuristic": "ff"}, "period_heuristic"), ({"free_order": "yes"}, "free_order"),
+    ({"costs": {"assemble": float("inf")}}, "costs"), ({"costs": {"assemble": -1}}, "costs"),
+])
+def test_options_made_in_python_are_checked_when_made(kw, field):
+    """Options the CLI never sees (Python callers, bench scripts): one ValueError naming the field, never a run
+    that misbehaves later."""
+    with pytest.raises(ValueError, match=rf"^TampOptions\.{field}: expected"):
+        TampOptions(**kw)
+
+
+def test_improve_options_are_checked_when_made():
+    from robarch.search.improve import ImproveOptions
+
+    for kw in ({"first_states": -1}, {"max_states": 1.5}, {"period_moves": None}, {"space_states": True}):
+        with pytest.raises(ValueError, match=next(iter(kw))):
+            ImproveOptions(**kw)
+    assert TampOptions(level_search_states=None, steer_rounds=0, improve_states=(1, 0)).levels() > 0
+
+
 def test_a_motion_memo_belongs_to_one_cell():
     from robarch.geometry import Workcell
 

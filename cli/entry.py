@@ -27,6 +27,7 @@ def command_deadline(timeout: float | None):
 
     return Deadline.for_command(timeout) if OWN_PROCESS else Deadline.after(timeout)
 
+
 def run(argv: list[str] | None = None) -> None:
     global OWN_PROCESS
     STOP = None

@@ -274,7 +274,7 @@ class TampOptions:
     steer_rounds: int | None = None
 
     #: counts (``int``, at least the bound; None where the field allows it) and their lower bounds
-    _COUNTS = {"max_level": 1, "search_seed": 0, "density": 1, "warm_levels": 0, "order_repairs": 0,
+    _COUNTS = {"max_level": 0, "search_seed": 0, "density": 1, "warm_levels": 0, "order_repairs": 0,
                "warm_search_states": 1, "derived_levels": 1, "repair_states": 0, "level_search_states": 1,
                "period_moves": 0, "period_gap_states": 1, "period_space_states": 0, "proof_states": 0,
                "steer_rounds": 0}

@@ -345,7 +345,7 @@ def test_options_are_keyword_arguments_not_globals():
 
 @pytest.mark.parametrize("kw, field", [
     ({"period_moves": -1}, "period_moves"), ({"density": 0}, "density"), ({"level_search_states": 0}, "level_search_states"),
-    ({"repair_states": 2.5}, "repair_states"), ({"max_level": True}, "max_level"), ({"timeout": float("nan")}, "timeout"),
+    ({"repair_states": 2.5}, "repair_states"), ({"max_level": True}, "max_level"), ({"max_level": -1}, "max_level"), ({"timeout": float("nan")}, "timeout"),
     ({"timeout": 0}, "timeout"), ({"final_reserve_s_per_step": -1.0}, "final_reserve_s_per_step"),
     ({"improve_states": (1000,)}, "improve_states"), ({"improve_states": (1, -2)}, "improve_states"),
     ({"period_heuristic": "ff"}, "period_heuristic"), ({"free_order": "yes"}, "free_order"),

@@ -40,10 +40,13 @@ class Relaxed:
 
     name = "relaxed"
 
-    def __init__(self, c: Compiled, mode: str = "ff", *, unit: bool = False):
+    def __init__(self, c: Compiled, mode: str = "ff", *, unit: bool = False, fifo: bool = False):
         if mode not in ("max", "add", "ff"):
             raise ValueError(mode)
         self.c = c
+        #: facts of equal cost settle in the order they were reached (else the lower fact id first): the best
+        #: supporters, so h_FF's relaxed plan and preferred operators, follow the exploration's order
+        self.fifo = fifo
         self.mode = mode
         self.name = mode
         #: the last evaluation's relaxed plan in relaxed-cost order (FF only), for lookahead
@@ -70,6 +73,8 @@ class Relaxed:
 
     def explore(self, s: int):
         """Fact costs and best supporters from state ``s`` (settled goals exact)."""
+        if self.fifo:
+            return self._explore_fifo(s)
         cost = self.inf[:]
         supp = [-1] * self.c.rx_nf
         unsat = self.pre_count[:]
@@ -122,6 +127,57 @@ class Relaxed:
                                 cost[e] = v
                                 supp[e] = o
                                 push(heap, (v, e))
+        return cost, supp
+
+    def _explore_fifo(self, s: int):
+        """:meth:`explore` with ties between equal costs broken by arrival (a counter in the heap entries)."""
+        cost = self.inf[:]
+        supp = [-1] * self.c.rx_nf
+        unsat = self.pre_count[:]
+        acc = [0] * self.c.rx_n
+        ocost, add, pre_of, is_goal = self.cost, self.add, self.pre_of, self.is_goal
+        maxmode = self.mode == "max"
+        left = self.n_goals
+        heap = []
+        n = 0
+        for f in bits(self.c.relaxed_state(s) if self.c.comp else s):
+            cost[f] = 0
+            heap.append((0, n, f))
+            n += 1
+        for o in self.no_pre:
+            v = ocost[o]
+            for e in add[o]:
+                if v < cost[e]:
+                    cost[e] = v
+                    supp[e] = o
+                    heap.append((v, n, e))
+                    n += 1
+        heapq.heapify(heap)
+        pop, push = heapq.heappop, heapq.heappush
+        while heap:
+            c, _, f = pop(heap)
+            if c > cost[f]:
+                continue
+            if is_goal[f]:
+                left -= 1
+                if left == 0:
+                    break
+            for o in pre_of[f]:
+                u = unsat[o] - 1
+                unsat[o] = u
+                if maxmode:
+                    a = c
+                else:
+                    a = acc[o] + c
+                    acc[o] = a
+                if u == 0:
+                    v = a + ocost[o]
+                    for e in add[o]:
+                        if v < cost[e]:
+                            cost[e] = v
+                            supp[e] = o
+                            push(heap, (v, n, e))
+                            n += 1
         return cost, supp
 
     def __call__(self, s: int):
@@ -738,6 +794,9 @@ class LayeredFF:
         return len(chosen) if c.general else len(owners), helpful
 
 
-#: LayeredFF is used by LAMA on tasks with at least / at most this many (relaxed operator, fact) pairs
-LAYERED_MIN = 200_000
+#: LayeredFF is used by LAMA on tasks with at least / at most this many (relaxed operator, fact) pairs; below,
+#: h_FF with ties by arrival (4,000,000 since issue 15's fourth session, was 200,000: on bench/domains up to size 5,
+#: largest 2,037,420 pairs, the Dijkstra guided better — parking-3 15,674 → 251 expansions, 9.3 → 0.27 s — and was
+#: as fast but on delivery-adl-5, 0.76 → 1.35 s; larger tasks not measured)
+LAYERED_MIN = 4_000_000
 LAYERED_MAX = 20_000_000

@@ -5,8 +5,12 @@ by a preferred operator of either), chosen in turn by an alternation that
 favours the preferred lists ``boost`` times whenever either heuristic
 reaches a new best value. Evaluation is deferred: successors enter the
 lists with their parent's values and are evaluated when popped. Operators
-count 1 each (plan length), as in LAMA's first iteration. On large tasks
-h_FF is computed over relaxed planning graph layers with numpy
+count 1 each (plan length), as in LAMA's first iteration. h_FF's exploration
+breaks ties between facts of equal cost by arrival (``Relaxed(fifo=True)``):
+its best supporters, and so the preferred operators the boosted lists follow,
+are those reached first (with the lower fact id first instead, parking-3 of
+bench/domains took 15,674 expansions instead of 251). On very large tasks h_FF
+is computed over relaxed planning graph layers with numpy
 (:class:`~robarch.search.heuristics.LayeredFF`).
 
 :class:`Lama` is the search as an object: :meth:`Lama.step` expands one
@@ -39,7 +43,7 @@ class Lama:
         self.boost = boost
         if ff is None:
             size = c.rx_n * c.rx_nf
-            ff = LayeredFF(c) if LAYERED_MIN <= size <= LAYERED_MAX else Relaxed(c, "ff", unit=True)
+            ff = LayeredFF(c) if LAYERED_MIN <= size <= LAYERED_MAX else Relaxed(c, "ff", unit=True, fifo=True)
         self.ff = ff
         self.lm = lm if lm is not None else LandmarkCount(c)
         self.states = [c.init]

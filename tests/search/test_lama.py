@@ -127,3 +127,44 @@ def test_layered_ff_guides_lama_to_valid_plans(family):
     for o in out.ops:
         s = c.apply(s, o)
     assert ff(s)[0] == 0
+
+
+def test_ties_by_arrival_keep_lama_on_course_in_parking():
+    """Issue 15: with h_FF's ties broken by the lower fact id, LAMA's boosted preferred lists wandered on
+    parking-3 (17,830 expansions; FD's lama-first: 398); with ties by arrival, 251. Counts, not times."""
+    from robarch.search.heuristics import Relaxed
+
+    d = parse_domain_file(ROOT / "bench" / "domains" / "parking" / "domain.pddl")
+    p = parse_problem(FAMILIES["parking"](3, random.Random("parking/3/0")), domain=d)
+    t = ground(d, p)
+    c = Compiled(t)
+    counts = {}
+    for fifo in (True, False):
+        cnt = Counters()
+        out = Lama(c, budget=Budget(None, 500_000), counters=cnt, ff=Relaxed(c, "ff", unit=True, fifo=fifo)).run()
+        assert out.ops is not None
+        counts[fifo] = cnt.expanded
+    assert counts[True] * 10 < counts[False]
+    # the default LAMA takes the arrival order on this task
+    cnt = Counters()
+    assert Lama(c, budget=Budget(None, 500_000), counters=cnt).run().ops is not None and cnt.expanded == counts[True]
+
+
+@pytest.mark.parametrize("family", ["logistics", "parking", "snacks", "tiles", "delivery-adl"])
+def test_ties_by_arrival_change_supporters_not_costs(family):
+    """h_add and h_max with ties by arrival equal those without on every state of a short random walk
+    (only the best supporters, so h_FF's relaxed plan, may differ)."""
+    from robarch.search.heuristics import Relaxed
+
+    d = parse_domain_file(ROOT / "bench" / "domains" / family / "domain.pddl")
+    p = parse_problem(FAMILIES[family](2, random.Random(f"{family}/2/0")), domain=d)
+    c = Compiled(ground(d, p))
+    rng = random.Random(0)
+    s = c.init
+    for _ in range(30):
+        for mode in ("add", "max"):
+            assert Relaxed(c, mode, fifo=True)(s)[0] == Relaxed(c, mode)(s)[0]
+        ops = list(c.applicable(s))
+        if not ops:
+            break
+        s = c.apply(s, rng.choice(ops))

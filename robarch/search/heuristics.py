@@ -72,9 +72,8 @@ class Relaxed:
         self.pre_mask = c.pre_mask
 
     def explore(self, s: int):
-        """Fact costs and best supporters from state ``s`` (settled goals exact)."""
-        if self.fifo:
-            return self._explore_fifo(s)
+        """Fact costs and best supporters from state ``s`` (settled goals exact). Heap entries are
+        (cost, tie, fact): ``tie`` is the fact itself, or with :attr:`fifo` an arrival counter."""
         cost = self.inf[:]
         supp = [-1] * self.c.rx_nf
         unsat = self.pre_count[:]
@@ -83,66 +82,13 @@ class Relaxed:
         add = self.add
         pre_of = self.pre_of
         is_goal = self.is_goal
-        left = self.n_goals
-        heap = []
-        for f in bits(self.c.relaxed_state(s) if self.c.comp else s):
-            cost[f] = 0
-            heap.append((0, f))
-        for o in self.no_pre:
-            v = ocost[o]
-            for e in add[o]:
-                if v < cost[e]:
-                    cost[e] = v
-                    supp[e] = o
-                    heapq.heappush(heap, (v, e))
-        heapq.heapify(heap)
-        pop, push = heapq.heappop, heapq.heappush
-        maxmode = acc is None
-        while heap:
-            c, f = pop(heap)
-            if c > cost[f]:
-                continue
-            if is_goal[f]:
-                left -= 1
-                if left == 0:
-                    break
-            for o in pre_of[f]:
-                u = unsat[o] - 1
-                unsat[o] = u
-                if maxmode:
-                    if u == 0:
-                        v = c + ocost[o]
-                        for e in add[o]:
-                            if v < cost[e]:
-                                cost[e] = v
-                                supp[e] = o
-                                push(heap, (v, e))
-                else:
-                    a = acc[o] + c
-                    acc[o] = a
-                    if u == 0:
-                        v = a + ocost[o]
-                        for e in add[o]:
-                            if v < cost[e]:
-                                cost[e] = v
-                                supp[e] = o
-                                push(heap, (v, e))
-        return cost, supp
-
-    def _explore_fifo(self, s: int):
-        """:meth:`explore` with ties between equal costs broken by arrival (a counter in the heap entries)."""
-        cost = self.inf[:]
-        supp = [-1] * self.c.rx_nf
-        unsat = self.pre_count[:]
-        acc = [0] * self.c.rx_n
-        ocost, add, pre_of, is_goal = self.cost, self.add, self.pre_of, self.is_goal
-        maxmode = self.mode == "max"
+        fifo = self.fifo
         left = self.n_goals
         heap = []
         n = 0
         for f in bits(self.c.relaxed_state(s) if self.c.comp else s):
             cost[f] = 0
-            heap.append((0, n, f))
+            heap.append((0, n if fifo else f, f))
             n += 1
         for o in self.no_pre:
             v = ocost[o]
@@ -150,10 +96,11 @@ class Relaxed:
                 if v < cost[e]:
                     cost[e] = v
                     supp[e] = o
-                    heap.append((v, n, e))
+                    heap.append((v, n if fifo else e, e))
                     n += 1
         heapq.heapify(heap)
         pop, push = heapq.heappop, heapq.heappush
+        maxmode = acc is None
         while heap:
             c, _, f = pop(heap)
             if c > cost[f]:
@@ -166,18 +113,21 @@ class Relaxed:
                 u = unsat[o] - 1
                 unsat[o] = u
                 if maxmode:
-                    a = c
+                    if u:
+                        continue
+                    v = c + ocost[o]
                 else:
                     a = acc[o] + c
                     acc[o] = a
-                if u == 0:
+                    if u:
+                        continue
                     v = a + ocost[o]
-                    for e in add[o]:
-                        if v < cost[e]:
-                            cost[e] = v
-                            supp[e] = o
-                            push(heap, (v, n, e))
-                            n += 1
+                for e in add[o]:
+                    if v < cost[e]:
+                        cost[e] = v
+                        supp[e] = o
+                        push(heap, (v, n if fifo else e, e))
+                        n += 1
         return cost, supp
 
     def __call__(self, s: int):

@@ -252,6 +252,17 @@ class Compiled:
         return s
 
 
+def op_names(c: Compiled, ops) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """``ops`` of ``c`` by operator name and arguments: names that outlive one grounding of a task."""
+    of = c.task.operators
+    return tuple((of[o].name, of[o].args) for o in ops)
+
+
+def op_index(c: Compiled) -> dict[tuple[str, tuple[str, ...]], int]:
+    """Operator (name, arguments) -> its index in ``c`` (:func:`op_names` the other way)."""
+    return {(op.name, op.args): k for k, op in enumerate(c.task.operators)}
+
+
 def _runs(group, fm: int):
     """Consecutive stretches of ``group`` ((op, mask, pre) triples) whose
     preconditions share a fact besides ``fm``: (shared mask, stretch)."""

@@ -746,7 +746,7 @@ class LayeredFF:
 
 #: LayeredFF is used by LAMA on tasks with at least / at most this many (relaxed operator, fact) pairs; below,
 #: h_FF with ties by arrival (4,000,000 since issue 15's fourth session, was 200,000: on bench/domains up to size 5,
-#: largest 2,037,420 pairs, the Dijkstra guided better — parking-3 15,674 → 251 expansions, 9.3 → 0.27 s — and was
-#: as fast but on delivery-adl-5, 0.76 → 1.35 s; larger tasks not measured)
+#: largest 2,037,420 pairs, the Dijkstra guided better — parking-3 15,674 → 251 expansions, `robarch plan` 7.67 →
+#: 0.46 s — and was as fast but on delivery-adl-5, 1.03 → 1.24 s; larger tasks not measured)
 LAYERED_MIN = 4_000_000
 LAYERED_MAX = 20_000_000

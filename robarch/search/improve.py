@@ -30,7 +30,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
-from robarch.search.compiled import Compiled
+from robarch.search.compiled import Compiled, op_names
 from robarch.search.engine import Budget, Limit, eliminate_actions, neighbourhood_search, plan_cost, relocate_blocks
 
 
@@ -102,26 +102,20 @@ def polish(c: Compiled, ops: list[int], var, budget: Budget) -> list[int]:
     return ops
 
 
-def _named(c: Compiled, ops: list[int]) -> tuple:
-    """``ops`` by operator name and arguments: the same plan on another grounding of the task."""
-    of = c.task.operators
-    return tuple((of[o].name, of[o].args) for o in ops)
-
-
 def improvement_round(view: View, size: int, options: ImproveOptions, budget: Budget, *, periods: bool = True,
                       memo=None, barren: set | None = None, pauses: dict | None = None) -> list[int]:
     """One round on ``view``'s incumbent (see the module docstring); raises :class:`Limit` at the deadline.
     ``memo``: a :class:`robarch.search.periods.GapMemo` the period walks of several rounds share.
-    ``barren``: the incumbents (by :func:`_named`) a period walk found nothing cheaper from; this
+    ``barren``: the incumbents (by :func:`robarch.search.compiled.op_names`) a period walk found nothing cheaper from; this
     round's walk is skipped for one of them and adds its incumbent when it finds nothing.
-    ``pauses``: incumbent (by :func:`_named`) -> the :class:`robarch.search.periods.WalkPause` of the
+    ``pauses``: incumbent (by :func:`robarch.search.compiled.op_names`) -> the :class:`robarch.search.periods.WalkPause` of the
     last walk from it that stopped at a cheaper plan; this round's walk goes on from there."""
     c, var, sym = view.compiled, view.var, view.sym
     cand = list(view.ops)
     if options.polish_first:
         cand = eliminate_actions(c, cand)
         cand = relocate_blocks(c, cand, var, budget=budget) if var is not None else cand
-    key = _named(c, view.ops) if barren is not None or pauses is not None else None
+    key = op_names(c, view.ops) if barren is not None or pauses is not None else None
     if periods and options.period_moves and var is not None and key not in (barren or ()):
         from robarch.search.heuristics import GoalCount
         from robarch.search.periods import improve_periods

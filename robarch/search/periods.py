@@ -33,7 +33,7 @@ import heapq
 import random
 from dataclasses import dataclass
 
-from robarch.search.compiled import Compiled
+from robarch.search.compiled import Compiled, op_index, op_names
 from robarch.search.engine import INF, Budget, Counters, Limit, _run, eager, plan_cost
 from robarch.search.heuristics import Relaxed
 from robarch.search.windows import _subtask, regress
@@ -118,7 +118,7 @@ class GapMemo:
         n = next((i for i, b in enumerate(bits) if b != i), len(bits))
         self._fast = all(b is None for b in bits[n:])
         self._keep = (1 << n) - 1
-        self._op_of = {(op.name, op.args): k for k, op in enumerate(c.task.operators)}
+        self._op_of = op_index(c)
 
     def to_memo(self, x: int) -> int:
         if self._fast:
@@ -136,8 +136,8 @@ class GapMemo:
         return self.entries.setdefault(banned_keys, {})
 
     def names(self, ops: list[int]) -> tuple[tuple[str, tuple[str, ...]], ...]:
-        t = self._c.task  # type: ignore[union-attr]
-        return tuple((t.operators[o].name, t.operators[o].args) for o in ops)
+        assert self._c is not None
+        return op_names(self._c, ops)
 
     def indices(self, names) -> list[int] | None:
         out = []
@@ -162,7 +162,7 @@ class _Gaps:
         self.memo_table: dict | None = None
         if memo is not None:
             memo.bind(c)
-            self.memo_table = memo.table(frozenset((c.task.operators[o].name, c.task.operators[o].args) for o in banned))
+            self.memo_table = memo.table(frozenset(op_names(c, banned)))
         self.sym = sym
         self.heuristic = heuristic or (lambda sub: Relaxed(sub, "add"))
         self.max_states = max_states
@@ -423,13 +423,13 @@ class WalkPause:
 
     @staticmethod
     def of(c: Compiled, cur: _Build, score, rng: random.Random, moves: int) -> WalkPause:
-        named = lambda ops: tuple((c.task.operators[o].name, c.task.operators[o].args) for o in ops)  # noqa: E731
-        periods = tuple((c.task.facts[p.value], named([p.entry]), named(p.items), named([p.exit])) for p in cur.periods)
-        return WalkPause(named(cur.ops), periods, score, rng.getstate(), moves)
+        periods = tuple((c.task.facts[p.value], op_names(c, [p.entry]), op_names(c, p.items), op_names(c, [p.exit]))
+                        for p in cur.periods)
+        return WalkPause(op_names(c, cur.ops), periods, score, rng.getstate(), moves)
 
     def restore(self, c: Compiled) -> _Build | None:
         """The paused skeleton's build on ``c``, or None when its plan does not run there."""
-        index = {(op.name, op.args): k for k, op in enumerate(c.task.operators)}
+        index = op_index(c)
         fact = {name: k for k, name in enumerate(c.task.facts)}
         try:
             ops = [index[x] for x in self.plan]
